@@ -1,0 +1,56 @@
+"""What every batched task evaluator shares: the controller protocol and the result record.
+
+A controller maps a batch of observations ``(P, E, n_obs)`` (P individuals, E episodes) to raw
+network outputs ``(P, E, n_out)``; the task turns outputs into actions, so the same compiled
+population serves every task. ``reset`` is called at the start of each batch of episodes, so
+stateful input pipelines (an echo state network, random extra inputs) start from their seed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+
+class BatchController(Protocol):
+    """A population of controllers evaluated together."""
+
+    n_individuals: int
+
+    def reset(self, n_episodes: int, rng: np.random.Generator) -> None:
+        """Start ``n_episodes`` fresh episodes per individual."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Map observations ``(P, E, n_obs)`` to raw outputs ``(P, E, n_out)``."""
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Result of evaluating a population: higher fitness is better.
+
+    ``fitness`` is the mean return over episodes per individual, ``returns`` the per-episode
+    returns ``(P, E)``, ``steps`` the environment steps actually simulated (the budget counter),
+    ``terms`` the summed reward terms per individual (every reward term stays visible).
+    """
+
+    fitness: np.ndarray
+    returns: np.ndarray
+    steps: int
+    terms: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+class LinearController:
+    """Fixed linear controller ``out = obs @ W.T + b`` per individual (tests and benchmarks)."""
+
+    def __init__(self, weights: np.ndarray, bias: np.ndarray | None = None) -> None:
+        self.weights = np.asarray(weights, dtype=float)  # (P, n_out, n_obs)
+        self.bias = np.zeros(self.weights.shape[:2]) if bias is None else np.asarray(bias, float)
+        self.n_individuals = self.weights.shape[0]
+
+    def reset(self, n_episodes: int, rng: np.random.Generator) -> None:
+        """Stateless: nothing to reset."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.einsum("pej,pkj->pek", obs, self.weights) + self.bias[:, None, :]
