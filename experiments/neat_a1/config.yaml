@@ -1,0 +1,42 @@
+study: neat_a1
+description: >
+  Ono 2023 (BSc project): neat-python on CartPole-v1 with two fitness functions and on a MuJoCo
+  Unitree A1 with conservative and radical NEAT settings.
+conditions:
+  cartpole_plain:
+    description: fitness = reward (Sec. 5.2)
+    ini: neat-cartpole.ini
+    task: cartpole
+    budget: cartpole
+    task_params: {alpha: 0.0}
+  cartpole_discount:
+    description: fitness = reward - alpha |x| per step (Eq. 2, Sec. 5.3); alpha chosen in README.md
+    ini: neat-cartpole.ini
+    task: cartpole
+    budget: cartpole_discount
+    task_params: {alpha: 0.01}
+  a1_conservative:
+    description: Appendix F settings (Sec. 5.4)
+    ini: neat-a1-conservative.ini
+    task: a1
+    budget: a1
+    task_params: {alpha: 1.0, omega: 0.5}
+  a1_radical:
+    description: high add-node/connection and mutation rates, low delete rates (Sec. 5.4)
+    ini: neat-a1-radical.ini
+    task: a1
+    budget: a1
+    task_params: {alpha: 1.0, omega: 0.5}
+budgets:
+  smoke:
+    cartpole: {runs: 4, max_generations: 30, seeds_per_job: 4}
+    cartpole_discount: {runs: 4, max_generations: 30, seeds_per_job: 4}
+    a1: {runs: 2, max_generations: 2, max_steps: 50, seeds_per_job: 2}
+  quick:
+    cartpole: {runs: 60, max_generations: 1000, seeds_per_job: 20}
+    cartpole_discount: {runs: 30, max_generations: 1000, seeds_per_job: 5}
+    a1: {runs: 4, max_generations: 15, max_steps: 100, seeds_per_job: 1}
+  paper:
+    cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}
+    cartpole_discount: {runs: 150, max_generations: 2000, seeds_per_job: 5}
+    a1: {runs: 10, max_generations: 300, max_steps: 1000, seeds_per_job: 1}

@@ -1,0 +1,60 @@
+# Rules shared by every study: trials in jobs of several seeds, then the study's analysis.
+# The including Snakefile sets STUDY; all paths are relative to the working directory (the
+# repository root). Each rule is a thin wrapper around `python -m replication ...`.
+import sys
+
+from replication.config import conditions as _conditions
+
+SCALE = config.get("scale", "quick")
+PAPER = config.get("paper_dir") or ("paper" if SCALE != "smoke" else f"results/{SCALE}/paper")
+RESULTS = f"results/{STUDY}/{SCALE}"
+CONDITIONS = _conditions(STUDY, SCALE)
+CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS for k in range(len(c.chunks))]
+PY = sys.executable
+
+
+rule all:
+    input:
+        f"{PAPER}/{STUDY}/claims.csv",
+
+
+rule trials:
+    output:
+        RESULTS + "/{condition}/chunk_{chunk}.json",
+    log:
+        RESULTS + "/logs/{condition}_chunk_{chunk}.log",
+    wildcard_constraints:
+        condition=r"[a-z0-9_]+",
+        chunk=r"\d+",
+    params:
+        py=PY,
+        study=STUDY,
+        scale=SCALE,
+        out=lambda w: f"{RESULTS}/{w.condition}",
+    threads: 1
+    conda:
+        "../environment.yaml"
+    shell:
+        "{params.py} -m replication chunk {params.study} {wildcards.condition} --scale {params.scale}"
+        " --chunk {wildcards.chunk} --out {params.out} 2> {log}"
+
+
+rule analyse:
+    input:
+        CHUNKS,
+    output:
+        claims=f"{PAPER}/{STUDY}/claims.csv",
+        notes=f"{PAPER}/{STUDY}/notes.md",
+    log:
+        f"{RESULTS}/logs/analyse.log",
+    params:
+        py=PY,
+        study=STUDY,
+        scale=SCALE,
+        results=RESULTS,
+        paper=PAPER,
+    conda:
+        "../environment.yaml"
+    shell:
+        "{params.py} -m replication analyse {params.study} --scale {params.scale}"
+        " --results {params.results} --paper {params.paper} 2> {log}"

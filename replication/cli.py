@@ -1,0 +1,109 @@
+"""``python -m replication``: one seeded trial, a chunk of trials, analysis, report, benchmarks.
+
+Snakemake rules call these subcommands (thin wrappers around importable functions). Every
+user error (unknown study, condition or scale, bad config key, malformed INI, negative seed,
+missing file) ends with one line ``error: ...`` naming the problem and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from replication.config import SCALES
+
+
+def _trial(args: argparse.Namespace) -> None:
+    from replication.config import condition
+    from replication.trial import run_trial
+
+    if args.seed < 0:
+        raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
+    cond = condition(args.study, args.condition, args.scale)
+    out = Path(args.out or f"results/{args.study}/{args.scale}/{args.condition}")
+    summary = run_trial(cond, args.seed, out)
+    keep = {k: v for k, v in summary.items() if k not in ("genome", "test_returns")}
+    print(json.dumps(keep, indent=1, sort_keys=True))
+
+
+def _chunk(args: argparse.Namespace) -> None:
+    from replication.workflow import run_chunk
+
+    run_chunk(args.study, args.condition, args.scale, args.chunk, Path(args.out))
+
+
+def _analyse(args: argparse.Namespace) -> None:
+    from replication.workflow import analyse
+
+    analyse(args.study, args.scale, Path(args.results), Path(args.paper))
+
+
+def _report(args: argparse.Namespace) -> None:
+    from replication.report import write_report
+
+    write_report(args.studies, args.scale, Path(args.paper), Path(args.results))
+
+
+def _bench(args: argparse.Namespace) -> None:
+    from replication.bench import run_benchmark
+
+    run_benchmark(args.study, quick=args.quick)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``python -m replication``."""
+    p = argparse.ArgumentParser(prog="python -m replication", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+
+    t = sub.add_parser("trial", help="run one seeded trial and print its summary")
+    t.add_argument("study")
+    t.add_argument("condition")
+    t.add_argument("--seed", type=int, required=True)
+    t.add_argument("--scale", choices=SCALES, default="quick")
+    t.add_argument("--out", help="output folder (default results/<study>/<scale>/<condition>)")
+    t.set_defaults(func=_trial)
+
+    c = sub.add_parser("chunk", help="run one job's seeds of a condition (used by Snakemake)")
+    c.add_argument("study")
+    c.add_argument("condition")
+    c.add_argument("--scale", choices=SCALES, required=True)
+    c.add_argument("--chunk", type=int, required=True)
+    c.add_argument("--out", required=True)
+    c.set_defaults(func=_chunk)
+
+    a = sub.add_parser("analyse", help="tables, figures and claim verdicts of one study")
+    a.add_argument("study")
+    a.add_argument("--scale", choices=SCALES, required=True)
+    a.add_argument("--results", required=True)
+    a.add_argument("--paper", required=True)
+    a.set_defaults(func=_analyse)
+
+    r = sub.add_parser("report", help="assemble replication.md and PROVENANCE.json")
+    r.add_argument("studies", nargs="+")
+    r.add_argument("--scale", choices=SCALES, required=True)
+    r.add_argument("--paper", required=True)
+    r.add_argument("--results", required=True)
+    r.set_defaults(func=_report)
+
+    b = sub.add_parser("bench", help="print speed figures of a study's batched pipeline")
+    b.add_argument("study")
+    b.add_argument("--quick", action="store_true", help="fewer repetitions")
+    b.set_defaults(func=_bench)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    from replication.algorithms.neat import ConfigError
+    from replication.config import StudyConfigError
+
+    try:
+        args.func(args)
+    except (StudyConfigError, ConfigError, ValueError, FileNotFoundError, KeyError) as exc:
+        msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+        print(f"error: {msg}", file=sys.stderr)
+        return 2
+    return 0

@@ -1,0 +1,169 @@
+"""A population of neat-python feed-forward genomes compiled to padded arrays.
+
+neat-python evaluates one genome at a time through ``FeedForwardNetwork.activate`` (a Python
+loop over nodes and links). Here a whole population becomes a handful of arrays and one batched
+forward pass per call: node ``m`` of genome ``p`` is a slot, its inputs are the rows
+``w_in[p, m]`` (from the input pins) and ``w_node[p, m]`` (from other slots), and slots are
+evaluated in topological depth steps (the layers of ``neat.graphs.feed_forward_layers``), so a
+pass costs ``depth`` batched matrix products instead of ``nodes x links`` Python operations.
+
+The semantics are neat-python 2.0's, checked against ``FeedForwardNetwork.activate`` in
+``tests/test_neat_compile.py``: only enabled connections, only nodes required for an output,
+node value ``act(bias + response * sum(w * x))`` with neat-python's own activation functions
+(its ``tanh`` is ``tanh(2.5 z)`` and its ``sigmoid`` is ``1/(1+exp(-5 z))``, both clamped).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+from neat.graphs import feed_forward_layers
+
+
+def _tanh(z: np.ndarray) -> np.ndarray:
+    return np.tanh(np.clip(2.5 * z, -60.0, 60.0))
+
+
+def _sigmoid(z: np.ndarray) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(-np.clip(5.0 * z, -60.0, 60.0)))
+
+
+def _clamped(z: np.ndarray) -> np.ndarray:
+    return np.clip(z, -1.0, 1.0)
+
+
+def _relu(z: np.ndarray) -> np.ndarray:
+    return np.where(z > 0.0, z, 0.0)
+
+
+def _identity(z: np.ndarray) -> np.ndarray:
+    return z
+
+
+def _sin(z: np.ndarray) -> np.ndarray:
+    return np.sin(np.clip(5.0 * z, -60.0, 60.0))
+
+
+def _gauss(z: np.ndarray) -> np.ndarray:
+    return np.exp(-5.0 * np.clip(z, -3.4, 3.4) ** 2)
+
+
+#: neat-python 2.0's activation functions (``neat/activations.py``), vectorised.
+ACTIVATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "tanh": _tanh,
+    "sigmoid": _sigmoid,
+    "clamped": _clamped,
+    "relu": _relu,
+    "identity": _identity,
+    "sin": _sin,
+    "gauss": _gauss,
+}
+_ACT_NAMES = list(ACTIVATIONS)
+
+
+@dataclass(frozen=True)
+class CompiledPopulation:
+    """Arrays of a compiled population; ``forward`` evaluates every genome at once."""
+
+    n_inputs: int
+    n_outputs: int
+    w_in: np.ndarray  # (P, M, n_inputs) weights from input pins to slots
+    w_node: np.ndarray  # (P, M, M) weights from slot k (column) to slot m (row)
+    bias: np.ndarray  # (P, M)
+    response: np.ndarray  # (P, M)
+    act: np.ndarray  # (P, M) index into ACTIVATIONS
+    depth: np.ndarray  # (P, M) layer index of a slot, -1 for padding
+    out_slot: np.ndarray  # (P, n_outputs) slot of each output node
+    n_hidden: np.ndarray  # (P,) hidden nodes in the genome (neat-python's nodes minus outputs)
+    n_connections: np.ndarray  # (P,) enabled connections in the genome
+    input_used: np.ndarray  # (P, n_inputs) bool: an enabled, required connection leaves input i
+
+    @property
+    def n_individuals(self) -> int:
+        """Number of genomes P."""
+        return self.w_in.shape[0]
+
+    def reset(self, n_episodes: int, rng: np.random.Generator) -> None:
+        """Feed-forward networks keep no state between steps (``BatchController`` protocol)."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """``BatchController`` protocol: the raw outputs for the observations."""
+        return self.forward(obs)
+
+    def forward(self, x: np.ndarray) -> np.ndarray:
+        """Outputs ``(P, E, n_outputs)`` of every genome for inputs ``x`` of shape (P, E, n_in)."""
+        x = np.asarray(x, dtype=np.float64)
+        if x.ndim != 3 or x.shape[0] != self.n_individuals or x.shape[2] != self.n_inputs:
+            raise ValueError(
+                f"inputs must have shape (P={self.n_individuals}, E, {self.n_inputs}), got {x.shape}"
+            )
+        from_inputs = x @ self.w_in.transpose(0, 2, 1)  # (P, E, M), fixed over depth steps
+        values = np.zeros_like(from_inputs)
+        acts_present = np.unique(self.act[self.depth >= 0])
+        w_node_t = self.w_node.transpose(0, 2, 1)
+        for d in range(int(self.depth.max()) + 1):
+            z = self.bias[:, None, :] + self.response[:, None, :] * (from_inputs + values @ w_node_t)
+            new = np.empty_like(z)
+            for a in acts_present:
+                mask = (self.act == a)[:, None, :]
+                np.copyto(new, ACTIVATIONS[_ACT_NAMES[a]](z), where=mask)
+            values = np.where((self.depth == d)[:, None, :], new, values)
+        return np.take_along_axis(values, self.out_slot[:, None, :], axis=2)
+
+
+def compile_population(genomes: Sequence, genome_config) -> CompiledPopulation:
+    """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation."""
+    if not genome_config.feed_forward:
+        raise ValueError("compile_population supports feed_forward = True genomes only")
+    input_keys = list(genome_config.input_keys)
+    output_keys = list(genome_config.output_keys)
+    in_index = {k: i for i, k in enumerate(input_keys)}
+    plans = []
+    for genome in genomes:
+        connections = [cg.key for cg in genome.connections.values() if cg.enabled]
+        layers, required = feed_forward_layers(input_keys, output_keys, connections)
+        order = [n for layer in layers for n in sorted(layer)]
+        depth = {n: d for d, layer in enumerate(layers) for n in layer}
+        plans.append((genome, order, depth, required))
+    n_pop = len(plans)
+    n_slots = max([len(order) for _, order, _, _ in plans] + [len(output_keys)])
+    w_in = np.zeros((n_pop, n_slots, len(input_keys)))
+    w_node = np.zeros((n_pop, n_slots, n_slots))
+    bias = np.zeros((n_pop, n_slots))
+    response = np.ones((n_pop, n_slots))
+    act = np.zeros((n_pop, n_slots), dtype=np.int64)
+    depth_arr = np.full((n_pop, n_slots), -1, dtype=np.int64)
+    out_slot = np.zeros((n_pop, len(output_keys)), dtype=np.int64)
+    n_hidden = np.zeros(n_pop, dtype=np.int64)
+    n_conn = np.zeros(n_pop, dtype=np.int64)
+    input_used = np.zeros((n_pop, len(input_keys)), dtype=bool)
+    for p, (genome, order, depth, required) in enumerate(plans):
+        slot = {n: m for m, n in enumerate(order)}
+        for n, m in slot.items():
+            ng = genome.nodes[n]
+            if ng.aggregation != "sum":
+                raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
+            if ng.activation not in ACTIVATIONS:
+                raise ValueError(f"activation {ng.activation!r} is not supported")
+            bias[p, m], response[p, m] = ng.bias, ng.response
+            act[p, m] = _ACT_NAMES.index(ng.activation)
+            depth_arr[p, m] = depth[n]
+        for cg in genome.connections.values():
+            i, o = cg.key
+            if not cg.enabled or o not in slot:
+                continue
+            if i in in_index:
+                w_in[p, slot[o], in_index[i]] += cg.weight
+                input_used[p, in_index[i]] = True
+            elif i in required:
+                w_node[p, slot[o], slot[i]] += cg.weight
+        out_slot[p] = [slot[k] for k in output_keys]
+        n_hidden[p] = len(genome.nodes) - len(output_keys)
+        n_conn[p] = sum(1 for cg in genome.connections.values() if cg.enabled)
+    return CompiledPopulation(
+        n_inputs=len(input_keys), n_outputs=len(output_keys), w_in=w_in, w_node=w_node,
+        bias=bias, response=response, act=act, depth=depth_arr, out_slot=out_slot,
+        n_hidden=n_hidden, n_connections=n_conn, input_used=input_used,
+    )

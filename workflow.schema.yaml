@@ -1,0 +1,12 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Knobs of the root workflow, set with `snakemake --config key=value`.
+type: object
+additionalProperties: false
+properties:
+  scale:
+    enum: [smoke, quick, paper]
+    default: quick
+    description: budgets of every study (experiments/<study>/config.yaml)
+  paper_dir:
+    type: string
+    description: where figures, tables and the report go (default paper/, results/smoke/paper for smoke)
