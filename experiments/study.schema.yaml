@@ -9,6 +9,14 @@ required: [study, conditions, budgets]
 properties:
   study: {type: string, pattern: "^[a-z0-9_]+$"}
   description: {type: string}
+  pipeline_check:
+    description: seeds of the batched-vs-serial check per scale (neat_a1)
+    type: object
+    additionalProperties: false
+    properties:
+      smoke: {type: integer, minimum: 1}
+      quick: {type: integer, minimum: 1}
+      paper: {type: integer, minimum: 1}
   conditions:
     type: object
     minProperties: 1
@@ -22,6 +30,16 @@ properties:
         task: {enum: [cartpole, a1, bipedal]}
         budget: {type: string}
         description: {type: string}
+        neat:
+          description: "values replacing keys of the INI for this condition, by section"
+          type: object
+          additionalProperties: false
+          properties:
+            NEAT: {type: object, additionalProperties: {type: [string, number, boolean]}}
+            DefaultGenome: {type: object, additionalProperties: {type: [string, number, boolean]}}
+            DefaultSpeciesSet: {type: object, additionalProperties: {type: [string, number, boolean]}}
+            DefaultStagnation: {type: object, additionalProperties: {type: [string, number, boolean]}}
+            DefaultReproduction: {type: object, additionalProperties: {type: [string, number, boolean]}}
         task_params:
           type: object
           additionalProperties: false

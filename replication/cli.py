@@ -52,6 +52,16 @@ def _bench(args: argparse.Namespace) -> None:
     run_benchmark(args.study, quick=args.quick)
 
 
+def _pipeline(args: argparse.Namespace) -> None:
+    from replication.bench import batched_vs_serial
+    from replication.trial import atomic_write
+
+    if args.seeds < 1:
+        raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
+    df = batched_vs_serial(list(range(args.seeds)))
+    atomic_write(Path(args.out), df.to_csv(index=False, lineterminator="\n"))
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m replication``."""
     p = argparse.ArgumentParser(prog="python -m replication", description=__doc__.splitlines()[0])
@@ -91,6 +101,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("study")
     b.add_argument("--quick", action="store_true", help="fewer repetitions")
     b.set_defaults(func=_bench)
+    q = sub.add_parser("pipeline-check",
+                       help="neat_a1 CartPole: batched trials vs neat-python + gymnasium serial loop")
+    q.add_argument("--seeds", type=int, required=True)
+    q.add_argument("--out", required=True)
+    q.set_defaults(func=_pipeline)
     return p
 
 

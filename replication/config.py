@@ -8,6 +8,7 @@ blocks and the schema forbids method keys in a budget.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -17,8 +18,9 @@ import jsonschema
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-EXPERIMENTS = ROOT / "experiments"
-SCHEMA = EXPERIMENTS / "study.schema.yaml"
+#: the study folders; ``REPLICATION_EXPERIMENTS`` points elsewhere (tests of bad configs do)
+EXPERIMENTS = Path(os.environ.get("REPLICATION_EXPERIMENTS", ROOT / "experiments"))
+SCHEMA = ROOT / "experiments" / "study.schema.yaml"
 SCALES = ("smoke", "quick", "paper")
 
 
@@ -37,6 +39,7 @@ class Condition:
     task: str
     task_params: Mapping[str, Any]
     inputs: Mapping[str, Any] | None
+    neat: Mapping[str, Mapping[str, Any]]
     runs: int
     max_generations: int
     episodes: int
@@ -105,7 +108,7 @@ def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS
     return Condition(
         study=study, name=name, scale=scale, ini=experiments / study / cond["ini"],
         task=cond["task"], task_params=_freeze(cond.get("task_params", {})),
-        inputs=_freeze(cond.get("inputs")), runs=budget["runs"],
+        inputs=_freeze(cond.get("inputs")), neat=_freeze(cond.get("neat", {})), runs=budget["runs"],
         max_generations=budget["max_generations"], episodes=budget.get("episodes", 1),
         max_steps=budget.get("max_steps"), seeds_per_job=budget.get("seeds_per_job", 1),
         test_episodes=budget.get("test_episodes", 0),

@@ -107,7 +107,7 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
              "`effect` is Vargha-Delaney A12 for two-sample comparisons.\n"]
     tally: dict[str, int] = {}
     for study in studies:
-        claims = pd.read_csv(paper / study / "claims.csv", keep_default_na=False)
+        claims = pd.read_csv(paper / study / "claims.csv")
         for v in claims.verdict:
             tally[v] = tally.get(v, 0) + 1
         notes = paper / study / "notes.md"

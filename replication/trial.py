@@ -126,16 +126,36 @@ def _csv(rows: list[tuple], header: tuple[str, ...]) -> str:
 
 
 def genome_to_dict(genome, genome_config) -> dict:
-    """A neat-python genome as plain JSON-able data (nodes and connections)."""
+    """A neat-python genome as plain JSON-able data (every gene attribute, innovations kept)."""
     return {
         "key": genome.key,
         "fitness": genome.fitness,
-        "nodes": [{"key": k, "bias": n.bias, "response": n.response, "activation": n.activation,
-                   "aggregation": n.aggregation} for k, n in sorted(genome.nodes.items())],
-        "connections": [{"in": c.key[0], "out": c.key[1], "weight": c.weight,
-                         "enabled": bool(c.enabled)} for _, c in sorted(genome.connections.items())],
+        "nodes": [{"key": k, **{a.name: getattr(n, a.name) for a in n._gene_attributes}}
+                  for k, n in sorted(genome.nodes.items())],
+        "connections": [{"in": c.key[0], "out": c.key[1], "innovation": c.innovation,
+                         "weight": c.weight, "enabled": bool(c.enabled)}
+                        for _, c in sorted(genome.connections.items())],
         "num_inputs": genome_config.num_inputs,
     }
+
+
+def genome_from_dict(data: dict):
+    """The neat-python ``DefaultGenome`` of :func:`genome_to_dict` (fresh objects, canonical pickle)."""
+    import neat
+
+    genome = neat.DefaultGenome(data["key"])
+    genome.fitness = data["fitness"]
+    for n in data["nodes"]:
+        gene = neat.genes.DefaultNodeGene(n["key"])
+        for name, value in n.items():
+            if name != "key":
+                setattr(gene, name, value)
+        genome.nodes[n["key"]] = gene
+    for c in data["connections"]:
+        gene = neat.genes.DefaultConnectionGene((c["in"], c["out"]), innovation=c["innovation"])
+        gene.weight, gene.enabled = c["weight"], c["enabled"]
+        genome.connections[gene.key] = gene
+    return genome
 
 
 def run_trial(cond: Condition, seed: int, out_dir: Path, log: Callable[[str], None] | None = None
@@ -146,7 +166,7 @@ def run_trial(cond: Condition, seed: int, out_dir: Path, log: Callable[[str], No
     if paths.champion.is_file() and paths.log.is_file():
         return json.loads(paths.champion.read_text())
     root = seed_sequence(cond.study, cond.name, seed)
-    config = load_config(cond.ini)
+    config = load_config(cond.ini, cond.neat)
     evaluate = make_evaluator(cond, root)
     if paths.checkpoint.is_file():
         ck = pickle.loads(paths.checkpoint.read_bytes())
@@ -201,7 +221,9 @@ def _finish(cond, seed, paths, algo, config, rows, timing, solved, evaluate, roo
         summary["test_mean"] = float(test.returns.mean())
         summary["test_returns"] = [float(r) for r in test.returns[0]]
     atomic_write(paths.log, _csv(rows, LOG_COLUMNS))
-    atomic_write(paths.genome, pickle.dumps(champ, protocol=5))
+    # rebuilt from its JSON so the pickle's bytes do not depend on object sharing in memory
+    canonical = json.loads(json.dumps(summary["genome"]))  # fresh objects, no shared strings
+    atomic_write(paths.genome, pickle.dumps(genome_from_dict(canonical), protocol=5))
     atomic_write(paths.timing, _csv(timing, ("generation", "wall_seconds")))
     atomic_write(paths.champion, json.dumps(summary, indent=1, sort_keys=True) + "\n")
     paths.checkpoint.unlink(missing_ok=True)

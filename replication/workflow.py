@@ -57,4 +57,4 @@ def load_study_results(study: str, scale: str, results: Path) -> dict[str, tuple
 def analyse(study: str, scale: str, results: Path, paper: Path) -> None:
     """Tables, figures and claim verdicts of a study into ``paper`` (its own folder)."""
     module = importlib.import_module(f"replication.studies.{study}")
-    module.analyse(load_study_results(study, scale, results), scale, Path(paper))
+    module.analyse(load_study_results(study, scale, results), scale, Path(paper), Path(results))

@@ -2,6 +2,7 @@ study: neat_a1
 description: >
   Ono 2023 (BSc project): neat-python on CartPole-v1 with two fitness functions and on a MuJoCo
   Unitree A1 with conservative and radical NEAT settings.
+pipeline_check: {smoke: 2, quick: 30, paper: 100}
 conditions:
   cartpole_plain:
     description: fitness = reward (Sec. 5.2)

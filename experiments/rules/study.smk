@@ -11,6 +11,7 @@ RESULTS = f"results/{STUDY}/{SCALE}"
 CONDITIONS = _conditions(STUDY, SCALE)
 CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS for k in range(len(c.chunks))]
 PY = sys.executable
+EXTRA_INPUTS = [RESULTS + "/" + f for f in globals().get("ANALYSE_EXTRA", [])]
 
 
 rule all:
@@ -42,6 +43,7 @@ rule trials:
 rule analyse:
     input:
         CHUNKS,
+        EXTRA_INPUTS,
     output:
         claims=f"{PAPER}/{STUDY}/claims.csv",
         notes=f"{PAPER}/{STUDY}/notes.md",

@@ -21,12 +21,14 @@ Three things neat-python 2.0 does that this driver works around (see the study R
 from __future__ import annotations
 
 import configparser
+import os
 import random
+import tempfile
 import re
 from dataclasses import dataclass, field
 from itertools import count
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import neat
 import numpy as np
@@ -95,14 +97,36 @@ def validate_ini(path: str | Path) -> None:
         raise ConfigError(f"{path}: " + "; ".join(problems))
 
 
-def load_config(path: str | Path) -> neat.Config:
-    """Validate and load a neat-python config; its reproduction is :class:`SpawnFixReproduction`."""
+def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | None = None) -> neat.Config:
+    """Validate and load a neat-python config; its reproduction is :class:`SpawnFixReproduction`.
+
+    ``overrides`` ({section: {key: value}}) replace values of keys the INI already has (a
+    study varies e.g. ``num_inputs`` and ``initial_connection`` over one INI); neat-python still
+    parses the result, from a temporary copy of the INI.
+    """
     validate_ini(path)
+    source = Path(path)
+    tmp = None
+    if overrides:
+        parser = configparser.ConfigParser(interpolation=None)
+        parser.read(source)
+        for section, values in overrides.items():
+            for key, value in values.items():
+                if not parser.has_option(section, key):
+                    raise ConfigError(f"{path}: override of [{section}] {key!r}: no such key in the INI")
+                parser.set(section, key, str(value))
+        fd, tmp = tempfile.mkstemp(suffix=".ini", prefix="neat-")
+        with os.fdopen(fd, "w") as f:
+            parser.write(f)
+        source = Path(tmp)
     try:
         config = neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
-                             neat.DefaultStagnation, str(path))
+                             neat.DefaultStagnation, str(source))
     except Exception as exc:  # neat-python raises bare Exception/RuntimeError/NameError
         raise ConfigError(f"{path}: neat-python rejected the config: {exc}") from exc
+    finally:
+        if tmp:
+            os.unlink(tmp)
     config.reproduction_type = SpawnFixReproduction
     return config
 

@@ -150,9 +150,21 @@ def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -
              "p": better.p, "effect": better.effect, "verdict": verdict, "detail": detail}]
 
 
-def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, paper: Path) -> None:
+def pipeline_figure(check: pd.DataFrame, out: Path) -> None:
+    """Batched vs serial pipeline: generations to solve per seed, table and figure."""
+    write_table(check, out / "tables" / "batched_vs_serial")
+    figures.save(figures.distributions(check, "pipeline", "generations", order=["batched", "serial"],
+                                       title="CartPole generations to solve: batched vs neat-python serial loop"),
+                 out / "figures" / "batched_vs_serial")
+
+
+def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, paper: Path,
+            results_dir: Path | None = None) -> None:
     """Write tables, figures and claims of the study into ``paper/neat_a1``."""
     out = Path(paper) / STUDY
+    check = None if results_dir is None else Path(results_dir) / "batched_vs_serial.csv"
+    if check is not None and check.is_file():
+        pipeline_figure(pd.read_csv(check, keep_default_na=False), out)
     rng = np.random.default_rng(20230310)  # seeds the bootstrap CIs of the report
     plain = winners_table(results["cartpole_plain"][0])
     disc = winners_table(results["cartpole_discount"][0])
@@ -204,7 +216,15 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     fixes = sum(int(results[k][0].spawn_fixes.gt(0).sum()) for k in results)
     claims = claims_table(STUDY, rows)
     write_table(claims, out / "claims")
+    pipeline = ""
+    if check is not None and check.is_file():
+        c = pd.read_csv(check)
+        b, s = c[c.pipeline == "batched"].set_index("seed"), c[c.pipeline == "serial"].set_index("seed")
+        same = int((b.generations == s.generations).sum())
+        pipeline = (f" Batched vs serial neat-python pipeline (same seeds, common random numbers): "
+                    f"{same} of {len(b)} seeds solve in the same generation; medians {b.generations.median():g} "
+                    f"vs {s.generations.median():g}.")
     notes = (f"Runs: CartPole plain {len(plain)}, discount {len(disc)}, A1 {len(a1_trials['a1_radical'])} "
-             f"per setting. Trials in which the neat-python spawn-count fix was needed: {fixes}. "
+             f"per setting. Trials in which the neat-python spawn-count fix was needed: {fixes}.{pipeline} "
              "Figures and tables: `paper/neat_a1/`. Assumptions: `experiments/neat_a1/README.md`.")
     (out / "notes.md").write_text(notes + "\n")

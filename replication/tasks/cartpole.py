@@ -39,10 +39,13 @@ def reset_states(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray
     return rng.uniform(low=-0.05, high=0.05, size=(*shape, 4))
 
 
-def step(state: np.ndarray, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """One Euler step of every cart; returns the new states and the ``terminated`` flags."""
-    x, x_dot, theta, theta_dot = np.moveaxis(state, -1, 0)
-    force = np.where(action == 1, FORCE_MAG, -FORCE_MAG)
+def _advance(s: np.ndarray, force: np.ndarray) -> None:
+    """One Euler step of states ``s`` = (x, x_dot, theta, theta_dot) stacked first, in place.
+
+    The same operations in the same order as gymnasium's ``CartPoleEnv.step``, so the results
+    are bit-identical; in place on one (4, ...) array to keep the per-step overhead low.
+    """
+    x, x_dot, theta, theta_dot = s
     costheta = np.cos(theta)
     sintheta = np.sin(theta)
     temp = (force + POLEMASS_LENGTH * np.square(theta_dot) * sintheta) / TOTAL_MASS
@@ -50,15 +53,21 @@ def step(state: np.ndarray, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]
         LENGTH * (4.0 / 3.0 - MASSPOLE * np.square(costheta) / TOTAL_MASS)
     )
     xacc = temp - POLEMASS_LENGTH * thetaacc * costheta / TOTAL_MASS
-    x = x + TAU * x_dot
-    x_dot = x_dot + TAU * xacc
-    theta = theta + TAU * theta_dot
-    theta_dot = theta_dot + TAU * thetaacc
-    new = np.stack((x, x_dot, theta, theta_dot), axis=-1)
-    terminated = (x < -X_THRESHOLD) | (x > X_THRESHOLD) | (theta < -THETA_THRESHOLD) | (
-        theta > THETA_THRESHOLD
-    )
-    return new, terminated
+    x += TAU * x_dot
+    x_dot += TAU * xacc
+    theta += TAU * theta_dot
+    theta_dot += TAU * thetaacc
+
+
+def _terminated(s: np.ndarray) -> np.ndarray:
+    return (np.abs(s[0]) > X_THRESHOLD) | (np.abs(s[2]) > THETA_THRESHOLD)
+
+
+def step(state: np.ndarray, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One step of every cart, states ``(..., 4)``; returns the new states and ``terminated``."""
+    s = np.moveaxis(np.array(state, dtype=np.float64), -1, 0).copy()
+    _advance(s, np.where(action == 1, FORCE_MAG, -FORCE_MAG))
+    return np.moveaxis(s, 0, -1), _terminated(s)
 
 
 def rollout(
@@ -68,23 +77,26 @@ def rollout(
     alpha: float = 0.0,
     max_steps: int = MAX_STEPS,
 ) -> Evaluation:
-    """Run episodes from ``initial_states`` (P, E, 4) with ``controller``; masked when done."""
+    """Run episodes from ``initial_states`` (P, E, 4) with ``controller``; masked when done.
+
+    A finished episode keeps being integrated (cheaper than freezing it) but earns nothing.
+    """
     n_pop, n_ep = initial_states.shape[:2]
     controller.reset(n_ep, rng)
-    state = initial_states.astype(np.float64)
+    s = np.ascontiguousarray(np.moveaxis(initial_states.astype(np.float64), -1, 0))
     alive = np.ones((n_pop, n_ep), dtype=bool)
     balance = np.zeros((n_pop, n_ep))
     position = np.zeros((n_pop, n_ep))
     steps = 0
     for _ in range(max_steps):
-        obs = state.astype(np.float32).astype(np.float64)
-        action = (controller(obs)[..., 0] > 0.0).astype(np.int64)
-        new, terminated = step(state, action)
-        state = np.where(alive[..., None], new, state)
-        steps += int(alive.sum())
+        obs = np.moveaxis(s.astype(np.float32), 0, -1).astype(np.float64)
+        force = np.where(controller(obs)[..., 0] > 0.0, FORCE_MAG, -FORCE_MAG)
+        _advance(s, force)
+        steps += int(np.count_nonzero(alive))
         balance += alive  # reward 1.0 on every step taken, the terminating one included
-        position -= alive * alpha * np.abs(state[..., 0].astype(np.float32))  # Eq. (2)
-        alive &= ~terminated
+        if alpha:
+            position -= alive * (alpha * np.abs(s[0].astype(np.float32).astype(np.float64)))  # Eq. (2)
+        alive &= ~_terminated(s)
         if not alive.any():
             break
     returns = balance + position

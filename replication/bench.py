@@ -1,0 +1,153 @@
+"""Benchmarks (printed figures, never timed tests) and the serial reference pipeline.
+
+``serial_cartpole_trial`` is the usual way to run neat-python on CartPole: ``Population.run``
+with an evaluation function that builds ``FeedForwardNetwork`` per genome and steps
+gymnasium's ``CartPole-v1`` in a Python loop. The batched pipeline must reproduce its
+distribution of generations to solve (``tests/test_batched_vs_serial.py``) and beat its speed.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from replication.config import EXPERIMENTS
+
+
+def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: float = 0.0,
+                          study: str = "neat_a1", condition: str = "cartpole_plain") -> dict:
+    """One trial the usual way: neat-python's ``Population.run`` + ``FeedForwardNetwork`` + gym.
+
+    Common random numbers with ``replication.trial``: neat-python gets the same seed and each
+    genome starts its episode from the state the batched trial gives it (generation g's
+    stream, genomes in key order), written into gymnasium's env after its ``reset``. So any
+    difference in outcome comes from the evaluation pipeline, not from luck.
+    """
+    import gymnasium as gym
+    import neat
+
+    from replication.tasks.cartpole import reset_states
+    from replication.trial import STREAM_EVAL, STREAM_NEAT, seed_sequence, stream
+
+    config = neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
+                         neat.DefaultStagnation, str(ini))
+    root = seed_sequence(study, condition, seed)
+    env = gym.make("CartPole-v1")
+    generation = [0]
+
+    def eval_genomes(genomes, config) -> None:
+        starts = reset_states(stream(root, STREAM_EVAL, generation[0]), (len(genomes), 1))
+        generation[0] += 1
+        for j, (_, genome) in enumerate(sorted(genomes, key=lambda kg: kg[0])):
+            net = neat.nn.FeedForwardNetwork.create(genome, config)
+            env.reset(seed=0)
+            env.unwrapped.state = starts[j, 0].copy()
+            obs = starts[j, 0].astype(np.float32)
+            total, done = 0.0, False
+            while not done:
+                action = 1 if net.activate(obs.tolist())[0] > 0.0 else 0
+                obs, reward, terminated, truncated, _ = env.step(action)
+                total += reward - alpha * abs(float(obs[0]))
+                done = terminated or truncated
+            genome.fitness = total
+
+    pop = neat.Population(config, seed=int(stream(root, STREAM_NEAT).integers(2**63)))
+    try:
+        winner = pop.run(eval_genomes, max_generations)
+    except RuntimeError as exc:  # neat-python's spawn-count bug (see algorithms/neat.py)
+        return {"seed": seed, "error": str(exc)}
+    solved = winner.fitness >= config.fitness_threshold
+    nodes, conns = winner.size()
+    return {"seed": seed, "solved": bool(solved), "generations": pop.generation + 1,
+            "nodes": nodes, "connections": conns}
+
+
+def _time_neat_cartpole(n_generations: int, seed: int = 0) -> dict:
+    """Seconds per generation: batched vs serial evaluation of the same genomes, and reproduction."""
+    import gymnasium as gym
+    import neat
+
+    from replication.algorithms.neat import Neat, load_config
+    from replication.nets.neat_compile import compile_population
+    from replication.tasks import cartpole
+
+    ini = EXPERIMENTS / "neat_a1" / "neat-cartpole.ini"
+    config = load_config(ini)
+    config.no_fitness_termination = True  # keep evolving: time many generations alike
+    algo = Neat(config, seed)
+    env = gym.make("CartPole-v1")
+    rng = np.random.default_rng(seed)
+    t_batch = t_serial = t_repro = 0.0
+    for _ in range(n_generations):
+        genomes = algo.ask()
+        t0 = time.perf_counter()
+        fit = cartpole.evaluate(compile_population(genomes, config.genome_config), rng).fitness
+        t1 = time.perf_counter()
+        for genome in genomes:
+            net = neat.nn.FeedForwardNetwork.create(genome, config)
+            obs, _ = env.reset(seed=int(rng.integers(2**31)))
+            done = False
+            while not done:
+                obs, _, term, trunc, _ = env.step(1 if net.activate(obs.tolist())[0] > 0.0 else 0)
+                done = term or trunc
+        t2 = time.perf_counter()
+        algo.tell(fit)
+        t3 = time.perf_counter()
+        t_batch, t_serial, t_repro = t_batch + t1 - t0, t_serial + t2 - t1, t_repro + t3 - t2
+    n = n_generations
+    return {"generations": n, "batched_eval_s": t_batch / n, "serial_eval_s": t_serial / n,
+            "reproduction_s": t_repro / n,
+            "batched_gen_per_s": n / (t_batch + t_repro), "serial_gen_per_s": n / (t_serial + t_repro)}
+
+
+def bench_neat_a1(quick: bool = False) -> dict:
+    """Batched vs serial NEAT CartPole generations per second; A1 env steps per second."""
+    from replication.tasks import a1
+
+    res = _time_neat_cartpole(5 if quick else 20)
+    res["speedup"] = res["batched_gen_per_s"] / res["serial_gen_per_s"]
+    a1_speed = a1.steps_per_second(n_robots=64 if quick else 256, n_steps=50 if quick else 200)
+    res.update({f"a1_{k}": v for k, v in a1_speed.items()})
+    return res
+
+
+def run_benchmark(study: str, quick: bool = False) -> dict:
+    """Print a study's speed figures."""
+    benches = {"neat_a1": bench_neat_a1}
+    try:
+        from replication.studies.neat_esn_scaling import bench as esn_bench
+        benches["neat_esn_scaling"] = esn_bench
+    except ImportError:
+        pass
+    if study not in benches:
+        raise ValueError(f"no benchmark for study {study!r}; known: {', '.join(benches)}")
+    res = benches[study](quick=quick)
+    width = max(len(k) for k in res)
+    for k, v in res.items():
+        print(f"{k:<{width}}  {v:.4g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
+    return res
+
+
+def batched_vs_serial(seeds: list[int], max_generations: int = 1000) -> "pd.DataFrame":
+    """Generations to solve CartPole (plain) per seed: the batched trial and the serial loop."""
+    import tempfile
+
+    import pandas as pd
+
+    from replication.config import condition
+    from replication.trial import run_trial
+
+    cond = condition("neat_a1", "cartpole_plain", "quick")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in seeds:
+            b = run_trial(cond, seed, Path(tmp), log=lambda m: None)
+            s = serial_cartpole_trial(cond.ini, seed, max_generations)
+            rows.append({"seed": seed, "pipeline": "batched", "generations": b["generations"],
+                         "solved": b["solved"], "nodes": b["nodes"], "connections": b["connections"]})
+            rows.append({"seed": seed, "pipeline": "serial", "generations": s.get("generations"),
+                         "solved": s.get("solved"), "nodes": s.get("nodes"),
+                         "connections": s.get("connections"), "error": s.get("error", "")})
+    return pd.DataFrame(rows)
