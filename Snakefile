@@ -1,5 +1,6 @@
 # Reproduce every figure, table and the replication report: `snakemake` (quick scale, see
 # profiles/default), `snakemake neat_a1` (one study), `snakemake --config scale=smoke|paper`.
+import os
 import sys
 
 from snakemake.utils import validate
@@ -44,7 +45,7 @@ rule report:
     params:
         py=sys.executable,
         studies=" ".join(STUDIES),
-        paper=PAPER,
+        paper=lambda w, output: os.path.dirname(output[0]),
         scale=SCALE,
     conda:
         "experiments/environment.yaml"

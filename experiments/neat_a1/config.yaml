@@ -11,7 +11,13 @@ conditions:
     budget: cartpole
     task_params: {alpha: 0.0}
   cartpole_discount:
-    description: fitness = reward - alpha |x| per step (Eq. 2, Sec. 5.3); alpha chosen in README.md
+    description: fitness = reward - alpha |x| per step (Eq. 2, Sec. 5.3); alpha not given, see README.md
+    ini: neat-cartpole.ini
+    task: cartpole
+    budget: cartpole_discount
+    task_params: {alpha: 0.1}
+  cartpole_discount_small:
+    description: sensitivity of the discount claim to alpha (alpha ten times smaller)
     ini: neat-cartpole.ini
     task: cartpole
     budget: cartpole_discount

@@ -1,6 +1,7 @@
 # Rules shared by every study: trials in jobs of several seeds, then the study's analysis.
 # The including Snakefile sets STUDY; all paths are relative to the working directory (the
 # repository root). Each rule is a thin wrapper around `python -m replication ...`.
+import os
 import sys
 
 from replication.config import conditions as _conditions
@@ -11,7 +12,7 @@ RESULTS = f"results/{STUDY}/{SCALE}"
 CONDITIONS = _conditions(STUDY, SCALE)
 CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS for k in range(len(c.chunks))]
 PY = sys.executable
-EXTRA_INPUTS = [RESULTS + "/" + f for f in globals().get("ANALYSE_EXTRA", [])]
+EXTRA_INPUTS = [f"{RESULTS}/{name}" for name in globals().get("ANALYSE_EXTRA", [])]
 
 
 rule all:
@@ -21,9 +22,9 @@ rule all:
 
 rule trials:
     output:
-        RESULTS + "/{condition}/chunk_{chunk}.json",
+        f"{RESULTS}/{{condition}}/chunk_{{chunk}}.json",
     log:
-        RESULTS + "/logs/{condition}_chunk_{chunk}.log",
+        f"{RESULTS}/logs/{{condition}}_chunk_{{chunk}}.log",
     wildcard_constraints:
         condition=r"[a-z0-9_]+",
         chunk=r"\d+",
@@ -31,7 +32,7 @@ rule trials:
         py=PY,
         study=STUDY,
         scale=SCALE,
-        out=lambda w: f"{RESULTS}/{w.condition}",
+        out=lambda w, output: os.path.dirname(output[0]),
     threads: 1
     conda:
         "../environment.yaml"
@@ -53,8 +54,8 @@ rule analyse:
         py=PY,
         study=STUDY,
         scale=SCALE,
-        results=RESULTS,
-        paper=PAPER,
+        results=lambda w, input: os.path.dirname(os.path.dirname(input[0])),
+        paper=lambda w, output: os.path.dirname(os.path.dirname(output.claims)),
     conda:
         "../environment.yaml"
     shell:

@@ -108,9 +108,16 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                                f"{means.get(-1, np.nan):.2f}; cart position {plain_used}/{n}",
                  "ci_95": f"share [{ci.low:.3f}, {ci.high:.3f}]", "n": str(n), "test": "exact binomial test",
                  "p": bt.pvalue, "effect": None, "verdict": verdict, "detail": detail})
+    # "far more generations" (212 vs 10): significant AND a large effect (A12 >= 0.71, the
+    # Vargha-Delaney threshold of a large effect); significant but smaller -> partly
     v = st.verdict_difference("discount_harder", disc.generations, plain.generations, "greater")
-    rows.append(_row(v, "discount >> plain (212 vs 10 generations)",
-                     f"median {disc.generations.median():.3g} vs {plain.generations.median():.3g}"))
+    if v.verdict == "replicated" and v.effect is not None and v.effect < 0.71:
+        v = st.Verdict(v.claim_id, "partly", v.test, v.statistic, v.p, v.effect, v.n,
+                       v.detail + f" Effect below a large one (A12 {v.effect:.2f} < 0.71): "
+                       "harder, but not 'far more generations'.")
+    ratio = disc.generations.median() / plain.generations.median()
+    rows.append(_row(v, "discount >> plain (212 vs 10 generations, ratio 21)",
+                     f"median {disc.generations.median():.3g} vs {plain.generations.median():.3g} (ratio {ratio:.2g})"))
     # minimal nets: most winners have no hidden node; cart position is the least used input
     no_hidden = int((plain.num_n == 1).sum())
     bt2 = sps.binomtest(no_hidden, n, 0.5, alternative="greater")
@@ -168,10 +175,12 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     rng = np.random.default_rng(20230310)  # seeds the bootstrap CIs of the report
     plain = winners_table(results["cartpole_plain"][0])
     disc = winners_table(results["cartpole_discount"][0])
+    disc_small = winners_table(results["cartpole_discount_small"][0])
     w_plain = input_weights(results["cartpole_plain"][0])
     w_disc = input_weights(results["cartpole_discount"][0])
     cols = ["generations", "num_n", "num_c", "bias"]
-    write_table(pd.concat([describe(plain, cols, "cartpole_plain"), describe(disc, cols, "cartpole_discount")]),
+    write_table(pd.concat([describe(plain, cols, "cartpole_plain"), describe(disc, cols, "cartpole_discount"),
+                           describe(disc_small, cols, "cartpole_discount_small")]),
                 out / "tables" / "cartpole_winners")
     wt = []
     for label, w in (("cartpole_plain", w_plain), ("cartpole_discount", w_disc)):
@@ -190,7 +199,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                                     title=f"Fig. 4{'' if label == 'plain' else ' / 6'}: winners' input weights ({label})",
                                     ylabel="connection weight")
         figures.save(fig, out / "figures" / f"fig4_input_weights_{label}")
-    both = pd.concat([plain.assign(condition="plain"), disc.assign(condition="discount")])
+    both = pd.concat([plain.assign(condition="plain"), disc.assign(condition="discount"),
+                      disc_small.assign(condition="discount (alpha/10)")])
     figures.save(figures.distributions(both, "condition", "generations", log=True,
                                        reference={"plain": 10.01, "discount": 211.75},
                                        title="CartPole: generations to solve (source means as diamonds)"),
@@ -224,7 +234,11 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
         pipeline = (f" Batched vs serial neat-python pipeline (same seeds, common random numbers): "
                     f"{same} of {len(b)} seeds solve in the same generation; medians {b.generations.median():g} "
                     f"vs {s.generations.median():g}.")
-    notes = (f"Runs: CartPole plain {len(plain)}, discount {len(disc)}, A1 {len(a1_trials['a1_radical'])} "
+    sens = st.mann_whitney(disc_small.generations, plain.generations, "greater")
+    pipeline += (f" Sensitivity to the unknown alpha: with alpha = 0.01 the discount needs median "
+                 f"{disc_small.generations.median():g} generations (vs plain: one-sided Mann-Whitney "
+                 f"p = {sens.p:.3g}, A12 = {sens.a12:.2f}).")
+    notes = (f"Runs: CartPole plain {len(plain)}, discount {len(disc)} (alpha = 0.1) and {len(disc_small)} (alpha = 0.01), A1 {len(a1_trials['a1_radical'])} "
              f"per setting. Trials in which the neat-python spawn-count fix was needed: {fixes}.{pipeline} "
              "Figures and tables: `paper/neat_a1/`. Assumptions: `experiments/neat_a1/README.md`.")
     (out / "notes.md").write_text(notes + "\n")
