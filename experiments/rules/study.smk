@@ -48,6 +48,8 @@ rule analyse:
     output:
         claims=f"{PAPER}/{STUDY}/claims.csv",
         notes=f"{PAPER}/{STUDY}/notes.md",
+        figures=directory(f"{PAPER}/{STUDY}/figures"),
+        tables=directory(f"{PAPER}/{STUDY}/tables"),
     log:
         f"{RESULTS}/logs/analyse.log",
     params:

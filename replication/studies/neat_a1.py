@@ -11,6 +11,7 @@ from scipy import stats as sps
 from replication import figures
 from replication import stats as st
 from replication.report import claims_table, write_table
+from replication.trial import atomic_write
 
 STUDY = "neat_a1"
 INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "pole angular velocity"}
@@ -241,4 +242,4 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     notes = (f"Runs: CartPole plain {len(plain)}, discount {len(disc)} (alpha = 0.1) and {len(disc_small)} (alpha = 0.01), A1 {len(a1_trials['a1_radical'])} "
              f"per setting. Trials in which the neat-python spawn-count fix was needed: {fixes}.{pipeline} "
              "Figures and tables: `paper/neat_a1/`. Assumptions: `experiments/neat_a1/README.md`.")
-    (out / "notes.md").write_text(notes + "\n")
+    atomic_write(out / "notes.md", notes + "\n")
