@@ -179,6 +179,13 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     disc_small = winners_table(results["cartpole_discount_small"][0])
     w_plain = input_weights(results["cartpole_plain"][0])
     w_disc = input_weights(results["cartpole_discount"][0])
+    w_small = input_weights(results["cartpole_discount_small"][0])
+    per_trial = pd.concat([
+        t.assign(condition=c, uses_cart_position=t.seed.isin(w.loc[w.input == -1, "seed"]))
+        for c, t, w in (("cartpole_plain", plain, w_plain), ("cartpole_discount", disc, w_disc),
+                        ("cartpole_discount_small", disc_small, w_small))])
+    write_table(per_trial[["condition", "seed", "solved", "generations", "num_n", "num_c", "bias",
+                           "uses_cart_position"]], out / "tables" / "cartpole_trials")
     cols = ["generations", "num_n", "num_c", "bias"]
     write_table(pd.concat([describe(plain, cols, "cartpole_plain"), describe(disc, cols, "cartpole_discount"),
                            describe(disc_small, cols, "cartpole_discount_small")]),

@@ -1,0 +1,106 @@
+"""Regression tests of neat_a1: exact digests of a smoke trial, and one statistical test per claim.
+
+The statistical tests run fresh seeds (1000+) and compare them with the committed quick-scale
+results (``paper/neat_a1/tables/cartpole_trials.csv``, seeds 0..n-1): a two-sample test at
+alpha = 0.01 fails when the behaviour drifts. The margin is the sampling spread of the data
+themselves, not a tuned tolerance.
+"""
+
+import hashlib
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from replication.algorithms.neat import Neat, load_config
+from replication.config import condition
+from replication.trial import TrialPaths, run_trial
+
+from conftest import EXPERIMENTS, ROOT
+
+REFERENCE = ROOT / "paper" / "neat_a1" / "tables" / "cartpole_trials.csv"
+FRESH = {"cartpole_plain": range(1000, 1030), "cartpole_discount": range(1000, 1020)}
+
+# sha256 of the smoke trial neat_a1/cartpole_discount seed 0 (regenerate only on a deliberate change)
+DIGESTS = {
+    "log": "a52deef99f178383be204569515e89f71f82943b30d48eeafd634a8fae67694e",
+    "champion": "90e5bc5c67bdd6d24e3c5f8bbc9cc2dde22dad447ef96e8d25fdad47e5328e46",
+}
+
+
+def test_smoke_trial_reproduces_recorded_digests(tmp_path):
+    run_trial(condition("neat_a1", "cartpole_discount", "smoke"), 0, tmp_path, log=lambda m: None)
+    paths = TrialPaths(tmp_path, 0)
+    got = {k: hashlib.sha256(getattr(paths, k).read_bytes()).hexdigest() for k in DIGESTS}
+    assert got == DIGESTS
+
+
+@pytest.fixture(scope="module")
+def reference() -> pd.DataFrame:
+    if not REFERENCE.is_file():
+        pytest.fail(f"{REFERENCE} missing: run `snakemake neat_a1` (quick scale) first")
+    return pd.read_csv(REFERENCE)
+
+
+@pytest.fixture(scope="module")
+def fresh(tmp_path_factory) -> pd.DataFrame:
+    rows = []
+    for name, seeds in FRESH.items():
+        cond = condition("neat_a1", name, "quick")
+        out = tmp_path_factory.mktemp(name)
+        for seed in seeds:
+            t = run_trial(cond, seed, out, log=lambda m: None)
+            uses_x = any(c["in"] == -1 and c["enabled"] for c in t["genome"]["connections"])
+            rows.append({"condition": name, "seed": seed, "generations": t["generations"],
+                         "solved": t["solved"], "num_n": t["nodes"], "num_c": t["connections"],
+                         "uses_cart_position": uses_x})
+    return pd.DataFrame(rows)
+
+
+def _pair(fresh, reference, name, col):
+    return (fresh.loc[fresh.condition == name, col].to_numpy(float),
+            reference.loc[reference.condition == name, col].to_numpy(float))
+
+
+@pytest.mark.parametrize("name,col", [("cartpole_plain", "generations"), ("cartpole_plain", "num_c"),
+                                      ("cartpole_discount", "generations"), ("cartpole_discount", "num_c")])
+def test_claim_cartpole_tables_distribution_is_stable(fresh, reference, name, col):
+    """cartpole_plain / cartpole_discount: generations and winner sizes as recorded."""
+    new, ref = _pair(fresh, reference, name, col)
+    assert len(ref) >= 20
+    assert stats.mannwhitneyu(new, ref).pvalue > 0.01, (np.median(new), np.median(ref))
+
+
+@pytest.mark.parametrize("col,value", [("uses_cart_position", True), ("num_n", 1)])
+def test_claim_weights_and_minimal_nets_shares_are_stable(fresh, reference, col, value):
+    """cartpole_plain_weights (cart position use) and cartpole_minimal (no hidden node)."""
+    new, ref = _pair(fresh, reference, "cartpole_plain", col)
+    table = [[int((new == value).sum()), int((new != value).sum())],
+             [int((ref == value).sum()), int((ref != value).sum())]]
+    assert stats.fisher_exact(table).pvalue > 0.01, table
+
+
+def test_claim_discount_harder_direction_is_stable(fresh, reference):
+    """discount_harder: the effect of the discount keeps the direction the recorded data show."""
+    d_new, d_ref = _pair(fresh, reference, "cartpole_discount", "generations")
+    p_new, p_ref = _pair(fresh, reference, "cartpole_plain", "generations")
+    ref_test = stats.mannwhitneyu(d_ref, p_ref, alternative="greater")
+    a12_new = stats.mannwhitneyu(d_new, p_new).statistic / (len(d_new) * len(p_new))
+    if ref_test.pvalue < 0.05:
+        assert a12_new > 0.5
+    else:
+        assert stats.mannwhitneyu(d_new, p_new, alternative="greater").pvalue > 0.001
+
+
+def test_claim_a1_radical_settings_grow_bigger_networks():
+    """a1_outcome: under equal (random) selection the radical INI grows more hidden nodes."""
+    sizes = {}
+    for name in ("conservative", "radical"):
+        algo = Neat(load_config(EXPERIMENTS / "neat_a1" / f"neat-a1-{name}.ini"), seed=7)
+        rng = np.random.default_rng(0)
+        algo.tell(rng.uniform(0, 1, len(algo.ask())))  # one reproduction under random selection
+        sizes[name] = [len(g.nodes) - 12 for g in algo.ask()]
+    res = stats.mannwhitneyu(sizes["radical"], sizes["conservative"], alternative="greater")
+    assert res.pvalue < 0.01, {k: np.mean(v) for k, v in sizes.items()}
