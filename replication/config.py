@@ -8,6 +8,8 @@ blocks and the schema forbids method keys in a budget.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +50,13 @@ class Condition:
     test_episodes: int
 
     @property
+    def fingerprint(self) -> str:
+        """Digest of everything that determines a trial but the seed: budget, task, INI text."""
+        fields = {k: _thaw(v) for k, v in self.__dict__.items() if k not in ("runs", "seeds_per_job", "ini")}
+        blob = json.dumps(fields, sort_keys=True, default=str) + self.ini.read_text()
+        return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+    @property
     def seeds(self) -> list[int]:
         """The trial seeds of this condition: 0 .. runs-1."""
         return list(range(self.runs))
@@ -57,6 +66,14 @@ class Condition:
         """Seeds grouped into jobs of ``seeds_per_job``."""
         s, k = self.seeds, self.seeds_per_job
         return [s[i:i + k] for i in range(0, len(s), k)]
+
+
+def _thaw(obj: Any) -> Any:
+    if isinstance(obj, MappingProxyType):
+        return {k: _thaw(v) for k, v in obj.items()}
+    if isinstance(obj, tuple):
+        return [_thaw(v) for v in obj]
+    return obj
 
 
 def _freeze(obj: Any) -> Any:

@@ -163,15 +163,21 @@ def run_trial(cond: Condition, seed: int, out_dir: Path, log: Callable[[str], No
     """Run (or resume, or skip if finished) one trial; returns the champion summary."""
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     paths = TrialPaths(Path(out_dir), seed)
+    fingerprint = cond.fingerprint
     if paths.champion.is_file() and paths.log.is_file():
-        return json.loads(paths.champion.read_text())
+        done = json.loads(paths.champion.read_text())
+        if done.get("fingerprint") == fingerprint:
+            return done
+        log(f"[{cond.study}/{cond.name} seed {seed}] config changed since the last run: rerunning")
     root = seed_sequence(cond.study, cond.name, seed)
     config = load_config(cond.ini, cond.neat)
     evaluate = make_evaluator(cond, root)
-    if paths.checkpoint.is_file():
-        ck = pickle.loads(paths.checkpoint.read_bytes())
-        if ck.get("version") != CHECKPOINT_VERSION or ck["trial"] != (cond.study, cond.name, seed):
-            raise RuntimeError(f"{paths.checkpoint}: checkpoint of another trial or version")
+    ck = pickle.loads(paths.checkpoint.read_bytes()) if paths.checkpoint.is_file() else None
+    if ck is not None and (ck.get("version") != CHECKPOINT_VERSION
+                           or ck.get("trial") != (cond.study, cond.name, seed, fingerprint)):
+        log(f"[{cond.study}/{cond.name} seed {seed}] checkpoint of another config: starting afresh")
+        ck = None
+    if ck is not None:
         algo = Neat.from_state(config, ck["neat"])
         rows, timing, totals = ck["rows"], ck["timing"], ck["totals"]
         log(f"[{cond.study}/{cond.name} seed {seed}] resuming at generation {algo.generation}")
@@ -194,7 +200,7 @@ def run_trial(cond: Condition, seed: int, out_dir: Path, log: Callable[[str], No
                      stats.n_species))
         timing.append((gen, time.perf_counter() - t0))
         solved = stats.solved
-        ck = {"version": CHECKPOINT_VERSION, "trial": (cond.study, cond.name, seed),
+        ck = {"version": CHECKPOINT_VERSION, "trial": (cond.study, cond.name, seed, fingerprint),
               "neat": algo.state_dict(), "rows": rows, "timing": timing, "totals": totals}
         atomic_write(paths.checkpoint, pickle.dumps(ck, protocol=5))
         log(f"[{cond.study}/{cond.name} seed {seed}] gen {gen} best {stats.best:.3f} "
@@ -207,6 +213,7 @@ def _finish(cond, seed, paths, algo, config, rows, timing, solved, evaluate, roo
     net = compile_population([champ], config.genome_config)
     summary = {
         "study": cond.study, "condition": cond.name, "seed": seed, "scale": cond.scale,
+        "fingerprint": cond.fingerprint,
         "solved": bool(solved), "generations": len(rows), "censored": not solved,
         "max_generations": cond.max_generations, "fitness": champ.fitness,
         "nodes": int(net.n_hidden[0] + net.n_outputs), "hidden": int(net.n_hidden[0]),

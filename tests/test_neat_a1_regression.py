@@ -26,7 +26,7 @@ FRESH = {"cartpole_plain": range(1000, 1030), "cartpole_discount": range(1000, 1
 # sha256 of the smoke trial neat_a1/cartpole_discount seed 0 (regenerate only on a deliberate change)
 DIGESTS = {
     "log": "a52deef99f178383be204569515e89f71f82943b30d48eeafd634a8fae67694e",
-    "champion": "90e5bc5c67bdd6d24e3c5f8bbc9cc2dde22dad447ef96e8d25fdad47e5328e46",
+    "champion": "1ec21ae4e453f8a91ef8ecfa6f64b1ff061fa6f8c0d7006c4de1c75e2562710f",
 }
 
 

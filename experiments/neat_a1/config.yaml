@@ -42,7 +42,7 @@ budgets:
   quick:
     cartpole: {runs: 60, max_generations: 1000, seeds_per_job: 20}
     cartpole_discount: {runs: 30, max_generations: 1000, seeds_per_job: 5}
-    a1: {runs: 4, max_generations: 15, max_steps: 100, seeds_per_job: 1}
+    a1: {runs: 4, max_generations: 8, max_steps: 100, seeds_per_job: 1}
   paper:
     cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}
     cartpole_discount: {runs: 150, max_generations: 2000, seeds_per_job: 5}

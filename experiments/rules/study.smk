@@ -20,7 +20,12 @@ rule all:
         f"{PAPER}/{STUDY}/claims.csv",
 
 
+from replication.config import condition as _condition
+
+
 rule trials:
+    input:
+        ini=lambda w: str(_condition(STUDY, w.condition, SCALE).ini),
     output:
         f"{RESULTS}/{{condition}}/chunk_{{chunk}}.json",
     log:
@@ -33,6 +38,7 @@ rule trials:
         study=STUDY,
         scale=SCALE,
         out=lambda w, output: os.path.dirname(output[0]),
+        fingerprint=lambda w: _condition(STUDY, w.condition, SCALE).fingerprint,
     threads: 1
     conda:
         "../environment.yaml"

@@ -203,7 +203,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                          for k in (-4, -3, -2, -1)])
     write_table(uses, out / "tables" / "cartpole_input_use")
     for label, w in (("plain", w_plain), ("discount", w_disc)):
-        fig = figures.distributions(w, "input", "weight", order=[-4, -3, -2, -1],
+        fig = figures.distributions(w, "input_name", "weight", order=[INPUT_NAMES[k] for k in (-4, -3, -2, -1)],
                                     title=f"Fig. 4{'' if label == 'plain' else ' / 6'}: winners' input weights ({label})",
                                     ylabel="connection weight")
         figures.save(fig, out / "figures" / f"fig4_input_weights_{label}")
