@@ -108,6 +108,9 @@ def bench_neat_a1(quick: bool = False) -> dict:
 
     res = _time_neat_cartpole(5 if quick else 20)
     res["speedup"] = res["batched_gen_per_s"] / res["serial_gen_per_s"]
+    res["eval_speedup"] = res["serial_eval_s"] / res["batched_eval_s"]
+    # both pipelines share neat-python's reproduction: no evaluation can beat this ratio
+    res["speedup_ceiling"] = (res["serial_eval_s"] + res["reproduction_s"]) / res["reproduction_s"]
     a1_speed = a1.steps_per_second(n_robots=64 if quick else 256, n_steps=50 if quick else 200)
     res.update({f"a1_{k}": v for k, v in a1_speed.items()})
     return res

@@ -90,7 +90,8 @@ def provenance(scale: str, results: Path, studies: list[str]) -> dict:
             versions[p] = None
     return {
         "commit": _git("rev-parse", "HEAD"),
-        "dirty": bool(_git("status", "--porcelain", "--untracked-files=no")),
+        # paper/ is this run's own output; any other uncommitted change makes the run "dirty"
+        "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!paper")),
         "scale": scale, "studies": studies, "python": platform.python_version(),
         "machine": f"{platform.machine()}, {__import__('os').cpu_count()} cores",
         "versions": versions, "trial_wall_seconds": round(wall, 1),
