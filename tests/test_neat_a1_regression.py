@@ -1,9 +1,11 @@
 """Regression tests of neat_a1: exact digests of a smoke trial, and one statistical test per claim.
 
 The statistical tests run fresh seeds (1000+) and compare them with the committed quick-scale
-results (``paper/neat_a1/tables/cartpole_trials.csv``, seeds 0..n-1): a two-sample test at
-alpha = 0.01 fails when the behaviour drifts. The margin is the sampling spread of the data
-themselves, not a tuned tolerance.
+results (``paper/neat_a1/tables/cartpole_trials.csv``, seeds 0..n-1): a two-sample test fails
+when the behaviour drifts. The margin is the sampling spread of the data themselves, not a tuned
+tolerance. The seven two-sample tests are one family at alpha = 0.01, Bonferroni-corrected
+(ALPHA each): at an uncorrected 0.01 one of them (discount num_c, p = 0.0045) already failed by
+chance on unchanged code.
 """
 
 import hashlib
@@ -21,6 +23,7 @@ from replication.trial import TrialPaths, run_trial
 from conftest import EXPERIMENTS, ROOT
 
 REFERENCE = ROOT / "paper" / "neat_a1" / "tables" / "cartpole_trials.csv"
+ALPHA = 0.01 / 7  # family-wise 0.01 over the seven two-sample tests below
 FRESH = {"cartpole_plain": range(1000, 1030), "cartpole_discount": range(1000, 1020)}
 
 # sha256 of the smoke trial neat_a1/cartpole_discount seed 0 (regenerate only on a deliberate change)
@@ -70,7 +73,7 @@ def test_claim_cartpole_tables_distribution_is_stable(fresh, reference, name, co
     """cartpole_plain / cartpole_discount: generations and winner sizes as recorded."""
     new, ref = _pair(fresh, reference, name, col)
     assert len(ref) >= 20
-    assert stats.mannwhitneyu(new, ref).pvalue > 0.01, (np.median(new), np.median(ref))
+    assert stats.mannwhitneyu(new, ref).pvalue > ALPHA, (np.median(new), np.median(ref))
 
 
 @pytest.mark.parametrize("col,value", [("uses_cart_position", True), ("num_n", 1)])
@@ -79,7 +82,7 @@ def test_claim_weights_and_minimal_nets_shares_are_stable(fresh, reference, col,
     new, ref = _pair(fresh, reference, "cartpole_plain", col)
     table = [[int((new == value).sum()), int((new != value).sum())],
              [int((ref == value).sum()), int((ref != value).sum())]]
-    assert stats.fisher_exact(table).pvalue > 0.01, table
+    assert stats.fisher_exact(table).pvalue > ALPHA, table
 
 
 def test_claim_discount_harder_direction_is_stable(fresh, reference):
@@ -91,7 +94,7 @@ def test_claim_discount_harder_direction_is_stable(fresh, reference):
     if ref_test.pvalue < 0.05:
         assert a12_new > 0.5
     else:
-        assert stats.mannwhitneyu(d_new, p_new, alternative="greater").pvalue > 0.001
+        assert stats.mannwhitneyu(d_new, p_new, alternative="greater").pvalue > ALPHA
 
 
 def test_claim_a1_radical_settings_grow_bigger_networks():

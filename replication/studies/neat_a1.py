@@ -85,6 +85,9 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                             p.effect, p.n, p.detail) for p, col in zip(parts, ("generations", "num_n", "num_c"))]
         est = [_ci(df[c], rng) for c in ("generations", "num_n", "num_c")]
         v = _combine(cid, parts)
+        if parts[0].verdict == "not replicated":  # generations is the row's headline number
+            v = st.Verdict(v.claim_id, "not replicated", v.test, v.statistic, v.p, v.effect, v.n,
+                           "generations (the headline number) not replicated; " + v.detail)
         censored = int((~df.solved).sum())
         rep = "; ".join(f"{c} mean {e[0]:.3g}" for c, e in zip(("generations", "num_n", "num_c"), est))
         rows.append(_row(v, f"generations mean {orig[0]}, num_n {orig[1]}, num_c {orig[2]}",
