@@ -9,7 +9,7 @@ from snakemake.utils import validate
 validate(config, "workflow.schema.yaml")
 SCALE = config["scale"]
 PAPER = config.get("paper_dir") or ("paper" if SCALE != "smoke" else f"results/{SCALE}/paper")
-STUDIES = ["neat_a1"]
+STUDIES = ["neat_a1", "neat_esn_scaling"]
 
 
 module neat_a1:
@@ -22,6 +22,16 @@ module neat_a1:
 use rule * from neat_a1 as neat_a1_*
 
 
+module neat_esn_scaling:
+    snakefile:
+        "experiments/neat_esn_scaling/Snakefile"
+    config:
+        config
+
+
+use rule * from neat_esn_scaling as neat_esn_scaling_*
+
+
 rule all:
     default_target: True
     input:
@@ -32,6 +42,11 @@ rule all:
 rule neat_a1:
     input:
         f"{PAPER}/neat_a1/claims.csv",
+
+
+rule neat_esn_scaling:
+    input:
+        f"{PAPER}/neat_esn_scaling/claims.csv",
 
 
 rule report:

@@ -91,7 +91,7 @@ def load_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
         known = sorted(p.parent.name for p in experiments.glob("*/config.yaml"))
         raise StudyConfigError(f"unknown study {study!r} (no {path}); known: {', '.join(known)}")
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.YAMLError as exc:
         raise StudyConfigError(f"{path}: malformed YAML: {exc}") from exc
     schema = yaml.safe_load(SCHEMA.read_text())
@@ -112,11 +112,12 @@ def load_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
     return raw
 
 
-def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS) -> Condition:
-    """The frozen :class:`Condition` ``name`` of ``study`` at ``scale``."""
+def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS,
+              raw: dict | None = None) -> Condition:
+    """The frozen :class:`Condition` ``name`` of ``study`` at ``scale`` (``raw``: a loaded config)."""
     if scale not in SCALES:
         raise StudyConfigError(f"unknown scale {scale!r}; choose one of {', '.join(SCALES)}")
-    raw = load_study(study, experiments)
+    raw = load_study(study, experiments) if raw is None else raw
     if name not in raw["conditions"]:
         raise StudyConfigError(
             f"unknown condition {name!r} of {study}; known: {', '.join(raw['conditions'])}")
@@ -135,4 +136,4 @@ def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS
 def conditions(study: str, scale: str, experiments: Path = EXPERIMENTS) -> list[Condition]:
     """Every condition of ``study`` at ``scale``, in config order."""
     raw = load_study(study, experiments)
-    return [condition(study, n, scale, experiments) for n in raw["conditions"]]
+    return [condition(study, n, scale, experiments, raw) for n in raw["conditions"]]

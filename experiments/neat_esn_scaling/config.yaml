@@ -144,14 +144,14 @@ conditions:
     description: 4 observations + 496 ESN read-outs (reservoir 10), fully connected start (Fig. 2)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: combined
+    budget: combined_heavy
     inputs: {scheme: esn_combined, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   combined_500_part:
     description: 4 observations + 496 ESN read-outs (reservoir 10), partially connected start (0.5) (Fig. 2)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: combined
+    budget: combined_heavy
     inputs: {scheme: esn_combined, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   esnonly_r10_4_unc:
@@ -228,14 +228,14 @@ conditions:
     description: 500 ESN read-outs only (reservoir 10), fully connected start (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: esn_only
+    budget: esn_only_heavy
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   esnonly_r10_500_part:
     description: 500 ESN read-outs only (reservoir 10), partially connected start (0.5) (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: esn_only
+    budget: esn_only_heavy
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   esnonly_r2_4_unc:
@@ -284,21 +284,21 @@ conditions:
     description: 100 ESN read-outs only (reservoir 2), unconnected start (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: reservoir
+    budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   esnonly_r2_100_full:
     description: 100 ESN read-outs only (reservoir 2), fully connected start (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: reservoir
+    budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   esnonly_r2_100_part:
     description: 100 ESN read-outs only (reservoir 2), partially connected start (0.5) (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: reservoir
+    budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   esnonly_r2_500_unc:
@@ -368,21 +368,21 @@ conditions:
     description: 100 ESN read-outs only (reservoir 20), unconnected start (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: reservoir
+    budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   esnonly_r20_100_full:
     description: 100 ESN read-outs only (reservoir 20), fully connected start (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: reservoir
+    budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   esnonly_r20_100_part:
     description: 100 ESN read-outs only (reservoir 20), partially connected start (0.5) (Fig. 3)
     ini: neat-cartpole.ini
     task: cartpole
-    budget: reservoir
+    budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   esnonly_r20_500_unc:
@@ -456,35 +456,43 @@ conditions:
     inputs: {scheme: esn_combined, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
     neat: {DefaultGenome: {num_inputs: 100}}
 budgets:
-  # smoke: seconds-scale pipeline check; quick: the default `snakemake` (<= 15 min on 2 cores,
-  # n per cell in README.md); paper: the text's 100 runs per CartPole scenario, 10 BipedalWalker runs.
+  # smoke: seconds-scale pipeline check; quick: the default `snakemake` (<= 15 min on 2 cores;
+  # n per cell and the reasons in README.md); paper: the text's 100 runs per CartPole scenario and
+  # 10 BipedalWalker runs. *_heavy: the 500-input cells with a full or partial start, whose
+  # neat-python reproduction costs seconds per generation (README.md, "Cost").
   smoke:
-    baseline: {runs: 2, max_generations: 10, seeds_per_job: 2, test_episodes: 5}
-    random: {runs: 2, max_generations: 10, seeds_per_job: 2, test_episodes: 5}
-    random_heavy: {runs: 1, max_generations: 2, seeds_per_job: 1, test_episodes: 5}
-    combined: {runs: 2, max_generations: 10, seeds_per_job: 2, test_episodes: 5}
-    esn_only: {runs: 2, max_generations: 10, seeds_per_job: 2, test_episodes: 5}
-    reservoir: {runs: 2, max_generations: 10, seeds_per_job: 2, test_episodes: 5}
-    reservoir_side: {runs: 1, max_generations: 5, seeds_per_job: 1, test_episodes: 5}
-    reduction: {runs: 1, max_generations: 5, seeds_per_job: 1, test_episodes: 5}
-    bipedal: {runs: 1, max_generations: 2, max_steps: 20, seeds_per_job: 1, test_episodes: 0}
+    baseline: {runs: 2, max_generations: 5, seeds_per_job: 2, test_episodes: 5}
+    random: {runs: 2, max_generations: 5, seeds_per_job: 2, test_episodes: 5}
+    random_heavy: {runs: 1, max_generations: 1, seeds_per_job: 1, test_episodes: 5}
+    combined: {runs: 2, max_generations: 5, seeds_per_job: 2, test_episodes: 5}
+    combined_heavy: {runs: 1, max_generations: 1, seeds_per_job: 1, test_episodes: 5}
+    esn_only: {runs: 2, max_generations: 5, seeds_per_job: 2, test_episodes: 5}
+    esn_only_heavy: {runs: 1, max_generations: 1, seeds_per_job: 1, test_episodes: 5}
+    reservoir: {runs: 2, max_generations: 5, seeds_per_job: 2, test_episodes: 5}
+    reservoir_side: {runs: 1, max_generations: 1, seeds_per_job: 1, test_episodes: 5}
+    reduction: {runs: 1, max_generations: 3, seeds_per_job: 1, test_episodes: 5}
+    bipedal: {runs: 1, max_generations: 1, max_steps: 10, seeds_per_job: 1, test_episodes: 0}
   quick:
-    baseline: {runs: 15, max_generations: 60, seeds_per_job: 15, test_episodes: 100}
-    random: {runs: 6, max_generations: 60, seeds_per_job: 6, test_episodes: 100}
-    random_heavy: {runs: 1, max_generations: 60, seeds_per_job: 1, test_episodes: 100}
-    combined: {runs: 8, max_generations: 60, seeds_per_job: 8, test_episodes: 100}
-    esn_only: {runs: 5, max_generations: 60, seeds_per_job: 5, test_episodes: 100}
-    reservoir: {runs: 5, max_generations: 60, seeds_per_job: 5, test_episodes: 100}
-    reservoir_side: {runs: 1, max_generations: 60, seeds_per_job: 1, test_episodes: 100}
-    reduction: {runs: 2, max_generations: 101, seeds_per_job: 1, test_episodes: 100}
-    bipedal: {runs: 2, max_generations: 3, max_steps: 40, seeds_per_job: 1, test_episodes: 0}
+    baseline: {runs: 20, max_generations: 20, seeds_per_job: 20, test_episodes: 100}
+    random: {runs: 6, max_generations: 20, seeds_per_job: 6, test_episodes: 100}
+    random_heavy: {runs: 1, max_generations: 10, seeds_per_job: 1, test_episodes: 100}
+    combined: {runs: 8, max_generations: 20, seeds_per_job: 8, test_episodes: 100}
+    combined_heavy: {runs: 4, max_generations: 10, seeds_per_job: 2, test_episodes: 100}
+    esn_only: {runs: 6, max_generations: 20, seeds_per_job: 6, test_episodes: 100}
+    esn_only_heavy: {runs: 2, max_generations: 10, seeds_per_job: 1, test_episodes: 100}
+    reservoir: {runs: 6, max_generations: 20, seeds_per_job: 6, test_episodes: 100}
+    reservoir_side: {runs: 1, max_generations: 5, seeds_per_job: 1, test_episodes: 100}
+    reduction: {runs: 2, max_generations: 101, seeds_per_job: 2, test_episodes: 100}
+    bipedal: {runs: 2, max_generations: 3, max_steps: 25, seeds_per_job: 2, test_episodes: 0}
   paper:
     baseline: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
     random: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
-    random_heavy: {runs: 100, max_generations: 500, seeds_per_job: 2, test_episodes: 100}
+    random_heavy: {runs: 100, max_generations: 500, seeds_per_job: 1, test_episodes: 100}
     combined: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
+    combined_heavy: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
     esn_only: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
+    esn_only_heavy: {runs: 100, max_generations: 500, seeds_per_job: 2, test_episodes: 100}
     reservoir: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
-    reservoir_side: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
+    reservoir_side: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
     reduction: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
     bipedal: {runs: 10, max_generations: 100, max_steps: 1600, seeds_per_job: 1, test_episodes: 0}

@@ -20,12 +20,12 @@ rule all:
         f"{PAPER}/{STUDY}/claims.csv",
 
 
-from replication.config import condition as _condition
+_BY_NAME = {c.name: c for c in CONDITIONS}
 
 
 rule trials:
     input:
-        ini=lambda w: str(_condition(STUDY, w.condition, SCALE).ini),
+        ini=lambda w: str(_BY_NAME[w.condition].ini),
     output:
         f"{RESULTS}/{{condition}}/chunk_{{chunk}}.json",
     log:
@@ -38,7 +38,7 @@ rule trials:
         study=STUDY,
         scale=SCALE,
         out=lambda w, output: os.path.dirname(output[0]),
-        fingerprint=lambda w: _condition(STUDY, w.condition, SCALE).fingerprint,
+        fingerprint=lambda w: _BY_NAME[w.condition].fingerprint,
     threads: 1
     conda:
         "../environment.yaml"

@@ -17,3 +17,6 @@ set-resources:
     mem_mb: 8000
   neat_a1_pipeline_check:
     runtime: 600
+  neat_esn_scaling_trials:
+    runtime: 1440
+    mem_mb: 8000

@@ -17,7 +17,7 @@ import pandas as pd
 
 from replication import figures
 from replication import stats as st
-from replication.config import conditions
+from replication.config import EXPERIMENTS, load_study
 from replication.report import claims_table, write_table
 
 STUDY = "neat_esn_scaling"
@@ -30,16 +30,21 @@ INPUT_COUNTS = [4, 50, 100, 500]
 
 
 def condition_table(scale: str) -> pd.DataFrame:
-    """Scheme, input count, initial connection, reservoir and budget of every condition."""
+    """Scheme, input count, initial connection, reservoir and budget of every condition.
+
+    Read from the validated config in one pass (``config.conditions`` re-reads the file once
+    per condition, which takes seconds for this study's 64 conditions).
+    """
+    raw = load_study(STUDY)
     rows = []
-    for c in conditions(STUDY, scale):
-        inputs = dict(c.inputs)
-        genome = dict(c.neat.get("DefaultGenome", {}))
-        ic = genome.get("initial_connection", "partial_direct 0.5" if c.task == "bipedal" else "unconnected")
-        rows.append({"condition": c.name, "task": c.task, "scheme": inputs["scheme"],
+    for name, c in raw["conditions"].items():
+        inputs, budget = c["inputs"], raw["budgets"][scale][c["budget"]]
+        ic = c.get("neat", {}).get("DefaultGenome", {}).get(
+            "initial_connection", "partial_direct 0.5" if c["task"] == "bipedal" else "unconnected")
+        rows.append({"condition": name, "task": c["task"], "scheme": inputs["scheme"],
                      "n_inputs": int(inputs["n_inputs"]), "initial_connection": IC_LABEL[ic],
-                     "reservoir": inputs.get("reservoir", 70 if inputs["scheme"] == "esn_reduction" else np.nan),
-                     "budget_runs": c.runs, "cap": c.max_generations})
+                     "reservoir": float(inputs.get("reservoir", 70 if inputs["scheme"] == "esn_reduction" else np.nan)),
+                     "cap": budget["max_generations"], "max_steps": budget.get("max_steps", np.nan)})
     return pd.DataFrame(rows)
 
 
@@ -86,6 +91,17 @@ def cell(runs: pd.DataFrame, scheme: str, n: int | None = None, ic: str | None =
     if reservoir is not None:
         sel &= runs.reservoir == reservoir
     return runs[sel]
+
+
+def reservoir_counts(runs: pd.DataFrame, ic: str) -> list[int]:
+    """Input counts at which reservoirs 2, 10 and 20 ran the same number of runs (a budget
+    property, fixed before the data: at quick scale 4 inputs, at paper scale all four)."""
+    keep = []
+    for n in INPUT_COUNTS:
+        sizes = {len(cell(runs, "esn_only", n, ic, r)) for r in (2.0, 10.0, 20.0)}
+        if len(sizes) == 1 and sizes != {0}:
+            keep.append(n)
+    return keep
 
 
 def generations_table(runs: pd.DataFrame) -> pd.DataFrame:
@@ -166,8 +182,13 @@ def generations_figure(df: pd.DataFrame, group: str, title: str) -> "figures.plt
         for n, g in part.groupby("n_inputs"):
             k = int(g.censored.sum())
             if k:
-                ax.annotate(f"{k}/{len(g)} cens.", (n, float(g.generations.max())), fontsize=6,
-                            color=color, xytext=(3, 3 + 7 * i), textcoords="offset points")
+                ax.annotate(f"{k}/{len(g)} cens. (cap {int(g.cap.max())})", (n, float(g.generations.max())),
+                            fontsize=6, color=color, xytext=(-20, 6 + 8 * i), textcoords="offset points")
+            if 2 * k >= len(g):  # the median is a censored value: a lower bound
+                ax.scatter([n], [g.generations.median()], marker="^", s=40, color=color, zorder=6)
+    ax.set_ylim(top=float(df.generations.max()) * 3.0)  # room for the censoring notes
+    ax.text(0.99, 0.01, "open: censored run (counted at its cap); triangle: median is a lower bound",
+            transform=ax.transAxes, ha="right", va="bottom", fontsize=6)
     return fig
 
 
@@ -180,14 +201,17 @@ def _figures(runs: pd.DataFrame, logs: pd.DataFrame, out: Path) -> None:
         df = _scheme_frame(runs, scheme)
         write_table(generations_table(df), tdir / stem)
         figures.save(generations_figure(df, "initial_connection", title), fdir / stem)
-    res = cell(runs, "esn_only").copy()
-    res["cell"] = res.initial_connection + " r" + res.reservoir.astype(int).astype(str)
-    order = [f"{ic} r{r}" for ic in IC_ORDER for r in (2, 10, 20)]
+    res = pd.concat([cell(runs, "esn_only", None, ic)[lambda d, ic=ic: d.n_inputs.isin(reservoir_counts(runs, ic))]
+                     for ic in IC_ORDER])
+    short = {"unconnected": "unc", "partial 0.5": "part", "full": "full"}
+    res["cell"] = res.initial_connection.map(short) + " r" + res.reservoir.astype(int).astype(str)
+    order = [f"{short[ic]} r{r}" for ic in IC_ORDER for r in (2, 10, 20)]
     write_table(generations_table(res.sort_values(["initial_connection", "reservoir", "n_inputs"])),
                 tdir / "fig3b_reservoir_sizes")
+    counts = sorted(int(n) for n in res.n_inputs.unique())
     figures.save(figures.distributions(res, "cell", "generations", order=order, log=True,
-                                       title="Fig. 3b: ESN-only, reservoir 2 / 10 / 20 (all input counts; "
-                                             f"{int(res.censored.sum())} censored runs at the cap)",
+                                       title=f"Fig. 3b: ESN-only, reservoir 2 / 10 / 20 at {counts} inputs "
+                                             f"({int(res.censored.sum())} of {len(res)} runs censored at the cap)",
                                        ylabel="generations to solve"), fdir / "fig3b_reservoir_sizes")
     bip = runs[runs.task == "bipedal"]
     blogs = logs[logs.condition.isin(bip.condition.unique())].merge(
@@ -196,23 +220,30 @@ def _figures(runs: pd.DataFrame, logs: pd.DataFrame, out: Path) -> None:
     write_table(blogs.groupby(["scheme", "generation"]).best.describe().reset_index(), tdir / "fig4_bipedal_curves")
     figures.save(figures.curves(blogs, "generation", "best", "scheme", ylabel="best fitness",
                                 title=f"Fig. 4: BipedalWalker, best fitness per generation (median, IQR; "
-                                      f"max_steps {int(runs.get('max_steps', pd.Series([0])).max() or 0) or 'see README'})"),
+                                      f"{len(bip) // max(bip.scheme.nunique(), 1)} runs, episodes of "
+                                      f"{bip.max_steps.max():.0f} steps)"),
                  fdir / "fig4_bipedal")
     b = bip.assign(scheme=bip.scheme.map(SCHEME_LABEL))
     figures.save(figures.distributions(b, "scheme", "fitness", order=["random", "ESN-only", "plain", "ESN-combined"],
                                        title="Fig. 4b: BipedalWalker, best fitness per run", ylabel="best fitness"),
                  fdir / "fig4b_bipedal_final")
     test = runs[(runs.scheme == "random") & runs.solved].copy()
-    test["cell"] = test.initial_connection + " " + test.n_inputs.astype(str)
+    short = {"unconnected": "unc", "partial 0.5": "part", "full": "full"}
+    test["cell"] = test.initial_connection.map(short) + " " + test.n_inputs.astype(str)
     figures.save(figures.distributions(test, "cell", "test_mean",
-                                       order=[f"{ic} {n}" for n in (50, 100, 500) for ic in IC_ORDER],
-                                       title="Winners with random inputs: mean return on fresh test episodes",
+                                       order=[f"{short[ic]} {n}" for n in (50, 100, 500) for ic in IC_ORDER],
+                                       title=f"{len(test)} winners with random inputs: mean return on fresh "
+                                             "test episodes (runs not solved within the cap have no winner)",
                                        ylabel="test return (500 = perfect)"), fdir / "test_of_winners")
     tim = timing_table(runs).dropna(subset=["s_per_generation_median"])
     tim["cell"] = tim.scheme + " / " + tim.initial_connection
-    figures.save(figures.curves(tim.rename(columns={"s_per_generation_median": "s"}), "n_inputs", "s", "cell",
-                                log=True, ylabel="seconds per generation (median over runs)",
-                                title="Seconds per generation (this machine)"), fdir / "generation_times")
+    fig = figures.curves(tim.rename(columns={"s_per_generation_median": "s"}), "n_inputs", "s", "cell",
+                         log=True, xlabel="inputs to NEAT", ylabel="seconds per generation (median over runs)",
+                         title="Seconds per generation (this machine; the text: 1.0-1.2 s at 4, 3.5-5.3 s at 500)")
+    fig.axes[0].set_xscale("log")
+    fig.axes[0].set_xticks(INPUT_COUNTS, [str(n) for n in INPUT_COUNTS])
+    fig.axes[0].legend(loc="upper left", fontsize=6)
+    figures.save(fig, fdir / "generation_times")
 
 
 def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, paper: Path,
@@ -224,8 +255,6 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     meta = condition_table(scale)
     runs = run_table(results, meta, results_dir)
     logs = pd.concat([results[c][1] for c in meta.condition], ignore_index=True)
-    max_steps = {c.name: c.max_steps for c in conditions(STUDY, scale)}
-    runs["max_steps"] = runs.condition.map(max_steps)
     write_table(runs, out / "tables" / "runs")
     write_table(generations_table(runs), out / "tables" / "generations")
     write_table(winners_table(runs), out / "tables" / "winners")
@@ -253,9 +282,9 @@ def bench(quick: bool = False) -> dict:
     from replication.tasks import cartpole
     from replication.tasks.inputs import make_input_scheme
 
-    ini = Path(conditions(STUDY, "smoke")[0].ini)
-    steps = 50 if quick else 500
-    res: dict = {"steps_timed": steps}
+    ini = EXPERIMENTS / STUDY / "neat-cartpole.ini"
+    steps, reps = (50, 1) if quick else (500, 3)
+    res: dict = {"steps_timed": steps, "reproductions_timed": reps}
     for n in (4, 500):
         for ic in ("unconnected", "full_direct"):
             config = load_config(ini, {"DefaultGenome": {"num_inputs": n, "initial_connection": ic}})
@@ -285,9 +314,12 @@ def bench(quick: bool = False) -> dict:
                 e = time.perf_counter()
                 for k, v in zip(t, (b - a, c - b, d - c, e - d)):
                     t[k] += v
-            a = time.perf_counter()
-            algo.tell(rng.uniform(0, 500, len(algo.ask())))
-            t_tell = time.perf_counter() - a
+            t_tell = 0.0
+            for _ in range(reps):  # reproduction of random fitness values: the cost, not the search
+                fitness = rng.uniform(0, 500, len(algo.ask()))
+                a = time.perf_counter()
+                algo.tell(fitness)
+                t_tell += (time.perf_counter() - a) / reps
             key = f"{n}in_{IC_LABEL[ic].split()[0]}"
             scaled = {k: v * 500 / steps for k, v in t.items()}
             for k, v in scaled.items():

@@ -10,6 +10,7 @@ samples of one test are truncated at the lowest cap among them (``at_common_cap`
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -18,7 +19,7 @@ from scipy import stats as sps
 
 from replication import stats as st
 from replication.studies.neat_esn_scaling import (IC_ORDER, INPUT_COUNTS, at_common_cap, cell,
-                                                  timing_cell)
+                                                  reservoir_counts, timing_cell)
 
 #: equivalence margin of "comparable to 4 inputs": half the 4-input median, at least 1 generation
 REL_MARGIN, MIN_MARGIN = 0.5, 1.0
@@ -39,15 +40,23 @@ def _combine(claim_id: str, parts: list[tuple[str, st.Verdict]], test: str) -> s
     verdict = ("not testable" if not verdicts else "replicated" if all(v == "replicated" for v in verdicts)
                else "partly" if any(v in ("replicated", "partly") for v in verdicts) else "not replicated")
     untested = sum(v.verdict == "not testable" for _, v in parts)
-    detail = " / ".join(f"{name}: {v.verdict} ({v.detail})" for name, v in parts)
+    detail = " / ".join(f"{name}: {v.verdict}" + (f" ({v.detail})" if v.detail else "") for name, v in parts)
     if untested and verdicts:
         detail += f" [{untested} part(s) not testable, left out]"
     return st.Verdict(claim_id, verdict, test, math.nan, math.nan, None, f"{len(parts)} parts", detail)
 
 
 def _parts_from(claim_id: str, parts: list[tuple[str, st.Verdict, bool]]) -> st.Verdict:
-    """Holm over directional parts (p of each part's own one-sided test, direction from its effect)."""
-    return st.verdict_from_tests(claim_id, [(f"{d}: {v.test}, {v.n}", v.p, ok) for d, v, ok in parts])
+    """Holm over directional parts (p of each part's own one-sided test, direction from its
+    effect); parts without data ("not testable") leave the family and are named in the detail."""
+    kept = [(d, v, ok) for d, v, ok in parts if v.verdict != "not testable"]
+    dropped = [f"{d} ({v.detail.rstrip('.')})" for d, v, ok in parts if v.verdict == "not testable"]
+    if not kept:
+        return st._not_testable(claim_id, "Holm", "no part has data: " + "; ".join(dropped))
+    v = st.verdict_from_tests(claim_id, [(f"{d}: {t.test}, {t.n}", t.p, ok) for d, t, ok in kept])
+    if dropped:
+        v = dataclasses.replace(v, detail=v.detail + " Not testable, left out: " + "; ".join(dropped) + ".")
+    return v
 
 
 def _med(df: pd.DataFrame) -> str:
@@ -70,23 +79,25 @@ def random_slowdown(runs: pd.DataFrame) -> dict:
 
 
 def unconnected_fewest(runs: pd.DataFrame) -> dict:
-    """Random inputs used by winners: unconnected < partial < full (JT at 100 and 500 inputs);
-    unconnected winners return more on fresh test episodes than full and partial ones."""
+    """Random inputs kept by the evolved networks: unconnected < partial < full (JT at 100 and
+    500 inputs, champions of every run: at quick scale few runs solve within the cap);
+    unconnected winners return more on fresh test episodes than partial and full ones."""
     cid, parts, rep = "unconnected_fewest_random", [], []
-    win = runs[runs.solved & (runs.scheme == "random")]
+    rnd = runs[runs.scheme == "random"]
     for n in (100, 500):
-        groups = [cell(win, "random", n, ic).extra_inputs_used for ic in IC_ORDER]
+        groups = [cell(rnd, "random", n, ic).extra_inputs_used for ic in IC_ORDER]
         v = st.verdict_trend(cid, groups, [0, 1, 2], "increasing")
         parts.append((f"random inputs used at {n} (unc < part < full)", v, (v.effect or 0) > 0))
         rep.append(f"{n} inputs: random inputs used " + " / ".join(
-            f"{g.mean():.1f}" if len(g) else "-" for g in groups))
-    test = win[win.n_inputs.isin([50, 100, 500])]
-    unc = test[test.initial_connection == "unconnected"].test_mean
+            f"{g.mean():.1f} (n={len(g)})" if len(g) else "-" for g in groups))
+    win = rnd[rnd.solved & rnd.n_inputs.isin([50, 100, 500])]
+    unc = win[win.initial_connection == "unconnected"].test_mean
     for other in ("partial 0.5", "full"):
-        v = st.verdict_difference(cid, unc, test[test.initial_connection == other].test_mean, "greater")
-        parts.append((f"test return unconnected > {other}", v, (v.effect or 0.5) > 0.5))
-    rep.append("test return (50/100/500 pooled) " + " / ".join(
-        f"{test[test.initial_connection == ic].test_mean.mean():.1f}" for ic in IC_ORDER) + " (unc/part/full)")
+        v = st.verdict_difference(cid, unc, win[win.initial_connection == other].test_mean, "greater")
+        parts.append((f"test return of winners unconnected > {other}", v, (v.effect or 0.5) > 0.5))
+    rep.append("test return of winners (50/100/500 pooled) " + " / ".join(
+        f"{win[win.initial_connection == ic].test_mean.mean():.1f} (n={int((win.initial_connection == ic).sum())})"
+        for ic in IC_ORDER) + " (unc/part/full; 500 = perfect)")
     v = _parts_from(cid, parts)
     return _row(v, "unconnected uses fewest random inputs and tests best; full uses most", "; ".join(rep))
 
@@ -129,17 +140,6 @@ def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
     return _row(v, "3 (unconnected); 250 partial, 500 full", "mean connections " + "; ".join(rep), "; ".join(cis))
 
 
-def _equal_budget_counts(runs: pd.DataFrame, ic: str) -> list[int]:
-    """Input counts at which reservoirs 2, 10 and 20 ran the same number of runs (a budget
-    property, fixed before the data: at quick scale 4 and 100 inputs, at paper scale all)."""
-    keep = []
-    for n in INPUT_COUNTS:
-        sizes = {len(cell(runs, "esn_only", n, ic, r)) for r in (2.0, 10.0, 20.0)}
-        if len(sizes) == 1 and sizes != {0}:
-            keep.append(n)
-    return keep
-
-
 def esn_only_trend(runs: pd.DataFrame) -> dict:
     """ESN-only: fewer generations with more inputs (JT decreasing, reservoir 10); reservoir 2
     needs more and 20 fewer generations than 10; still more generations than ESN-combined."""
@@ -148,7 +148,7 @@ def esn_only_trend(runs: pd.DataFrame) -> dict:
         cells = [cell(runs, "esn_only", n, ic, 10.0) for n in INPUT_COUNTS]
         v = st.verdict_trend(cid, at_common_cap(*cells), INPUT_COUNTS, "decreasing")
         parts.append((f"{ic} trend", v, (v.effect or 0) < 0))
-        ns = _equal_budget_counts(runs, ic)
+        ns = reservoir_counts(runs, ic)
         pooled = {r: cell(runs, "esn_only", None, ic, r) for r in (2.0, 10.0, 20.0)}
         pooled = {r: p[p.n_inputs.isin(ns)] for r, p in pooled.items()}
         g2, g10, g20 = at_common_cap(pooled[2.0], pooled[10.0], pooled[20.0])
@@ -213,10 +213,11 @@ def reduction_fails(runs: pd.DataFrame) -> dict:
     return _row(v, "> 100 generations", f"{k}/{n} runs > 100 generations; median {_med(red)}")
 
 
-def _log_ratio(a: pd.Series, b: pd.Series) -> tuple[float, tuple[float, float]]:
-    """Ratio of typical seconds per generation a / b: exp of the Hodges-Lehmann shift of logs."""
+def _log_ratio(a: pd.Series, b: pd.Series) -> tuple[float, tuple[float, float], bool]:
+    """Ratio of typical seconds per generation a / b: exp of the Hodges-Lehmann shift of logs,
+    its Moses CI, and whether that CI is finite (it is not for very small samples)."""
     shift, (lo, hi) = st.hodges_lehmann(np.log(a.dropna()), np.log(b.dropna()))
-    return math.exp(shift), (math.exp(lo), math.exp(hi))
+    return math.exp(shift), (math.exp(lo), math.exp(hi)), bool(np.isfinite(lo) and np.isfinite(hi))
 
 
 def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
@@ -230,19 +231,25 @@ def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
             if not len(a) or not len(b):
                 parts.append((name, st._not_testable(cid, "ratio", "no timing files")))
                 continue
-            r, (lo, hi) = _log_ratio(a, b)
+            r, (lo, hi), informative = _log_ratio(a, b)
             dev = abs(text - r) / r
-            informative = np.isfinite(lo) and np.isfinite(hi)
             verdict = ("replicated" if (informative and lo <= text <= hi) or dev <= RATIO_TOL
                        else "partly" if dev <= 2 * RATIO_TOL else "not replicated")
             parts.append((name, st.Verdict(cid, verdict, "ratio", r, math.nan, dev, f"n={len(a)} vs {len(b)}",
-                                           f"ratio {r:.3g} [95% CI {lo:.3g}, {hi:.3g}] vs text {text:.3g}")))
+                                           f"ratio {r:.3g} " + (f"[95% CI {lo:.3g}, {hi:.3g}]" if informative
+                                                                else "(too few runs for a CI)")
+                                           + f" vs text {text:.3g}")))
             rows.append({"scheme": scheme, "initial_connection": ic, "s_per_gen_4": b.median(),
-                         "s_per_gen_500": a.median(), "ratio_500_to_4": r, "ci_low": lo, "ci_high": hi,
+                         "s_per_gen_500": a.median(), "ratio_500_to_4": r, "ci_low": lo if informative else math.nan,
+                         "ci_high": hi if informative else math.nan,
                          "text_ratio": text, "runs_4": len(b), "runs_500": len(a)})
     v = _combine(cid, parts, f"ratio of seconds per generation 500 vs 4 inputs (exp of the Hodges-Lehmann "
                              f"shift of log s/gen, Moses CI); replicated if the text's ratio is in the CI "
                              f"or within {RATIO_TOL:.0%}")
+    v = dataclasses.replace(v, detail=(
+        "Our 4-input generation is cheap (batched evaluation, ~0.1 s), so the fixed cost that dilutes the text's "
+        "500-input cost is absent; with a full or partial start neat-python's reproduction of 250 genomes of "
+        "250-500 connections dominates (bench). " + v.detail))
     tab = pd.DataFrame(rows)
     rep = "; ".join(f"{r.scheme} {r.initial_connection}: {r.s_per_gen_4:.3g} -> {r.s_per_gen_500:.3g} s "
                     f"(x{r.ratio_500_to_4:.3g})" for r in tab.itertuples())
