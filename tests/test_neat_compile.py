@@ -56,3 +56,27 @@ def test_forward_rejects_wrong_shape(cartpole_ini):
     net = compile_population(genomes, config.genome_config)
     with pytest.raises(ValueError, match="inputs must have shape"):
         net.forward(np.zeros((3, 1, 5)))
+
+
+@pytest.mark.parametrize("start", ["full_direct", "partial_direct 0.5", "unconnected"])
+def test_forward_matches_activate_with_500_inputs(start):
+    """The neat_esn_scaling case: 500 inputs, batched for the whole population in one pass."""
+    config = load_config(EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini",
+                         {"DefaultGenome": {"num_inputs": 500, "initial_connection": start}})
+    gc = config.genome_config
+    gc.innovation_tracker = neat.innovation.InnovationTracker()
+    random.seed(3)
+    genomes = []
+    for key in range(12):
+        g = neat.DefaultGenome(key)
+        g.configure_new(gc)
+        for _ in range(8):
+            g.mutate(gc)
+        genomes.append(g)
+    net = compile_population(genomes, gc)
+    x = np.random.default_rng(1).uniform(-1, 1, size=(len(genomes), 2, 500))
+    out = net.forward(x)
+    for p, g in enumerate(genomes):
+        ref = neat.nn.FeedForwardNetwork.create(g, config)
+        for e in range(2):
+            np.testing.assert_allclose(out[p, e], ref.activate(x[p, e].tolist()), rtol=1e-12, atol=1e-12)
