@@ -251,5 +251,11 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                  f"p = {sens.p:.3g}, A12 = {sens.a12:.2f}).")
     notes = (f"Runs: CartPole plain {len(plain)}, discount {len(disc)} (alpha = 0.1) and {len(disc_small)} (alpha = 0.01), A1 {len(a1_trials['a1_radical'])} "
              f"per setting. Trials in which the neat-python spawn-count fix was needed: {fixes}.{pipeline} "
-             "Figures and tables: `paper/neat_a1/`. Assumptions: `experiments/neat_a1/README.md`.")
+             "Figures and tables: `paper/neat_a1/`. Assumptions: `experiments/neat_a1/README.md`.\n\n"
+             "Why results can differ from the source: the discount weight alpha is not given (two values "
+             "are run, and the threshold 499.5 is kept for both); the A1 runs at this scale are a short "
+             f"budget ({int(a1_logs.generation.max()) + 1} generations, episodes of the configured length) "
+             "against the source's unspecified 'many generations', on pybullet's A1 URDF instead of "
+             "mujoco_menagerie's model, with reward weights the source does not give; neat-python 2.0 "
+             "(innovation numbers, deterministic speciation order, the spawn-count fix) replaces 0.92.")
     atomic_write(out / "notes.md", notes + "\n")
