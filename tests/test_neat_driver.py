@@ -37,6 +37,8 @@ def test_inline_comment_missing_key_and_malformed_ini(tmp_path, cartpole_ini):
         validate_ini(_write(tmp_path, "this is not [an ini\n= 3"))
     with pytest.raises(ConfigError, match="not found"):
         validate_ini(tmp_path / "missing.ini")
+    with pytest.raises(ConfigError, match="unknown key 'seed' .seeds come from the trial"):
+        validate_ini(_write(tmp_path, text.replace("[NEAT]\n", "[NEAT]\nseed = 3\n")))
 
 
 def test_spawn_fix_repairs_neat_pythons_single_pass():

@@ -58,9 +58,6 @@ def _expected_keys() -> dict[str, set[str]]:
     }
 
 
-_OPTIONAL = {"NEAT": {"seed"}}
-
-
 def validate_ini(path: str | Path) -> None:
     """Fail with one clear message if the INI is missing, malformed, misspelled or incomplete.
 
@@ -83,8 +80,10 @@ def validate_ini(path: str | Path) -> None:
             problems.append(f"missing section [{section}]")
             continue
         given = set(parser.options(section))
-        for key in sorted(given - keys - _OPTIONAL.get(section, set())):
-            problems.append(f"[{section}] unknown key {key!r}")
+        for key in sorted(given - keys):
+            why = (" (seeds come from the trial's SeedSequence, not the INI)"
+                   if (section, key) == ("NEAT", "seed") else "")
+            problems.append(f"[{section}] unknown key {key!r}{why}")
         for key in sorted(keys - given):
             problems.append(f"[{section}] missing key {key!r} (neat-python would default it silently)")
         for key in sorted(given):
