@@ -16,6 +16,17 @@ import numpy as np
 from replication.config import EXPERIMENTS
 
 
+def _serial_episode(net, env, obs: np.ndarray, alpha: float = 0.0) -> float:
+    """One CartPole episode the usual way: ``activate`` on a list, gymnasium's ``step``."""
+    total, done = 0.0, False
+    while not done:
+        action = 1 if net.activate(obs.tolist())[0] > 0.0 else 0
+        obs, reward, terminated, truncated, _ = env.step(action)
+        total += reward - alpha * abs(float(obs[0]))
+        done = terminated or truncated
+    return total
+
+
 def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: float = 0.0,
                           study: str = "neat_a1", condition: str = "cartpole_plain") -> dict:
     """One trial the usual way: neat-python's ``Population.run`` + ``FeedForwardNetwork`` + gym.
@@ -44,14 +55,7 @@ def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: flo
             net = neat.nn.FeedForwardNetwork.create(genome, config)
             env.reset(seed=0)
             env.unwrapped.state = starts[j, 0].copy()
-            obs = starts[j, 0].astype(np.float32)
-            total, done = 0.0, False
-            while not done:
-                action = 1 if net.activate(obs.tolist())[0] > 0.0 else 0
-                obs, reward, terminated, truncated, _ = env.step(action)
-                total += reward - alpha * abs(float(obs[0]))
-                done = terminated or truncated
-            genome.fitness = total
+            genome.fitness = _serial_episode(net, env, starts[j, 0].astype(np.float32), alpha)
 
     pop = neat.Population(config, seed=int(stream(root, STREAM_NEAT).integers(2**63)))
     try:
@@ -87,11 +91,7 @@ def _time_neat_cartpole(n_generations: int, seed: int = 0) -> dict:
         t1 = time.perf_counter()
         for genome in genomes:
             net = neat.nn.FeedForwardNetwork.create(genome, config)
-            obs, _ = env.reset(seed=int(rng.integers(2**31)))
-            done = False
-            while not done:
-                obs, _, term, trunc, _ = env.step(1 if net.activate(obs.tolist())[0] > 0.0 else 0)
-                done = term or trunc
+            _serial_episode(net, env, env.reset(seed=int(rng.integers(2**31)))[0])
         t2 = time.perf_counter()
         algo.tell(fit)
         t3 = time.perf_counter()

@@ -27,6 +27,13 @@ PACKAGES = ["numpy", "scipy", "pandas", "matplotlib", "neat-python", "gymnasium"
             "cma", "pymunk", "pybullet", "snakemake", "box2d"]
 
 
+def claim_row(v, original: str, replicated: str, ci: str = "") -> dict:
+    """A row of ``claims.csv`` from a ``stats.Verdict`` and the values set beside it."""
+    return {"claim_id": v.claim_id, "original": original, "replicated": replicated, "ci_95": ci,
+            "n": v.n, "test": v.test, "p": v.p, "effect": v.effect, "verdict": v.verdict,
+            "detail": v.detail}
+
+
 def _fmt(v) -> str:
     if v is None or (isinstance(v, float) and not np.isfinite(v)):
         return ""

@@ -298,6 +298,17 @@ class Verdict:
 _CONST = "all values are equal (no variation, e.g. every run hit the cap)"
 
 
+def combine_verdicts(verdicts: Sequence[str]) -> str:
+    """One verdict from the verdicts of a claim's parts ("not testable" parts left out):
+    all replicated -> replicated; some replicated or partly -> partly; else not replicated."""
+    tested = [v for v in verdicts if v != "not testable"]
+    if not tested:
+        return "not testable"
+    if all(v == "replicated" for v in tested):
+        return "replicated"
+    return "partly" if any(v in ("replicated", "partly") for v in tested) else "not replicated"
+
+
 def _not_testable(claim_id: str, test: str, why: str, n: str = "") -> Verdict:
     return Verdict(claim_id, "not testable", test, math.nan, math.nan, None, n, why)
 

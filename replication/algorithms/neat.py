@@ -21,6 +21,7 @@ Three things neat-python 2.0 does that this driver works around (see the study R
 from __future__ import annotations
 
 import configparser
+import contextlib
 import os
 import random
 import tempfile
@@ -28,7 +29,7 @@ import re
 from dataclasses import dataclass, field
 from itertools import count
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Iterator, Mapping, Sequence
 
 import neat
 import numpy as np
@@ -175,7 +176,6 @@ class GenerationStats:
     best: float
     mean: float
     std: float
-    best_key: int
     n_species: int
     solved: bool
 
@@ -204,19 +204,16 @@ class Neat:
                                                            self.config.pop_size)
             self.species.speciate(self.config, self.population, self.generation)
 
-    def _rng(self):
-        driver = self
-
-        class _Swap:
-            def __enter__(self):
-                self.outer = random.getstate()
-                random.setstate(driver._rstate)
-
-            def __exit__(self, *exc):
-                driver._rstate = random.getstate()
-                random.setstate(self.outer)
-
-        return _Swap()
+    @contextlib.contextmanager
+    def _rng(self) -> Iterator[None]:
+        """Swap the driver's ``random`` state in for a neat-python call, and back out."""
+        outer = random.getstate()
+        random.setstate(self._rstate)
+        try:
+            yield
+        finally:
+            self._rstate = random.getstate()
+            random.setstate(outer)
 
     def ask(self) -> list:
         """The current genomes, in ascending key order (the evaluation order)."""
@@ -236,7 +233,7 @@ class Neat:
         solved = (not self.config.no_fitness_termination
                   and best.fitness >= self.config.fitness_threshold)
         stats = GenerationStats(best=best.fitness, mean=float(fit.mean()), std=float(fit.std()),
-                                best_key=best.key, n_species=len(self.species.species),
+                                n_species=len(self.species.species),
                                 solved=solved)
         if not solved:
             self._reproduce()

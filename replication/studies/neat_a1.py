@@ -10,7 +10,7 @@ from scipy import stats as sps
 
 from replication import figures
 from replication import stats as st
-from replication.report import claims_table, write_table
+from replication.report import claim_row, claims_table, write_table
 from replication.trial import atomic_write
 
 STUDY = "neat_a1"
@@ -46,23 +46,9 @@ def describe(df: pd.DataFrame, cols: list[str], label: str) -> pd.DataFrame:
     return out
 
 
-def _row(v: st.Verdict, original: str, replicated: str, ci: str = "") -> dict:
-    return {"claim_id": v.claim_id, "original": original, "replicated": replicated, "ci_95": ci,
-            "n": v.n, "test": v.test, "p": v.p, "effect": v.effect, "verdict": v.verdict,
-            "detail": v.detail}
-
-
 def _combine(claim_id: str, parts: list[st.Verdict]) -> st.Verdict:
     """One verdict from several numbers of one source row: all replicated -> replicated."""
-    verdicts = [p.verdict for p in parts if p.verdict != "not testable"]
-    if not verdicts:
-        verdict = "not testable"
-    elif all(v == "replicated" for v in verdicts):
-        verdict = "replicated"
-    elif any(v in ("replicated", "partly") for v in verdicts):
-        verdict = "partly"
-    else:
-        verdict = "not replicated"
+    verdict = st.combine_verdicts([p.verdict for p in parts])
     detail = " / ".join(f"{p.test.split(':')[0]}: {p.verdict} ({p.detail})" for p in parts)
     return st.Verdict(claim_id, verdict, "; ".join(p.test for p in parts), float("nan"),
                       float("nan"), None, parts[0].n, detail)
@@ -90,7 +76,7 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                            "generations (the headline number) not replicated; " + v.detail)
         censored = int((~df.solved).sum())
         rep = "; ".join(f"{c} mean {e[0]:.3g}" for c, e in zip(("generations", "num_n", "num_c"), est))
-        rows.append(_row(v, f"generations mean {orig[0]}, num_n {orig[1]}, num_c {orig[2]}",
+        rows.append(claim_row(v, f"generations mean {orig[0]}, num_n {orig[1]}, num_c {orig[2]}",
                          rep + f" ({censored} of {len(df)} runs censored at the cap)",
                          "; ".join(e[1] for e in est)))
     # Fig. 4: pole angular velocity and pole angle carry the largest mean weights; the cart
@@ -120,7 +106,7 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                        v.detail + f" Effect below a large one (A12 {v.effect:.2f} < 0.71): "
                        "harder, but not 'far more generations'.")
     ratio = disc.generations.median() / plain.generations.median()
-    rows.append(_row(v, "discount >> plain (212 vs 10 generations, ratio 21)",
+    rows.append(claim_row(v, "discount >> plain (212 vs 10 generations, ratio 21)",
                      f"median {disc.generations.median():.3g} vs {plain.generations.median():.3g} (ratio {ratio:.2g})"))
     # minimal nets: most winners have no hidden node; cart position is the least used input
     no_hidden = int((plain.num_n == 1).sum())

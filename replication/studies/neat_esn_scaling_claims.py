@@ -18,6 +18,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from replication import stats as st
+from replication.report import claim_row
 from replication.studies.neat_esn_scaling import (IC_ORDER, INPUT_COUNTS, at_common_cap, cell,
                                                   reservoir_counts, timing_cell)
 
@@ -28,17 +29,10 @@ TEXT_RATIO = {"random": 3.5 / 1.0, "esn_combined": 5.3 / 1.0, "esn_only": 5.2 / 
 RATIO_TOL = 0.25
 
 
-def _row(v: st.Verdict, original: str, replicated: str, ci: str = "") -> dict:
-    return {"claim_id": v.claim_id, "original": original, "replicated": replicated, "ci_95": ci,
-            "n": v.n, "test": v.test, "p": v.p, "effect": v.effect, "verdict": v.verdict,
-            "detail": v.detail}
-
-
 def _combine(claim_id: str, parts: list[tuple[str, st.Verdict]], test: str) -> st.Verdict:
     """All parts replicated -> replicated; none replicated or partly -> not replicated."""
     verdicts = [v.verdict for _, v in parts if v.verdict != "not testable"]
-    verdict = ("not testable" if not verdicts else "replicated" if all(v == "replicated" for v in verdicts)
-               else "partly" if any(v in ("replicated", "partly") for v in verdicts) else "not replicated")
+    verdict = st.combine_verdicts(verdicts)
     untested = sum(v.verdict == "not testable" for _, v in parts)
     detail = " / ".join(f"{name}: {v.verdict}" + (f" ({v.detail})" if v.detail else "") for name, v in parts)
     if untested and verdicts:
@@ -75,7 +69,7 @@ def random_slowdown(runs: pd.DataFrame) -> dict:
         parts.append((ic, v, (v.effect or 0) > 0))
         rep.append(f"{ic}: " + " / ".join(_med(c) for c in cells))
     v = _parts_from(cid, parts)
-    return _row(v, "grows with inputs (Fig. 1)", "median generations at 4/50/100/500 inputs: " + "; ".join(rep))
+    return claim_row(v, "grows with inputs (Fig. 1)", "median generations at 4/50/100/500 inputs: " + "; ".join(rep))
 
 
 def unconnected_fewest(runs: pd.DataFrame) -> dict:
@@ -99,7 +93,7 @@ def unconnected_fewest(runs: pd.DataFrame) -> dict:
         f"{win[win.initial_connection == ic].test_mean.mean():.1f} (n={int((win.initial_connection == ic).sum())})"
         for ic in IC_ORDER) + " (unc/part/full; 500 = perfect)")
     v = _parts_from(cid, parts)
-    return _row(v, "unconnected uses fewest random inputs and tests best; full uses most", "; ".join(rep))
+    return claim_row(v, "unconnected uses fewest random inputs and tests best; full uses most", "; ".join(rep))
 
 
 def _margin(base: np.ndarray) -> float:
@@ -122,7 +116,7 @@ def combined_recovers(runs: pd.DataFrame) -> dict:
             rep.append(f"{ic} {n}: {_med(comb)} vs 4 inputs {_med(base)} (random {_med(rnd)})")
     v = _combine(cid, parts, f"rank TOST per start and input count, margin max({REL_MARGIN} x 4-input "
                              f"median, {MIN_MARGIN:g} generation); all parts must hold (intersection-union)")
-    return _row(v, "comparable to 4 inputs (Fig. 2)", "median generations " + "; ".join(rep))
+    return claim_row(v, "comparable to 4 inputs (Fig. 2)", "median generations " + "; ".join(rep))
 
 
 def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
@@ -137,7 +131,7 @@ def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
         rep.append(f"{ic} {w.mean():.1f} ({len(w)} winners of {len(c)})")
         cis.append(f"[{lo:.3g}, {hi:.3g}]")
     v = _combine(cid, parts, "bootstrap 95% CI of the mean connections of winners, per start")
-    return _row(v, "3 (unconnected); 250 partial, 500 full", "mean connections " + "; ".join(rep), "; ".join(cis))
+    return claim_row(v, "3 (unconnected); 250 partial, 500 full", "mean connections " + "; ".join(rep), "; ".join(cis))
 
 
 def esn_only_trend(runs: pd.DataFrame) -> dict:
@@ -164,7 +158,7 @@ def esn_only_trend(runs: pd.DataFrame) -> dict:
         rep.append(f"{ic}: r10 at 4/50/100/500 " + " / ".join(_med(c) for c in cells)
                    + f"; r2/r10/r20 at {ns} " + " / ".join(_med(p) for p in pooled.values()))
     v = _parts_from(cid, parts)
-    return _row(v, "fewer generations with more inputs; r2 worse, r20 better than r10; worse than combined",
+    return claim_row(v, "fewer generations with more inputs; r2 worse, r20 better than r10; worse than combined",
                 "median generations " + "; ".join(rep))
 
 
@@ -191,7 +185,7 @@ def bipedal_order(runs: pd.DataFrame, scale: str) -> dict:
     v = st.Verdict(v.claim_id, v.verdict, v.test, v.statistic, v.p, v.effect, v.n, proxy + v.detail)
     rep = "median best fitness " + ", ".join(f"{k} {g.fitness.median():.3g}" for k, g in f.items()) + \
           "; median connections " + ", ".join(f"{k} {g.connections.median():g}" for k, g in f.items())
-    return _row(v, "random < esn_only < plain ~ combined", rep)
+    return claim_row(v, "random < esn_only < plain ~ combined", rep)
 
 
 def reduction_fails(runs: pd.DataFrame) -> dict:
@@ -201,7 +195,7 @@ def reduction_fails(runs: pd.DataFrame) -> dict:
     test = "one-sided sign test: share of runs needing > 100 generations above 1/2"
     if not len(red) or red.cap.min() <= 100:
         v = st._not_testable(cid, test, f"generation cap {red.cap.min() if len(red) else '-'} does not exceed 100")
-        return _row(v, "> 100 generations", f"median {_med(red)}")
+        return claim_row(v, "> 100 generations", f"median {_med(red)}")
     k, n = int((red.generations > 100).sum()), len(red)
     bt = sps.binomtest(k, n, 0.5, alternative="greater")
     verdict = "replicated" if bt.pvalue < 0.05 else "partly" if 2 * k > n else "not replicated"
@@ -210,7 +204,7 @@ def reduction_fails(runs: pd.DataFrame) -> dict:
     detail = (f"{k} of {n} runs needed more than 100 generations (censored runs at cap {int(red.cap.min())} "
               f"count as > 100), p={bt.pvalue:.3g}; per start, median generations {ctx}.")
     v = st.Verdict(cid, verdict, test, float(k), float(bt.pvalue), k / n, f"n={n}", detail)
-    return _row(v, "> 100 generations", f"{k}/{n} runs > 100 generations; median {_med(red)}")
+    return claim_row(v, "> 100 generations", f"{k}/{n} runs > 100 generations; median {_med(red)}")
 
 
 def _log_ratio(a: pd.Series, b: pd.Series) -> tuple[float, tuple[float, float], bool]:
@@ -253,7 +247,7 @@ def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     tab = pd.DataFrame(rows)
     rep = "; ".join(f"{r.scheme} {r.initial_connection}: {r.s_per_gen_4:.3g} -> {r.s_per_gen_500:.3g} s "
                     f"(x{r.ratio_500_to_4:.3g})" for r in tab.itertuples())
-    return _row(v, "random 1.0/1.2/3.5 s; combined 1.0/1.2/5.3; ESN-only 0.8/1.8/5.2 (other hardware)", rep), tab
+    return claim_row(v, "random 1.0/1.2/3.5 s; combined 1.0/1.2/5.3; ESN-only 0.8/1.8/5.2 (other hardware)", rep), tab
 
 
 def claim_rows(runs: pd.DataFrame, scale: str) -> tuple[list[dict], dict[str, pd.DataFrame]]:
@@ -279,7 +273,7 @@ def claim_rows(runs: pd.DataFrame, scale: str) -> tuple[list[dict], dict[str, pd
     shown = ["random_inputs_slow_down", "esn_combined_recovers", "esn_only_trend", "bipedal_order"]
     fv = _combine("figures", [(f"Fig. {i + 1} ({c})", st.Verdict(c, figs[c], "", math.nan, math.nan, None, "", ""))
                               for i, c in enumerate(shown)], "verdicts of the claims each figure shows")
-    rows.append(_row(fv, "Figs 1-4", "figures/fig1_random_inputs, fig2_combined_inputs, fig3_esn_only_inputs "
+    rows.append(claim_row(fv, "Figs 1-4", "figures/fig1_random_inputs, fig2_combined_inputs, fig3_esn_only_inputs "
                                       "(+ fig3b_reservoir_sizes), fig4_bipedal (+ fig4b_bipedal_final)"))
     win = cp[cp.solved & (cp.scheme == "random")]
     test = (win.groupby(["n_inputs", "initial_connection"])
