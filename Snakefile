@@ -1,5 +1,9 @@
 # Reproduce every figure, table and the replication report: `snakemake` (quick scale, see
 # profiles/default), `snakemake neat_a1` (one study), `snakemake --config scale=smoke|paper`.
+# Outputs go to results/<scale>/paper/, never over the committed paper/; at the committed scale
+# the run ends by comparing the two (results/<scale>/paper/COMPARISON.md). `snakemake publish`
+# replaces the committed paper/ by the regenerated one.
+import json
 import os
 import sys
 
@@ -8,8 +12,12 @@ from snakemake.utils import validate
 
 validate(config, "workflow.schema.yaml")
 SCALE = config["scale"]
-PAPER = config.get("paper_dir") or ("paper" if SCALE != "smoke" else f"results/{SCALE}/paper")
+PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
+COMMITTED = "paper"
+_prov = os.path.join(COMMITTED, "PROVENANCE.json")
+COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
 STUDIES = ["neat_a1", "neat_esn_scaling"]
+PY = sys.executable
 
 
 module neat_a1:
@@ -37,6 +45,7 @@ rule all:
     input:
         f"{PAPER}/replication.md",
         f"{PAPER}/PROVENANCE.json",
+        [f"{PAPER}/COMPARISON.md"] if SCALE == COMMITTED_SCALE and PAPER != COMMITTED else [],
 
 
 rule neat_a1:
@@ -58,7 +67,7 @@ rule report:
     log:
         f"results/logs/report_{SCALE}.log",
     params:
-        py=sys.executable,
+        py=PY,
         studies=" ".join(STUDIES),
         paper=lambda w, output: os.path.dirname(output[0]),
         scale=SCALE,
@@ -67,3 +76,39 @@ rule report:
     shell:
         "{params.py} -m replication report {params.studies} --scale {params.scale}"
         " --paper {params.paper} --results results 2> {log}"
+
+
+rule compare:
+    input:
+        f"{PAPER}/replication.md",
+        f"{PAPER}/PROVENANCE.json",
+    output:
+        f"{PAPER}/COMPARISON.md",
+    log:
+        f"results/logs/compare_{SCALE}.log",
+    params:
+        py=PY,
+        new=lambda w, input: os.path.dirname(input[0]),
+        committed=COMMITTED,
+    conda:
+        "experiments/environment.yaml"
+    shell:
+        "{params.py} -m replication compare --new {params.new} --committed {params.committed}"
+        " 2> {log} | tee -a {log}"
+
+
+rule publish:
+    input:
+        f"{PAPER}/replication.md",
+        f"{PAPER}/PROVENANCE.json",
+    log:
+        f"results/logs/publish_{SCALE}.log",
+    params:
+        py=PY,
+        new=lambda w, input: os.path.dirname(input[0]),
+        committed=COMMITTED,
+    conda:
+        "experiments/environment.yaml"
+    shell:
+        "{params.py} -m replication publish --new {params.new} --committed {params.committed}"
+        " 2> {log}"

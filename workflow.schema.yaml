@@ -9,4 +9,4 @@ properties:
     description: budgets of every study (experiments/<study>/config.yaml)
   paper_dir:
     type: string
-    description: where figures, tables and the report go (default paper/, results/smoke/paper for smoke)
+    description: where figures, tables and the report go (default results/<scale>/paper; the committed paper/ is updated by `snakemake publish`)

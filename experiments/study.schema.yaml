@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  One study of the replication package: its conditions (method and task, the same at every
-  scale) and the budgets of the scales smoke / quick / paper (runs, generations, episodes,
+  One study of the replication package: its conditions (method and task with their
+  parameters, the same at every scale; `method` and `task` are checked against the registries) and the budgets of the scales smoke / quick / paper (runs, generations, episodes,
   steps only: a scale never changes the method).
 type: object
 additionalProperties: false
@@ -24,28 +24,18 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [ini, task, budget]
+      required: [method, task, budget]
       properties:
-        ini: {type: string, pattern: "\\.ini$"}
-        task: {enum: [cartpole, a1, bipedal]}
+        method: {type: string, description: "a registered method (replication.algorithms.METHODS)"}
+        method_params:
+          description: "the method's parameters, validated by the method's own params_schema"
+          type: object
+        task: {type: string, description: "a registered task (replication.tasks.TASKS)"}
+        task_params:
+          description: "the task's parameters, validated by the task's own params_schema"
+          type: object
         budget: {type: string}
         description: {type: string}
-        neat:
-          description: "values replacing keys of the INI for this condition, by section"
-          type: object
-          additionalProperties: false
-          properties:
-            NEAT: {type: object, additionalProperties: {type: [string, number, boolean]}}
-            DefaultGenome: {type: object, additionalProperties: {type: [string, number, boolean]}}
-            DefaultSpeciesSet: {type: object, additionalProperties: {type: [string, number, boolean]}}
-            DefaultStagnation: {type: object, additionalProperties: {type: [string, number, boolean]}}
-            DefaultReproduction: {type: object, additionalProperties: {type: [string, number, boolean]}}
-        task_params:
-          type: object
-          additionalProperties: false
-          properties:
-            alpha: {type: number, minimum: 0}
-            omega: {type: number, minimum: 0}
         inputs:
           type: object
           additionalProperties: false
@@ -75,6 +65,10 @@ $defs:
       properties:
         runs: {type: integer, minimum: 1}
         max_generations: {type: integer, minimum: 1}
+        max_evaluations:
+          description: "stop once this many fitness evaluations (individuals x episodes) are spent"
+          type: integer
+          minimum: 1
         episodes: {type: integer, minimum: 1}
         max_steps: {type: integer, minimum: 1}
         seeds_per_job: {type: integer, minimum: 1}

@@ -47,19 +47,47 @@ def _report(args: argparse.Namespace) -> None:
 
 
 def _bench(args: argparse.Namespace) -> None:
-    from replication.bench import run_benchmark
+    from replication.benchmarks import run_benchmark
 
     run_benchmark(args.study, quick=args.quick)
 
 
 def _pipeline(args: argparse.Namespace) -> None:
-    from replication.bench import batched_vs_serial
-    from replication.trial import atomic_write
+    from replication.benchmarks.neat_a1 import batched_vs_serial
+    from replication.atomic import atomic_write
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
     df = batched_vs_serial(list(range(args.seeds)))
     atomic_write(Path(args.out), df.to_csv(index=False, lineterminator="\n"))
+
+
+def _compare(args: argparse.Namespace) -> None:
+    from replication.compare import write_comparison
+
+    write_comparison(Path(args.new), Path(args.committed))
+
+
+def _publish(args: argparse.Namespace) -> None:
+    from replication.compare import publish
+
+    files = publish(Path(args.new), Path(args.committed))
+    print(f"published {len(files)} files from {args.new} to {args.committed}")
+
+
+def _budgets(args: argparse.Namespace) -> None:
+    from replication.atomic import atomic_write
+    from replication.config import BUDGET_BEGIN, EXPERIMENTS, budget_table, readme_budget_table
+
+    table = budget_table(args.study)
+    if not args.write:
+        print(table)
+        return
+    readme = EXPERIMENTS / args.study / "README.md"
+    old = readme_budget_table(readme)
+    if old is None:
+        raise ValueError(f"{readme}: no '{BUDGET_BEGIN}' block to update")
+    atomic_write(readme, readme.read_text().replace(old, table))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -106,18 +134,29 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--seeds", type=int, required=True)
     q.add_argument("--out", required=True)
     q.set_defaults(func=_pipeline)
+    g = sub.add_parser("budgets", help="a study's budget table (as kept in its README)")
+    g.add_argument("study")
+    g.add_argument("--write", action="store_true", help="update the table in the study README")
+    g.set_defaults(func=_budgets)
+    k = sub.add_parser("compare", help="regenerated report folder vs the committed paper/")
+    k.add_argument("--new", required=True)
+    k.add_argument("--committed", default="paper")
+    k.set_defaults(func=_compare)
+    u = sub.add_parser("publish", help="replace the committed paper/ by a regenerated folder")
+    u.add_argument("--new", required=True)
+    u.add_argument("--committed", default="paper")
+    u.set_defaults(func=_publish)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     args = build_parser().parse_args(argv)
-    from replication.algorithms.neat import ConfigError
     from replication.config import StudyConfigError
 
     try:
         args.func(args)
-    except (StudyConfigError, ConfigError, ValueError, FileNotFoundError, KeyError) as exc:
+    except (StudyConfigError, ValueError, FileNotFoundError, KeyError) as exc:
         msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"error: {msg}", file=sys.stderr)
         return 2

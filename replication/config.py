@@ -1,17 +1,23 @@
-"""Study configs: one frozen YAML per study, validated against its JSON schema.
+"""Study configs: one frozen YAML per study, validated against its JSON schema and the registries.
 
-``experiments/<study>/config.yaml`` lists the conditions (method and task, scale-invariant) and
-the budgets of the three scales (``smoke`` / ``quick`` / ``paper``). A scale changes budgets
-(runs, generations, episodes, steps), never the method: budgets and conditions live in separate
-blocks and the schema forbids method keys in a budget.
+``experiments/<study>/config.yaml`` lists the conditions (method and task with their
+parameters, the same at every scale) and the budgets of the three scales (``smoke`` /
+``quick`` / ``paper``). A scale changes budgets (runs, generations, evaluations, episodes,
+steps), never the method: budgets and conditions live in separate blocks and the schema forbids
+method keys in a budget. The study schema takes ``method:`` and ``task:`` from the registries
+(``replication.algorithms.METHODS``, ``replication.tasks.TASKS``); each method and task then
+validates its own parameters (``params_schema``, plus ``Algorithm.check``: a NEAT INI is parsed
+here), so a bad value fails when the workflow is parsed, naming the file, key and value.
 """
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import os
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Mapping
@@ -19,11 +25,17 @@ from typing import Any, Mapping
 import jsonschema
 import yaml
 
+from replication.algorithms import METHODS, get_method, method_module
+from replication.codehash import code_digest
+from replication.tasks import TASKS, get_task, task_module
+
 ROOT = Path(__file__).resolve().parents[1]
 #: the study folders; ``REPLICATION_EXPERIMENTS`` points elsewhere (tests of bad configs do)
 EXPERIMENTS = Path(os.environ.get("REPLICATION_EXPERIMENTS", ROOT / "experiments"))
 SCHEMA = ROOT / "experiments" / "study.schema.yaml"
 SCALES = ("smoke", "quick", "paper")
+RUNNER_MODULE = "replication.trial"
+INPUTS_MODULE = "replication.tasks.inputs"  # the same name as trial.INPUTS_MODULE (a test checks)
 
 
 class StudyConfigError(ValueError):
@@ -37,23 +49,36 @@ class Condition:
     study: str
     name: str
     scale: str
-    ini: Path
+    base_dir: Path
+    method: str
+    method_params: Mapping[str, Any]
     task: str
     task_params: Mapping[str, Any]
     inputs: Mapping[str, Any] | None
-    neat: Mapping[str, Mapping[str, Any]]
     runs: int
     max_generations: int
+    max_evaluations: int | None
     episodes: int
     max_steps: int | None
     seeds_per_job: int
     test_episodes: int
 
     @property
+    def code_modules(self) -> list[str]:
+        """The modules whose code the trial runs (their import closure is digested)."""
+        mods = [RUNNER_MODULE, method_module(self.method), task_module(self.task)]
+        return mods + ([INPUTS_MODULE] if self.inputs else [])
+
+    @property
     def fingerprint(self) -> str:
-        """Digest of everything that determines a trial but the seed: budget, task, INI text."""
-        fields = {k: _thaw(v) for k, v in self.__dict__.items() if k not in ("runs", "seeds_per_job", "ini")}
-        blob = json.dumps(fields, sort_keys=True, default=str) + self.ini.read_text()
+        """Digest of all that determines a trial but the seed: budget, method, task, their files
+        (an INI's text) and the code of the modules the trial runs."""
+        skip = ("runs", "seeds_per_job", "base_dir")
+        fields = {k: _thaw(v) for k, v in self.__dict__.items() if k not in skip}
+        method = get_method(self.method)
+        blob = (json.dumps(fields, sort_keys=True, default=str)
+                + method.fingerprint_data(self.method_params, self.base_dir)
+                + json.dumps(self.code_modules) + code_digest(self.code_modules))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
     @property
@@ -84,31 +109,107 @@ def _freeze(obj: Any) -> Any:
     return obj
 
 
-def load_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
-    """Load and validate ``experiments/<study>/config.yaml``; errors name the file and key."""
+@lru_cache(maxsize=1)
+def study_schema() -> dict:
+    """The study schema with ``method`` and ``task`` restricted to the registered names."""
+    schema = copy.deepcopy(yaml.safe_load(SCHEMA.read_text()))
+    props = schema["properties"]["conditions"]["additionalProperties"]["properties"]
+    props["method"] = {"enum": sorted(METHODS)}
+    props["task"] = {"enum": sorted(TASKS)}
+    return schema
+
+
+def _validate(instance: Any, schema: dict, where: str) -> None:
+    try:
+        jsonschema.validate(instance, schema)
+    except jsonschema.ValidationError as exc:
+        at = "/".join(str(p) for p in exc.absolute_path)
+        raise StudyConfigError(f"{where}{'/' + at if at else ''}: {exc.message}") from None
+
+
+def _check_condition(path: Path, name: str, cond: dict) -> None:
+    """The method's and task's own parameter checks, and their input/output sizes agree."""
+    where = f"{path}: conditions/{name}"
+    method, task = get_method(cond["method"]), get_task(cond["task"])
+    params = cond.get("method_params", {})
+    _validate(params, method.params_schema, f"{where}/method_params")
+    _validate(cond.get("task_params", {}), task.params_schema, f"{where}/task_params")
+    try:
+        method.check(params, path.parent)
+        sizes = method.io_sizes(params, path.parent)
+    except (ValueError, OSError) as exc:
+        raise StudyConfigError(f"{where}/method_params: {exc}") from None
+    n_in, source = task.n_obs, f"task {cond['task']!r}"
+    if cond.get("inputs"):
+        from replication.tasks.inputs import check_input_scheme
+
+        spec = dict(cond["inputs"])
+        try:
+            check_input_scheme(spec.pop("scheme"), task.n_obs, spec.pop("n_inputs"), **spec)
+        except (TypeError, ValueError) as exc:
+            raise StudyConfigError(f"{where}/inputs: {exc}") from None
+        n_in, source = cond["inputs"]["n_inputs"], f"the input scheme {cond['inputs']['scheme']!r}"
+    if sizes is not None and tuple(sizes) != (n_in, task.n_out):
+        raise StudyConfigError(
+            f"{where}: method_params give {sizes[0]} inputs / {sizes[1]} outputs, but {source} "
+            f"gives {n_in} inputs and task {cond['task']!r} takes {task.n_out} outputs")
+
+
+def _path(study: str, experiments: Path) -> Path:
     path = experiments / study / "config.yaml"
     if not path.is_file():
         known = sorted(p.parent.name for p in experiments.glob("*/config.yaml"))
         raise StudyConfigError(f"unknown study {study!r} (no {path}); known: {', '.join(known)}")
+    return path
+
+
+def read_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
+    """The study config checked against the study schema only (imports no method or task).
+
+    For the analysis, which reads a study's conditions as data; :func:`load_study` also runs
+    every method's and task's own checks."""
+    path = _path(study, experiments)
+    return copy.deepcopy(_read(str(path), path.read_text()))
+
+
+def load_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
+    """Load and validate ``experiments/<study>/config.yaml``; errors name the file and key."""
+    path = _path(study, experiments)
+    return copy.deepcopy(_load_validated(str(path), path.read_text(),
+                                         _study_files_digest(path.parent)))
+
+
+def _study_files_digest(folder: Path) -> str:
+    """Digest of the files a condition may name (INIs): the cache key of a validated config."""
+    h = hashlib.sha256()
+    for f in sorted(folder.glob("*.ini")):
+        h.update(f.name.encode() + f.read_bytes())
+    return h.hexdigest()
+
+
+@lru_cache(maxsize=32)
+def _read(path_str: str, text: str) -> dict:
+    path = Path(path_str)
     try:
-        raw = yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        raw = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.YAMLError as exc:
         raise StudyConfigError(f"{path}: malformed YAML: {exc}") from exc
-    schema = yaml.safe_load(SCHEMA.read_text())
-    try:
-        jsonschema.validate(raw, schema)
-    except jsonschema.ValidationError as exc:
-        where = "/".join(str(p) for p in exc.absolute_path) or "(top level)"
-        raise StudyConfigError(f"{path}: at {where}: {exc.message}") from exc
-    if raw["study"] != study:
-        raise StudyConfigError(f"{path}: study is {raw['study']!r}, expected {study!r}")
+    _validate(raw, study_schema(), f"{path}: at")
+    if raw["study"] != path.parent.name:
+        raise StudyConfigError(f"{path}: study is {raw['study']!r}, expected {path.parent.name!r}")
     for name, cond in raw["conditions"].items():
-        if not (path.parent / cond["ini"]).is_file():
-            raise StudyConfigError(f"{path}: conditions/{name}/ini: file {cond['ini']!r} not found")
         for scale in SCALES:
             if cond["budget"] not in raw["budgets"][scale]:
                 raise StudyConfigError(
                     f"{path}: conditions/{name}/budget: {cond['budget']!r} missing in budgets/{scale}")
+    return raw
+
+
+@lru_cache(maxsize=32)
+def _load_validated(path_str: str, text: str, files_digest: str) -> dict:
+    raw = _read(path_str, text)
+    for name, cond in raw["conditions"].items():
+        _check_condition(Path(path_str), name, cond)
     return raw
 
 
@@ -124,12 +225,13 @@ def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS
     cond = raw["conditions"][name]
     budget = raw["budgets"][scale][cond["budget"]]
     return Condition(
-        study=study, name=name, scale=scale, ini=experiments / study / cond["ini"],
+        study=study, name=name, scale=scale, base_dir=experiments / study,
+        method=cond["method"], method_params=_freeze(cond.get("method_params", {})),
         task=cond["task"], task_params=_freeze(cond.get("task_params", {})),
-        inputs=_freeze(cond.get("inputs")), neat=_freeze(cond.get("neat", {})), runs=budget["runs"],
-        max_generations=budget["max_generations"], episodes=budget.get("episodes", 1),
-        max_steps=budget.get("max_steps"), seeds_per_job=budget.get("seeds_per_job", 1),
-        test_episodes=budget.get("test_episodes", 0),
+        inputs=_freeze(cond.get("inputs")), runs=budget["runs"],
+        max_generations=budget["max_generations"], max_evaluations=budget.get("max_evaluations"),
+        episodes=budget.get("episodes", 1), max_steps=budget.get("max_steps"),
+        seeds_per_job=budget.get("seeds_per_job", 1), test_episodes=budget.get("test_episodes", 0),
     )
 
 
@@ -137,3 +239,32 @@ def conditions(study: str, scale: str, experiments: Path = EXPERIMENTS) -> list[
     """Every condition of ``study`` at ``scale``, in config order."""
     raw = load_study(study, experiments)
     return [condition(study, n, scale, experiments, raw) for n in raw["conditions"]]
+
+
+BUDGET_KEYS = ("runs", "max_generations", "max_evaluations", "episodes", "max_steps",
+               "seeds_per_job", "test_episodes")
+BUDGET_BEGIN, BUDGET_END = "<!-- budgets: generated from config.yaml -->", "<!-- /budgets -->"
+
+
+def budget_table(study: str, experiments: Path = EXPERIMENTS) -> str:
+    """The budgets of every scale as a Markdown table (kept in the study README; a test checks it).
+
+    One row per budget; a cell lists the keys the budget sets, ``-`` for keys it leaves unset."""
+    raw = read_study(study, experiments)
+    used = {n: c["budget"] for n, c in raw["conditions"].items()}
+    keys = [k for k in BUDGET_KEYS if any(k in b for s in SCALES for b in raw["budgets"][s].values())]
+    lines = [BUDGET_BEGIN, "", f"Cells: {' / '.join(keys)}.", "",
+             "| budget | conditions | " + " | ".join(SCALES) + " |", "|---|---|" + "---|" * len(SCALES)]
+    for name in raw["budgets"]["smoke"]:
+        conds = [n for n, b in used.items() if b == name]
+        cells = [" / ".join(str(raw["budgets"][s][name].get(k, "-")) for k in keys) for s in SCALES]
+        lines.append(f"| `{name}` | {len(conds)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines + ["", BUDGET_END])
+
+
+def readme_budget_table(readme: Path) -> str | None:
+    """The generated budget table inside a README, or ``None`` if it has none."""
+    text = Path(readme).read_text()
+    if BUDGET_BEGIN not in text or BUDGET_END not in text:
+        return None
+    return text[text.index(BUDGET_BEGIN):text.index(BUDGET_END) + len(BUDGET_END)]

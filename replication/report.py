@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from replication.config import EXPERIMENTS, ROOT
-from replication.trial import atomic_write
+from replication.atomic import atomic_write
 
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
                  "effect", "verdict", "detail"]

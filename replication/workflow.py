@@ -14,7 +14,8 @@ from pathlib import Path
 import pandas as pd
 
 from replication.config import Condition, condition, conditions
-from replication.trial import atomic_write, run_trial
+from replication.atomic import atomic_write
+from replication.trial import run_trial
 
 
 def chunk_path(results: Path, cond: Condition, chunk: int) -> Path:

@@ -17,3 +17,17 @@ def rng() -> np.random.Generator:
 @pytest.fixture
 def cartpole_ini() -> Path:
     return EXPERIMENTS / "neat_a1" / "neat-cartpole.ini"
+
+
+def trial_digest(paths, key: str) -> str:
+    """sha256 of one output of a trial; the summary JSON without its fingerprint (which
+    digests the code, so it changes with any code change, not with behaviour)."""
+    import hashlib
+    import json
+
+    data = getattr(paths, key).read_bytes()
+    if key == "champion":
+        summary = json.loads(data)
+        summary.pop("fingerprint")
+        data = json.dumps(summary, indent=1, sort_keys=True).encode()
+    return hashlib.sha256(data).hexdigest()

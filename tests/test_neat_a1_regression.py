@@ -8,7 +8,6 @@ tolerance. The seven two-sample tests are one family at alpha = 0.01, Bonferroni
 chance on unchanged code.
 """
 
-import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -16,28 +15,30 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from replication.algorithms.neat import Neat, load_config
+from replication.algorithms.neat import NeatPopulation, load_config
 from replication.config import condition
 from replication.trial import TrialPaths, run_trial
 
-from conftest import EXPERIMENTS, ROOT
+from conftest import EXPERIMENTS, ROOT, trial_digest
 
 REFERENCE = ROOT / "paper" / "neat_a1" / "tables" / "cartpole_trials.csv"
 ALPHA = 0.01 / 7  # family-wise 0.01 over the seven two-sample tests below
 FRESH = {"cartpole_plain": range(1000, 1030), "cartpole_discount": range(1000, 1020)}
 
-# sha256 of the smoke trial neat_a1/cartpole_discount seed 0 (regenerate only on a deliberate change)
+# sha256 of the smoke trial neat_a1/cartpole_discount seed 0 (regenerate only on a deliberate
+# change). The log and the genome pickle are unchanged since the runner became method-agnostic;
+# the summary is hashed without its fingerprint, which digests the code and so changes with it.
 DIGESTS = {
     "log": "a52deef99f178383be204569515e89f71f82943b30d48eeafd634a8fae67694e",
-    "champion": "1ec21ae4e453f8a91ef8ecfa6f64b1ff061fa6f8c0d7006c4de1c75e2562710f",
+    "genome": "debedb94c607a34d3d1eba7a3ef3ca077dcd2cb4c18d1bb155188b6cdcdea7cf",
+    "champion": "cce1e16ef620a26ea883ae7afbbd1624e7c5da3ffceec51415b84f3946170905",
 }
 
 
 def test_smoke_trial_reproduces_recorded_digests(tmp_path):
     run_trial(condition("neat_a1", "cartpole_discount", "smoke"), 0, tmp_path, log=lambda m: None)
     paths = TrialPaths(tmp_path, 0)
-    got = {k: hashlib.sha256(getattr(paths, k).read_bytes()).hexdigest() for k in DIGESTS}
-    assert got == DIGESTS
+    assert {k: trial_digest(paths, k) for k in DIGESTS} == DIGESTS
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +56,7 @@ def fresh(tmp_path_factory) -> pd.DataFrame:
         out = tmp_path_factory.mktemp(name)
         for seed in seeds:
             t = run_trial(cond, seed, out, log=lambda m: None)
-            uses_x = any(c["in"] == -1 and c["enabled"] for c in t["genome"]["connections"])
+            uses_x = any(c["in"] == -1 and c["enabled"] for c in t["champion"]["genome"]["connections"])
             rows.append({"condition": name, "seed": seed, "generations": t["generations"],
                          "solved": t["solved"], "num_n": t["nodes"], "num_c": t["connections"],
                          "uses_cart_position": uses_x})
@@ -101,7 +102,7 @@ def test_claim_a1_radical_settings_grow_bigger_networks():
     """a1_outcome: under equal (random) selection the radical INI grows more hidden nodes."""
     sizes = {}
     for name in ("conservative", "radical"):
-        algo = Neat(load_config(EXPERIMENTS / "neat_a1" / f"neat-a1-{name}.ini"), seed=7)
+        algo = NeatPopulation(load_config(EXPERIMENTS / "neat_a1" / f"neat-a1-{name}.ini"), seed=7)
         rng = np.random.default_rng(0)
         algo.tell(rng.uniform(0, 1, len(algo.ask())))  # one reproduction under random selection
         sizes[name] = [len(g.nodes) - 12 for g in algo.ask()]

@@ -8,7 +8,8 @@ import neat
 import numpy as np
 import pytest
 
-from replication.algorithms.neat import ConfigError, Neat, SpawnFixReproduction, load_config, validate_ini
+from replication.algorithms.neat import (ConfigError, NeatPopulation, SpawnFixReproduction, load_config,
+                                         validate_ini)
 
 
 def _write(tmp_path, text, name="bad.ini"):
@@ -55,7 +56,7 @@ def test_spawn_fix_repairs_neat_pythons_single_pass():
     assert repro.spawn_fixes == 1
 
 
-def _advance(algo: Neat, gens: int, seed: int) -> list[float]:
+def _advance(algo: NeatPopulation, gens: int, seed: int) -> list[float]:
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(gens):
@@ -65,7 +66,7 @@ def _advance(algo: Neat, gens: int, seed: int) -> list[float]:
     return out
 
 
-def _signature(algo: Neat) -> bytes:
+def _signature(algo: NeatPopulation) -> bytes:
     return pickle.dumps([(g.key, sorted((k, n.bias) for k, n in g.nodes.items()),
                           sorted((k, c.weight, c.enabled) for k, c in g.connections.items()))
                          for g in algo.ask()])
@@ -74,17 +75,17 @@ def _signature(algo: Neat) -> bytes:
 def test_checkpoint_resume_equals_uninterrupted_run(cartpole_ini):
     cfg = load_config(cartpole_ini)
     cfg.genome_config.node_add_prob = 0.5  # new nodes each generation: the node indexer matters
-    whole = Neat(cfg, seed=11)
+    whole = NeatPopulation(cfg, seed=11)
     _advance(whole, 6, 0)
     _advance(whole, 6, 1)
     cfg2 = load_config(cartpole_ini)
     cfg2.genome_config.node_add_prob = 0.5
-    first = Neat(cfg2, seed=11)
+    first = NeatPopulation(cfg2, seed=11)
     _advance(first, 6, 0)
     blob = pickle.dumps(first.state_dict())
     cfg3 = load_config(cartpole_ini)
     cfg3.genome_config.node_add_prob = 0.5
-    resumed = Neat.from_state(cfg3, pickle.loads(blob))
+    resumed = NeatPopulation.from_state(cfg3, pickle.loads(blob))
     _advance(resumed, 6, 1)
     assert _signature(resumed) == _signature(whole)
 
@@ -93,7 +94,7 @@ def test_pickling_neat_pythons_config_changes_the_run(cartpole_ini):
     """The trap the driver avoids: deepcopy/pickle of the config advances the node indexer."""
     cfg = load_config(cartpole_ini)
     cfg.genome_config.node_add_prob = 0.5
-    algo = Neat(cfg, seed=3)
+    algo = NeatPopulation(cfg, seed=3)
     _advance(algo, 4, 0)
     before = repr(cfg.genome_config.node_indexer)
     copy.deepcopy(cfg.genome_config)
@@ -103,17 +104,17 @@ def test_pickling_neat_pythons_config_changes_the_run(cartpole_ini):
 def test_driver_owns_its_rng_and_is_deterministic(cartpole_ini):
     random.seed(99)
     outer = random.getstate()
-    a, b = Neat(load_config(cartpole_ini), seed=5), Neat(load_config(cartpole_ini), seed=5)
+    a, b = NeatPopulation(load_config(cartpole_ini), seed=5), NeatPopulation(load_config(cartpole_ini), seed=5)
     assert random.getstate() == outer
     _advance(a, 5, 2)
     random.random()  # other users of the global random do not disturb the driver
     _advance(b, 5, 2)
     assert _signature(a) == _signature(b)
-    assert _signature(Neat(load_config(cartpole_ini), seed=6)) != _signature(Neat(load_config(cartpole_ini), seed=5))
+    assert _signature(NeatPopulation(load_config(cartpole_ini), seed=6)) != _signature(NeatPopulation(load_config(cartpole_ini), seed=5))
 
 
 def test_tell_rejects_bad_fitness(cartpole_ini):
-    algo = Neat(load_config(cartpole_ini), seed=1)
+    algo = NeatPopulation(load_config(cartpole_ini), seed=1)
     with pytest.raises(ValueError, match="finite fitness"):
         algo.tell(np.zeros(3))
     with pytest.raises(ValueError, match="finite fitness"):

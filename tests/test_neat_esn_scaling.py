@@ -11,7 +11,6 @@ the effect it pins goes away; the thresholds are the usual alpha = 0.05, not fit
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import time
 from pathlib import Path
 
@@ -25,13 +24,16 @@ from replication.studies.neat_esn_scaling import at_common_cap
 from replication.studies.neat_esn_scaling_claims import _margin
 from replication.trial import TrialPaths, run_trial
 
+from conftest import trial_digest
+
 STUDY = "neat_esn_scaling"
 
-# sha256 of seed_0.csv and seed_0.json of `python -m replication trial neat_esn_scaling
-# random_50_unc --seed 0 --scale smoke` (generated once from the code as it is)
+# sha256 of seed_0.csv and seed_0.json (without its code fingerprint) of `python -m replication
+# trial neat_esn_scaling random_50_unc --seed 0 --scale smoke`; the log is unchanged since the
+# runner became method-agnostic
 DIGESTS = {
     "log": "167919980e53773ecd39fe34eb958ac581c5ba4d1323898b7c074d6a59b22346",
-    "champion": "034d446e72b3575ca6c214dbff9c6043ae5bfc2098760c040f8d1204da9bf1d8",
+    "champion": "4bbec54471d706d4a0614190d12ec79e7ae8be13dea2b802ac3e45c8b44ee6f4",
 }
 
 
@@ -61,8 +63,7 @@ def test_smoke_trial_bytes_are_pinned(tmp_path):
     cond = condition(STUDY, "random_50_unc", "smoke")
     run_trial(cond, 0, tmp_path, log=lambda m: None)
     paths = TrialPaths(tmp_path, 0)
-    got = {k: hashlib.sha256(getattr(paths, k).read_bytes()).hexdigest() for k in DIGESTS}
-    assert got == DIGESTS
+    assert {k: trial_digest(paths, k) for k in DIGESTS} == DIGESTS
 
 
 def test_common_cap_truncates_every_sample_at_the_lowest_cap():
@@ -126,16 +127,14 @@ def test_esn_reduction_is_slower_than_four_inputs(trials):
 
 def _first_generation_fitness(name: str, seed: int, max_steps: int) -> np.ndarray:
     """Fitness of every genome of generation 0 of a trial, evaluated as ``run_trial`` does."""
-    from replication.algorithms.neat import Neat, load_config
-    from replication.nets.neat_compile import compile_population
-    from replication.trial import STREAM_EVAL, STREAM_NEAT, make_evaluator, seed_sequence, stream
+    from replication.algorithms.neat import Neat
+    from replication.trial import (STREAM_EVAL, STREAM_METHOD, make_evaluator, make_setup,
+                                   seed_sequence, stream)
 
     cond = dataclasses.replace(condition(STUDY, name, "smoke"), max_steps=max_steps)
     root = seed_sequence(cond.study, cond.name, seed)
-    config = load_config(cond.ini, cond.neat)
-    algo = Neat(config, int(stream(root, STREAM_NEAT).integers(2**63)))
-    net = compile_population(algo.ask(), config.genome_config)
-    return make_evaluator(cond, root)(net, stream(root, STREAM_EVAL, 0), 1).fitness
+    algo = Neat.create(make_setup(cond), stream(root, STREAM_METHOD))
+    return make_evaluator(cond, root)(algo.ask(), stream(root, STREAM_EVAL, 0), 1).fitness
 
 
 def test_bipedal_random_inputs_make_worse_best_walkers():
@@ -150,15 +149,16 @@ def test_bipedal_random_inputs_make_worse_best_walkers():
 
 def test_generation_cost_grows_with_inputs():
     """generation_times: one step of inputs + network costs more at 500 than at 4 inputs."""
-    from replication.algorithms.neat import Neat, load_config
+    from replication.algorithms.neat import NeatPopulation, load_config
     from replication.nets.neat_compile import compile_population
     from replication.tasks.inputs import make_input_scheme
 
-    ini = condition(STUDY, "random_500_unc", "smoke").ini
+    cond = condition(STUDY, "random_500_unc", "smoke")
+    ini = cond.base_dir / cond.method_params["ini"]
     cost = {}
     for n in (4, 500):
         config = load_config(ini, {"DefaultGenome": {"num_inputs": n, "initial_connection": "unconnected"}})
-        net = compile_population(Neat(config, 0).ask(), config.genome_config)
+        net = compile_population(NeatPopulation(config, 0).ask(), config.genome_config)
         rng = np.random.default_rng(0)
         scheme = make_input_scheme("random" if n > 4 else "plain", 4, n, rng)
         scheme.reset((net.n_individuals, 1), rng)

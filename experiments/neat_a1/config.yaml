@@ -6,31 +6,45 @@ pipeline_check: {smoke: 2, quick: 30, paper: 100}
 conditions:
   cartpole_plain:
     description: fitness = reward (Sec. 5.2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
     task: cartpole
     budget: cartpole
     task_params: {alpha: 0.0}
   cartpole_discount:
     description: fitness = reward - alpha |x| per step (Eq. 2, Sec. 5.3); alpha not given, see README.md
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
     task: cartpole
     budget: cartpole_discount
     task_params: {alpha: 0.1}
   cartpole_discount_small:
     description: sensitivity of the discount claim to alpha (alpha ten times smaller)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
     task: cartpole
     budget: cartpole_discount
     task_params: {alpha: 0.01}
+  cartpole_cmaes:
+    description: >
+      baseline beyond the source: CMA-ES (pycma) on the 5 weights of a linear policy, fitness
+      = reward as cartpole_plain, stopped at the same threshold (499.5) as the NEAT INI
+    method: cmaes
+    method_params: {hidden: 0, sigma0: 0.5, init: zeros, fitness_threshold: 499.5}
+    task: cartpole
+    budget: cartpole
+    task_params: {alpha: 0.0}
   a1_conservative:
     description: Appendix F settings (Sec. 5.4)
-    ini: neat-a1-conservative.ini
+    method: neat
+    method_params: {ini: neat-a1-conservative.ini}
     task: a1
     budget: a1
     task_params: {alpha: 1.0, omega: 0.5}
   a1_radical:
     description: high add-node/connection and mutation rates, low delete rates (Sec. 5.4)
-    ini: neat-a1-radical.ini
+    method: neat
+    method_params: {ini: neat-a1-radical.ini}
     task: a1
     budget: a1
     task_params: {alpha: 1.0, omega: 0.5}

@@ -9,452 +9,452 @@ description: >
 conditions:
   plain_4_unc:
     description: 4 observations only, unconnected start (baseline of Figs 1-2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}}
     task: cartpole
     budget: baseline
     inputs: {scheme: plain, n_inputs: 4}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}
   plain_4_full:
     description: 4 observations only, fully connected start (baseline of Figs 1-2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}}
     task: cartpole
     budget: baseline
     inputs: {scheme: plain, n_inputs: 4}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}
   plain_4_part:
     description: 4 observations only, partially connected start (0.5) (baseline of Figs 1-2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: baseline
     inputs: {scheme: plain, n_inputs: 4}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}
   random_50_unc:
     description: 4 observations + 46 U(-1, 1) random inputs, unconnected start (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 50}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}
   random_50_full:
     description: 4 observations + 46 U(-1, 1) random inputs, fully connected start (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 50}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}
   random_50_part:
     description: 4 observations + 46 U(-1, 1) random inputs, partially connected start (0.5) (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 50}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}
   random_100_unc:
     description: 4 observations + 96 U(-1, 1) random inputs, unconnected start (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 100}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   random_100_full:
     description: 4 observations + 96 U(-1, 1) random inputs, fully connected start (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 100}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   random_100_part:
     description: 4 observations + 96 U(-1, 1) random inputs, partially connected start (0.5) (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 100}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   random_500_unc:
     description: 4 observations + 496 U(-1, 1) random inputs, unconnected start (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}}
     task: cartpole
     budget: random
     inputs: {scheme: random, n_inputs: 500}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}
   random_500_full:
     description: 4 observations + 496 U(-1, 1) random inputs, fully connected start (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}}
     task: cartpole
     budget: random_heavy
     inputs: {scheme: random, n_inputs: 500}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   random_500_part:
     description: 4 observations + 496 U(-1, 1) random inputs, partially connected start (0.5) (Fig. 1)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: random_heavy
     inputs: {scheme: random, n_inputs: 500}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   combined_50_unc:
     description: 4 observations + 46 ESN read-outs (reservoir 10), unconnected start (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 50, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}
   combined_50_full:
     description: 4 observations + 46 ESN read-outs (reservoir 10), fully connected start (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 50, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}
   combined_50_part:
     description: 4 observations + 46 ESN read-outs (reservoir 10), partially connected start (0.5) (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 50, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}
   combined_100_unc:
     description: 4 observations + 96 ESN read-outs (reservoir 10), unconnected start (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   combined_100_full:
     description: 4 observations + 96 ESN read-outs (reservoir 10), fully connected start (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   combined_100_part:
     description: 4 observations + 96 ESN read-outs (reservoir 10), partially connected start (0.5) (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   combined_500_unc:
     description: 4 observations + 496 ESN read-outs (reservoir 10), unconnected start (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}}
     task: cartpole
     budget: combined
     inputs: {scheme: esn_combined, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}
   combined_500_full:
     description: 4 observations + 496 ESN read-outs (reservoir 10), fully connected start (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}}
     task: cartpole
     budget: combined_heavy
     inputs: {scheme: esn_combined, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   combined_500_part:
     description: 4 observations + 496 ESN read-outs (reservoir 10), partially connected start (0.5) (Fig. 2)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: combined_heavy
     inputs: {scheme: esn_combined, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   esnonly_r10_4_unc:
     description: 4 ESN read-outs only (reservoir 10), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}
   esnonly_r10_4_full:
     description: 4 ESN read-outs only (reservoir 10), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}
   esnonly_r10_4_part:
     description: 4 ESN read-outs only (reservoir 10), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}
   esnonly_r10_50_unc:
     description: 50 ESN read-outs only (reservoir 10), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}
   esnonly_r10_50_full:
     description: 50 ESN read-outs only (reservoir 10), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}
   esnonly_r10_50_part:
     description: 50 ESN read-outs only (reservoir 10), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}
   esnonly_r10_100_unc:
     description: 100 ESN read-outs only (reservoir 10), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   esnonly_r10_100_full:
     description: 100 ESN read-outs only (reservoir 10), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   esnonly_r10_100_part:
     description: 100 ESN read-outs only (reservoir 10), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   esnonly_r10_500_unc:
     description: 500 ESN read-outs only (reservoir 10), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}}
     task: cartpole
     budget: esn_only
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}
   esnonly_r10_500_full:
     description: 500 ESN read-outs only (reservoir 10), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}}
     task: cartpole
     budget: esn_only_heavy
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   esnonly_r10_500_part:
     description: 500 ESN read-outs only (reservoir 10), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: esn_only_heavy
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   esnonly_r2_4_unc:
     description: 4 ESN read-outs only (reservoir 2), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}
   esnonly_r2_4_full:
     description: 4 ESN read-outs only (reservoir 2), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}
   esnonly_r2_4_part:
     description: 4 ESN read-outs only (reservoir 2), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}
   esnonly_r2_50_unc:
     description: 50 ESN read-outs only (reservoir 2), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}
   esnonly_r2_50_full:
     description: 50 ESN read-outs only (reservoir 2), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}
   esnonly_r2_50_part:
     description: 50 ESN read-outs only (reservoir 2), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}
   esnonly_r2_100_unc:
     description: 100 ESN read-outs only (reservoir 2), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   esnonly_r2_100_full:
     description: 100 ESN read-outs only (reservoir 2), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   esnonly_r2_100_part:
     description: 100 ESN read-outs only (reservoir 2), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   esnonly_r2_500_unc:
     description: 500 ESN read-outs only (reservoir 2), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}
   esnonly_r2_500_full:
     description: 500 ESN read-outs only (reservoir 2), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   esnonly_r2_500_part:
     description: 500 ESN read-outs only (reservoir 2), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 2, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   esnonly_r20_4_unc:
     description: 4 ESN read-outs only (reservoir 20), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "unconnected"}}
   esnonly_r20_4_full:
     description: 4 ESN read-outs only (reservoir 20), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "full_direct"}}
   esnonly_r20_4_part:
     description: 4 ESN read-outs only (reservoir 20), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir
     inputs: {scheme: esn_only, n_inputs: 4, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 4, initial_connection: "partial_direct 0.5"}}
   esnonly_r20_50_unc:
     description: 50 ESN read-outs only (reservoir 20), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "unconnected"}}
   esnonly_r20_50_full:
     description: 50 ESN read-outs only (reservoir 20), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "full_direct"}}
   esnonly_r20_50_part:
     description: 50 ESN read-outs only (reservoir 20), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 50, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 50, initial_connection: "partial_direct 0.5"}}
   esnonly_r20_100_unc:
     description: 100 ESN read-outs only (reservoir 20), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "unconnected"}}
   esnonly_r20_100_full:
     description: 100 ESN read-outs only (reservoir 20), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "full_direct"}}
   esnonly_r20_100_part:
     description: 100 ESN read-outs only (reservoir 20), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100, initial_connection: "partial_direct 0.5"}}
   esnonly_r20_500_unc:
     description: 500 ESN read-outs only (reservoir 20), unconnected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "unconnected"}}
   esnonly_r20_500_full:
     description: 500 ESN read-outs only (reservoir 20), fully connected start (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "full_direct"}}
   esnonly_r20_500_part:
     description: 500 ESN read-outs only (reservoir 20), partially connected start (0.5) (Fig. 3)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reservoir_side
     inputs: {scheme: esn_only, n_inputs: 500, reservoir: 20, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 500, initial_connection: "partial_direct 0.5"}}
   reduction_20_unc:
     description: 4 observations + 96 random inputs -> ESN (reservoir 70) -> 20 signals, unconnected start
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 20, initial_connection: "unconnected"}}}
     task: cartpole
     budget: reduction
     inputs: {scheme: esn_reduction, n_inputs: 20, reservoir: 70, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 20, initial_connection: "unconnected"}}
   reduction_20_full:
     description: 4 observations + 96 random inputs -> ESN (reservoir 70) -> 20 signals, fully connected start
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 20, initial_connection: "full_direct"}}}
     task: cartpole
     budget: reduction
     inputs: {scheme: esn_reduction, n_inputs: 20, reservoir: 70, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 20, initial_connection: "full_direct"}}
   reduction_20_part:
     description: 4 observations + 96 random inputs -> ESN (reservoir 70) -> 20 signals, partially connected start (0.5)
-    ini: neat-cartpole.ini
+    method: neat
+    method_params: {ini: neat-cartpole.ini, overrides: {DefaultGenome: {num_inputs: 20, initial_connection: "partial_direct 0.5"}}}
     task: cartpole
     budget: reduction
     inputs: {scheme: esn_reduction, n_inputs: 20, reservoir: 70, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 20, initial_connection: "partial_direct 0.5"}}
   bipedal_plain_24:
     description: BipedalWalker-v3, 24 observations only, partial 0.5 start (Fig. 4)
-    ini: neat-bipedal.ini
+    method: neat
+    method_params: {ini: neat-bipedal.ini, overrides: {DefaultGenome: {num_inputs: 24}}}
     task: bipedal
     budget: bipedal
     inputs: {scheme: plain, n_inputs: 24}
-    neat: {DefaultGenome: {num_inputs: 24}}
   bipedal_random_100:
     description: BipedalWalker-v3, 24 observations + 76 random inputs, partial 0.5 start (Fig. 4)
-    ini: neat-bipedal.ini
+    method: neat
+    method_params: {ini: neat-bipedal.ini, overrides: {DefaultGenome: {num_inputs: 100}}}
     task: bipedal
     budget: bipedal
     inputs: {scheme: random, n_inputs: 100}
-    neat: {DefaultGenome: {num_inputs: 100}}
   bipedal_esnonly_100:
     description: BipedalWalker-v3, 100 ESN read-outs only (reservoir 10), partial 0.5 start (Fig. 4)
-    ini: neat-bipedal.ini
+    method: neat
+    method_params: {ini: neat-bipedal.ini, overrides: {DefaultGenome: {num_inputs: 100}}}
     task: bipedal
     budget: bipedal
     inputs: {scheme: esn_only, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100}}
   bipedal_combined_100:
     description: BipedalWalker-v3, 24 observations + 76 ESN read-outs (reservoir 10), partial 0.5 start (Fig. 4)
-    ini: neat-bipedal.ini
+    method: neat
+    method_params: {ini: neat-bipedal.ini, overrides: {DefaultGenome: {num_inputs: 100}}}
     task: bipedal
     budget: bipedal
     inputs: {scheme: esn_combined, n_inputs: 100, reservoir: 10, spectral_radius: 0.9, connectivity: 0.1}
-    neat: {DefaultGenome: {num_inputs: 100}}
 budgets:
   # smoke: seconds-scale pipeline check; quick: the default `snakemake` (<= 15 min on 2 cores;
   # n per cell and the reasons in README.md); paper: the text's 100 runs per CartPole scenario and

@@ -7,7 +7,7 @@ import sys
 from replication.config import conditions as _conditions
 
 SCALE = config.get("scale", "quick")
-PAPER = config.get("paper_dir") or ("paper" if SCALE != "smoke" else f"results/{SCALE}/paper")
+PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 RESULTS = f"results/{STUDY}/{SCALE}"
 CONDITIONS = _conditions(STUDY, SCALE)
 CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS for k in range(len(c.chunks))]
@@ -23,9 +23,9 @@ rule all:
 _BY_NAME = {c.name: c for c in CONDITIONS}
 
 
+# A trial job reruns when its condition's fingerprint (budget, parameters, the method's files
+# such as a NEAT INI, and the code of the modules it runs) changes: `params.fingerprint`.
 rule trials:
-    input:
-        ini=lambda w: str(_BY_NAME[w.condition].ini),
     output:
         f"{RESULTS}/{{condition}}/chunk_{{chunk}}.json",
     log:

@@ -20,11 +20,8 @@ Three things neat-python 2.0 does that this driver works around (see the study R
 
 from __future__ import annotations
 
-import configparser
 import contextlib
-import os
 import random
-import tempfile
 import re
 from dataclasses import dataclass, field
 from itertools import count
@@ -34,134 +31,13 @@ from typing import Any, Iterator, Mapping, Sequence
 import neat
 import numpy as np
 
+from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.neat_config import (ConfigError, SpawnFixReproduction, load_config,
+                                                validate_ini)
+from replication.nets.neat_compile import CompiledPopulation, compile_population
 
-class ConfigError(ValueError):
-    """A NEAT INI file that neat-python would reject or, worse, silently misread."""
-
-
-def _expected_keys() -> dict[str, set[str]]:
-    """Every key of every section neat-python 2.0 reads (missing ones it may default)."""
-    genes = (neat.genes.DefaultNodeGene.get_config_params()
-             + neat.genes.DefaultConnectionGene.get_config_params())
-    genome_keys = {p.name for p in genes} | {
-        "num_inputs", "num_outputs", "num_hidden", "feed_forward",
-        "compatibility_disjoint_coefficient", "compatibility_weight_coefficient",
-        "conn_add_prob", "conn_delete_prob", "node_add_prob", "node_delete_prob",
-        "single_structural_mutation", "structural_mutation_surer", "initial_connection",
-    }
-    return {
-        "NEAT": {"pop_size", "fitness_criterion", "fitness_threshold", "reset_on_extinction",
-                 "no_fitness_termination"},
-        "DefaultGenome": genome_keys,
-        "DefaultSpeciesSet": {"compatibility_threshold"},
-        "DefaultStagnation": {"species_fitness_func", "max_stagnation", "species_elitism"},
-        "DefaultReproduction": {"elitism", "survival_threshold", "min_species_size"},
-    }
-
-
-def validate_ini(path: str | Path) -> None:
-    """Fail with one clear message if the INI is missing, malformed, misspelled or incomplete.
-
-    neat-python ignores unknown ``[DefaultGenome]`` keys, fills several missing keys with
-    defaults (some as the truthy string ``'false'``) and reads ``value  # comment`` as part of
-    the value; every one of these is an error here.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"{path}: NEAT config file not found")
-    parser = configparser.ConfigParser(interpolation=None)
-    try:
-        parser.read(path)
-    except configparser.Error as exc:
-        raise ConfigError(f"{path}: malformed INI: {exc}".replace("\n", " ")) from exc
-    expected = _expected_keys()
-    problems = []
-    for section, keys in expected.items():
-        if not parser.has_section(section):
-            problems.append(f"missing section [{section}]")
-            continue
-        given = set(parser.options(section))
-        for key in sorted(given - keys):
-            why = (" (seeds come from the trial's SeedSequence, not the INI)"
-                   if (section, key) == ("NEAT", "seed") else "")
-            problems.append(f"[{section}] unknown key {key!r}{why}")
-        for key in sorted(keys - given):
-            problems.append(f"[{section}] missing key {key!r} (neat-python would default it silently)")
-        for key in sorted(given):
-            if re.search(r"\s[#;]", parser.get(section, key)):
-                problems.append(f"[{section}] {key}: inline comment in value")
-    for section in parser.sections():
-        if section not in expected:
-            problems.append(f"unknown section [{section}]")
-    if problems:
-        raise ConfigError(f"{path}: " + "; ".join(problems))
-
-
-def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | None = None) -> neat.Config:
-    """Validate and load a neat-python config; its reproduction is :class:`SpawnFixReproduction`.
-
-    ``overrides`` ({section: {key: value}}) replace values of keys the INI already has (a
-    study varies e.g. ``num_inputs`` and ``initial_connection`` over one INI); neat-python still
-    parses the result, from a temporary copy of the INI.
-    """
-    validate_ini(path)
-    source = Path(path)
-    tmp = None
-    if overrides:
-        parser = configparser.ConfigParser(interpolation=None)
-        parser.read(source)
-        for section, values in overrides.items():
-            for key, value in values.items():
-                if not parser.has_option(section, key):
-                    raise ConfigError(f"{path}: override of [{section}] {key!r}: no such key in the INI")
-                parser.set(section, key, str(value))
-        fd, tmp = tempfile.mkstemp(suffix=".ini", prefix="neat-")
-        with os.fdopen(fd, "w") as f:
-            parser.write(f)
-        source = Path(tmp)
-    try:
-        config = neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
-                             neat.DefaultStagnation, str(source))
-    except Exception as exc:  # neat-python raises bare Exception/RuntimeError/NameError
-        raise ConfigError(f"{path}: neat-python rejected the config: {exc}") from exc
-    finally:
-        if tmp:
-            os.unlink(tmp)
-    config.reproduction_type = SpawnFixReproduction
-    return config
-
-
-class SpawnFixReproduction(neat.DefaultReproduction):
-    """neat-python's reproduction with the spawn-count adjustment repaired (see module doc)."""
-
-    def __init__(self, config, reporters, stagnation) -> None:
-        super().__init__(config, reporters, stagnation)
-        self.spawn_fixes = 0
-
-    def _adjust_spawn_exact(self, spawn_amounts, pop_size, min_species_size):
-        total = sum(spawn_amounts)
-        if total <= pop_size:
-            return super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
-        if len(spawn_amounts) * min_species_size > pop_size:
-            return super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
-        amounts = list(spawn_amounts)
-        order = sorted(range(len(amounts)), key=lambda i: amounts[i], reverse=True)
-        remaining, passes = total - pop_size, 0
-        while remaining > 0:  # one pass = neat-python's loop; repeat while a pass removes some
-            removed = 0
-            for idx in order:
-                if remaining > 0 and amounts[idx] > min_species_size:
-                    amounts[idx] -= 1
-                    remaining -= 1
-                    removed += 1
-            passes += 1
-            if removed == 0:
-                break
-        if passes > 1:
-            self.spawn_fixes += 1  # neat-python 2.0 would have raised here
-        if sum(amounts) != pop_size:
-            raise RuntimeError(f"cannot match pop_size={pop_size} with min_species_size={min_species_size}")
-        return amounts
+__all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "genome_from_dict",
+           "genome_to_dict", "load_config", "validate_ini"]
 
 
 def _peek(counter: count) -> int:
@@ -170,18 +46,7 @@ def _peek(counter: count) -> int:
 
 
 @dataclass
-class GenerationStats:
-    """What one generation looked like (higher fitness is better)."""
-
-    best: float
-    mean: float
-    std: float
-    n_species: int
-    solved: bool
-
-
-@dataclass
-class Neat:
+class NeatPopulation:
     """neat-python driven one generation at a time: ``ask`` the genomes, ``tell`` their fitness."""
 
     config: neat.Config
@@ -222,9 +87,7 @@ class Neat:
     def tell(self, fitness: Sequence[float]) -> GenerationStats:
         """Assign fitness to the genomes of ``ask``; reproduce unless the threshold is reached."""
         genomes = self.ask()
-        fit = np.asarray(fitness, dtype=np.float64)
-        if fit.shape != (len(genomes),) or not np.all(np.isfinite(fit)):
-            raise ValueError(f"need {len(genomes)} finite fitness values, got shape {fit.shape}")
+        fit = check_fitness(fitness, len(genomes))
         for g, f in zip(genomes, fit):
             g.fitness = float(f)
         best = max(genomes, key=lambda g: g.fitness)  # first of the maxima, as neat-python
@@ -270,7 +133,7 @@ class Neat:
         }
 
     @classmethod
-    def from_state(cls, config: neat.Config, state: dict) -> "Neat":
+    def from_state(cls, config: neat.Config, state: dict) -> "NeatPopulation":
         """Rebuild a driver from :meth:`state_dict` on a config freshly loaded from the INI."""
         obj = cls.__new__(cls)
         obj.config, obj.seed = config, state["seed"]
@@ -292,3 +155,166 @@ class Neat:
         obj.best_genome, obj._rstate = state["best_genome"], state["random_state"]
         obj.extinctions = state["extinctions"]
         return obj
+
+
+def genome_to_dict(genome, genome_config) -> dict:
+    """A neat-python genome as plain JSON-able data (every gene attribute, innovations kept)."""
+    return {
+        "key": genome.key,
+        "fitness": genome.fitness,
+        "nodes": [{"key": k, **{a.name: getattr(n, a.name) for a in n._gene_attributes}}
+                  for k, n in sorted(genome.nodes.items())],
+        "connections": [{"in": c.key[0], "out": c.key[1], "innovation": c.innovation,
+                         "weight": c.weight, "enabled": bool(c.enabled)}
+                        for _, c in sorted(genome.connections.items())],
+        "num_inputs": genome_config.num_inputs,
+    }
+
+
+def genome_from_dict(data: dict):
+    """The neat-python ``DefaultGenome`` of :func:`genome_to_dict` (fresh objects, canonical pickle)."""
+    genome = neat.DefaultGenome(data["key"])
+    genome.fitness = data["fitness"]
+    for n in data["nodes"]:
+        gene = neat.genes.DefaultNodeGene(n["key"])
+        for name, value in n.items():
+            if name != "key":
+                setattr(gene, name, value)
+        genome.nodes[n["key"]] = gene
+    for c in data["connections"]:
+        gene = neat.genes.DefaultConnectionGene((c["in"], c["out"]), innovation=c["innovation"])
+        gene.weight, gene.enabled = c["weight"], c["enabled"]
+        genome.connections[gene.key] = gene
+    return genome
+
+
+_SCALAR = {"type": ["string", "number", "boolean"]}
+_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnation",
+             "DefaultReproduction")
+
+
+class Neat(Algorithm):
+    """NEAT as a method of the runner: :class:`NeatPopulation` plus batched compilation.
+
+    ``method_params``: ``ini`` (the neat-python INI, relative to the study folder; the real
+    configuration) and ``overrides`` ({section: {key: value}} replacing keys the INI has). One
+    generation is one neat-python generation; ``ask`` compiles the population into one
+    :class:`~replication.nets.neat_compile.CompiledPopulation`.
+    """
+
+    name = "neat"
+    params_schema = {
+        "type": "object", "additionalProperties": False, "required": ["ini"],
+        "properties": {
+            "ini": {"type": "string", "pattern": r"\.ini$"},
+            "overrides": {"type": "object", "additionalProperties": False,
+                          "properties": {s: {"type": "object", "additionalProperties": _SCALAR}
+                                         for s in _SECTIONS}},
+        },
+    }
+
+    def __init__(self, setup: Setup, population: NeatPopulation) -> None:
+        self.setup, self.population = setup, population
+        self._net: CompiledPopulation | None = None
+
+    # -- configuration ----------------------------------------------------------------------
+    @staticmethod
+    def _config(params: Mapping[str, Any], base_dir: Path) -> neat.Config:
+        return load_config(Path(base_dir) / params["ini"], params.get("overrides"))
+
+    @classmethod
+    def check(cls, params: Mapping[str, Any], base_dir: Path) -> None:
+        """The INI (with its overrides) is valid and neat-python parses it."""
+        cls._config(params, base_dir)
+
+    @classmethod
+    def io_sizes(cls, params: Mapping[str, Any], base_dir: Path) -> tuple[int, int]:
+        """``num_inputs`` and ``num_outputs`` of the INI (with overrides)."""
+        gc = cls._config(params, base_dir).genome_config
+        return gc.num_inputs, gc.num_outputs
+
+    @classmethod
+    def fingerprint_data(cls, params: Mapping[str, Any], base_dir: Path) -> str:
+        """The INI's text: editing the INI reruns the trials that use it."""
+        return (Path(base_dir) / params["ini"]).read_text()
+
+    @classmethod
+    def _checked_config(cls, setup: Setup) -> neat.Config:
+        config = cls._config(setup.params, setup.base_dir)
+        gc = config.genome_config
+        if (gc.num_inputs, gc.num_outputs) != (setup.n_inputs, setup.n_outputs):
+            raise ConfigError(
+                f"{setup.params['ini']}: num_inputs/num_outputs = {gc.num_inputs}/{gc.num_outputs}, "
+                f"but the task gives {setup.n_inputs} inputs and takes {setup.n_outputs} outputs")
+        return config
+
+    @classmethod
+    def create(cls, setup: Setup, rng: np.random.Generator) -> "Neat":
+        """A new population; neat-python's ``random`` is seeded from ``rng``."""
+        config = cls._checked_config(setup)
+        return cls(setup, NeatPopulation(config, int(rng.integers(2**63))))
+
+    @classmethod
+    def from_state(cls, setup: Setup, state: dict) -> "Neat":
+        """Continue a run on a config rebuilt from the INI (never unpickled, see module doc)."""
+        return cls(setup, NeatPopulation.from_state(cls._checked_config(setup), state))
+
+    # -- ask / tell -------------------------------------------------------------------------
+    @property
+    def generation(self) -> int:  # type: ignore[override]
+        """neat-python's generation counter."""
+        return self.population.generation
+
+    @property
+    def config(self) -> neat.Config:
+        """The neat-python config the population runs on."""
+        return self.population.config
+
+    def ask(self) -> CompiledPopulation:
+        """The population, compiled (genomes in ascending key order)."""
+        self._net = compile_population(self.population.ask(), self.config.genome_config)
+        return self._net
+
+    def tell(self, fitness: np.ndarray) -> GenerationStats:
+        """neat-python's reproduction and speciation; the best genome's size from the compiled net."""
+        net = self._net if self._net is not None else self.ask()
+        stats = self.population.tell(fitness)
+        b = int(np.argmax(np.asarray(fitness, dtype=np.float64)))
+        stats.best_nodes = int(net.n_hidden[b] + net.n_outputs)
+        stats.best_connections = int(net.n_connections[b])
+        self._net = None
+        return stats
+
+    def state_dict(self) -> dict:
+        """The population's state (the config is rebuilt, never pickled)."""
+        return self.population.state_dict()
+
+    # -- the champion ------------------------------------------------------------------------
+    def champion_controller(self) -> CompiledPopulation:
+        """The best genome so far, compiled."""
+        return compile_population([self.population.best_genome], self.config.genome_config)
+
+    def champion(self) -> dict:
+        """Fitness, size (nodes = hidden + outputs, as neat-python's ``size``) and the genome."""
+        net = self.champion_controller()
+        champ = self.population.best_genome
+        return {"fitness": champ.fitness, "nodes": int(net.n_hidden[0] + net.n_outputs),
+                "connections": int(net.n_connections[0]),
+                "genome": genome_to_dict(champ, self.config.genome_config)}
+
+    def summary(self) -> dict:
+        """Hidden nodes and inputs used by the champion; how often neat-python needed fixing."""
+        net = self.champion_controller()
+        return {"hidden": int(net.n_hidden[0]),
+                "inputs_used": [int(i) for i in np.flatnonzero(net.input_used[0])],
+                "spawn_fixes": self.population.reproduction.spawn_fixes,
+                "extinctions": self.population.extinctions}
+
+    def artifacts(self) -> dict[str, bytes]:
+        """The champion as a neat-python genome pickle, rebuilt from JSON so its bytes are canonical."""
+        import json
+        import pickle
+
+        data = json.loads(json.dumps(genome_to_dict(self.population.best_genome,
+                                                    self.config.genome_config)))
+        return {".genome.pkl": pickle.dumps(genome_from_dict(data), protocol=5)}

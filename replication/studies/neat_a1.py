@@ -11,7 +11,7 @@ from scipy import stats as sps
 from replication import figures
 from replication import stats as st
 from replication.report import claim_row, claims_table, write_table
-from replication.trial import atomic_write
+from replication.atomic import atomic_write
 
 STUDY = "neat_a1"
 INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "pole angular velocity"}
@@ -27,14 +27,14 @@ def winners_table(trials: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame({
         "seed": trials.seed, "solved": trials.solved, "generations": trials.generations,
         "num_n": trials.nodes, "num_c": trials.connections,
-        "bias": [_output_bias(g) for g in trials.genome],
+        "bias": [_output_bias(c["genome"]) for c in trials.champion],
     })
 
 
 def input_weights(trials: pd.DataFrame) -> pd.DataFrame:
     """Every enabled connection leaving an input pin in the winners (the source's Fig. 4 data)."""
     rows = [{"seed": t.seed, "input": c["in"], "input_name": INPUT_NAMES[c["in"]], "weight": c["weight"]}
-            for t in trials.itertuples() for c in t.genome["connections"]
+            for t in trials.itertuples() for c in t.champion["genome"]["connections"]
             if c["enabled"] and c["in"] < 0]
     return pd.DataFrame(rows, columns=["seed", "input", "input_name", "weight"])
 
@@ -220,7 +220,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                  "detail": "CartPole and NEAT settings as given (INI files); A1 from pybullet_data's a1.urdf "
                            "compiled by MuJoCo instead of mujoco_menagerie's MJCF (not downloadable here); "
                            "reward weights, episode length and the radical settings are not given (README.md)"})
-    fixes = sum(int(results[k][0].spawn_fixes.gt(0).sum()) for k in results)
+    fixes = sum(int(results[k][0].spawn_fixes.gt(0).sum()) for k in results
+                if "spawn_fixes" in results[k][0])
     claims = claims_table(STUDY, rows)
     write_table(claims, out / "claims")
     pipeline = ""
@@ -244,4 +245,23 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
              "against the source's unspecified 'many generations', on pybullet's A1 URDF instead of "
              "mujoco_menagerie's model, with reward weights the source does not give; neat-python 2.0 "
              "(innovation numbers, deterministic speciation order, the spawn-count fix) replaces 0.92.")
+    if "cartpole_cmaes" in results:
+        notes += "\n\n" + cmaes_baseline(results["cartpole_cmaes"][0], results["cartpole_plain"][0], out)
     atomic_write(out / "notes.md", notes + "\n")
+
+
+def cmaes_baseline(cmaes: pd.DataFrame, plain: pd.DataFrame, out: Path) -> str:
+    """Baseline beyond the source: CMA-ES on a linear policy vs NEAT at equal fitness evaluations."""
+    both = pd.concat([plain.assign(method="neat"), cmaes.assign(method="cmaes")])
+    table = both[["method", "seed", "solved", "generations", "evaluations", "connections"]]
+    write_table(table, out / "tables" / "cartpole_cmaes_baseline")
+    ok = {m: table[(table.method == m) & table.solved].evaluations for m in ("neat", "cmaes")}
+    text = (f"**Baseline beyond the source (not in Ono 2023):** CMA-ES (pycma) on the 5 weights of "
+            f"a linear CartPole policy, same fitness and threshold as `cartpole_plain`: "
+            f"{len(ok['cmaes'])} of {int((table.method == 'cmaes').sum())} runs solve, median "
+            f"{ok['cmaes'].median():g} fitness evaluations (NEAT: {len(ok['neat'])} of "
+            f"{int((table.method == 'neat').sum())}, median {ok['neat'].median():g})")
+    if len(ok["cmaes"]) >= 2 and len(ok["neat"]) >= 2:
+        r = st.mann_whitney(ok["cmaes"], ok["neat"])
+        text += f"; two-sided Mann-Whitney on evaluations of solved runs p = {r.p:.3g}, A12 = {r.a12:.2f}"
+    return text + ". Table: `tables/cartpole_cmaes_baseline`."

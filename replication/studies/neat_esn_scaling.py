@@ -9,7 +9,6 @@ them at the cap (see ``at_common_cap``). ``bench`` prints the per-generation cos
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -17,11 +16,14 @@ import pandas as pd
 
 from replication import figures
 from replication import stats as st
-from replication.config import EXPERIMENTS, load_study
+from replication.config import EXPERIMENTS, read_study
 from replication.report import claims_table, write_table
 
 STUDY = "neat_esn_scaling"
 N_OBS = {"cartpole": 4, "bipedal": 24}
+#: outputs holding wall-clock seconds: shown beside a rerun, never compared (replication.compare)
+WALL_CLOCK = ("tables/generation_times.*", "tables/generation_time_ratio.*", "figures/generation_times.*")
+WALL_CLOCK_CLAIMS = ("generation_times",)
 IC_LABEL = {"unconnected": "unconnected", "full_direct": "full", "partial_direct 0.5": "partial 0.5"}
 IC_ORDER = ["unconnected", "partial 0.5", "full"]
 SCHEME_LABEL = {"plain": "plain", "random": "random", "esn_combined": "ESN-combined",
@@ -35,11 +37,11 @@ def condition_table(scale: str) -> pd.DataFrame:
     Read from the validated config in one pass (``config.conditions`` re-reads the file once
     per condition, which takes seconds for this study's 64 conditions).
     """
-    raw = load_study(STUDY)
+    raw = read_study(STUDY)
     rows = []
     for name, c in raw["conditions"].items():
         inputs, budget = c["inputs"], raw["budgets"][scale][c["budget"]]
-        ic = c.get("neat", {}).get("DefaultGenome", {}).get(
+        ic = c["method_params"].get("overrides", {}).get("DefaultGenome", {}).get(
             "initial_connection", "partial_direct 0.5" if c["task"] == "bipedal" else "unconnected")
         rows.append({"condition": name, "task": c["task"], "scheme": inputs["scheme"],
                      "n_inputs": int(inputs["n_inputs"]), "initial_connection": IC_LABEL[ic],
@@ -266,68 +268,3 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     table = claims_table(STUDY, rows)
     write_table(table, out / "claims")
     (out / "notes.md").write_text(claims.notes(runs, scale) + "\n")
-
-
-# --------------------------------------------------------------------------- benchmark
-def bench(quick: bool = False) -> dict:
-    """Per-generation cost split at 4 and 500 inputs (250 genomes, one 500-step episode each).
-
-    Timed directly: ``compile_population``; the input scheme's ``__call__`` (random extras;
-    an ESN with reservoir 10); the batched forward pass; ``cartpole._advance``; and one
-    ``Neat.tell`` (neat-python's reproduction and speciation). Per-step costs are timed over
-    ``steps`` steps and scaled to 500 (every individual alive all episode: an upper bound).
-    """
-    from replication.algorithms.neat import Neat, load_config
-    from replication.nets.neat_compile import compile_population
-    from replication.tasks import cartpole
-    from replication.tasks.inputs import make_input_scheme
-
-    ini = EXPERIMENTS / STUDY / "neat-cartpole.ini"
-    steps, reps = (50, 1) if quick else (500, 3)
-    res: dict = {"steps_timed": steps, "reproductions_timed": reps}
-    for n in (4, 500):
-        for ic in ("unconnected", "full_direct"):
-            config = load_config(ini, {"DefaultGenome": {"num_inputs": n, "initial_connection": ic}})
-            config.no_fitness_termination = True
-            algo = Neat(config, 0)
-            rng = np.random.default_rng(0)
-            t0 = time.perf_counter()
-            net = compile_population(algo.ask(), config.genome_config)
-            t_compile = time.perf_counter() - t0
-            rand = make_input_scheme("random" if n > 4 else "plain", 4, n, rng)
-            esn = make_input_scheme("esn_combined" if n > 4 else "esn_only", 4, n, rng)
-            for scheme in (rand, esn):
-                scheme.reset((net.n_individuals, 1), rng)
-            s = np.ascontiguousarray(np.moveaxis(cartpole.reset_states(rng, (net.n_individuals, 1)), -1, 0))
-            t = dict.fromkeys(("random_inputs", "esn", "forward", "environment"), 0.0)
-            for _ in range(steps):
-                obs = np.moveaxis(s, 0, -1)
-                a = time.perf_counter()
-                x = rand(obs)
-                b = time.perf_counter()
-                esn(obs)
-                c = time.perf_counter()
-                out = net.forward(x)
-                d = time.perf_counter()
-                cartpole._advance(s, np.where(out[..., 0] > 0.0, 10.0, -10.0))
-                s[:, np.abs(s[0]) > 2.4] = 0.0  # keep failed carts in range; the cost is the step
-                e = time.perf_counter()
-                for k, v in zip(t, (b - a, c - b, d - c, e - d)):
-                    t[k] += v
-            t_tell = 0.0
-            for _ in range(reps):  # reproduction of random fitness values: the cost, not the search
-                fitness = rng.uniform(0, 500, len(algo.ask()))
-                a = time.perf_counter()
-                algo.tell(fitness)
-                t_tell += (time.perf_counter() - a) / reps
-            key = f"{n}in_{IC_LABEL[ic].split()[0]}"
-            scaled = {k: v * 500 / steps for k, v in t.items()}
-            for k, v in scaled.items():
-                res[f"{key}_{k}_s"] = v
-            res[f"{key}_compile_s"] = t_compile
-            res[f"{key}_reproduction_s"] = t_tell
-            res[f"{key}_total_random_s"] = (t_compile + t_tell + scaled["random_inputs"] + scaled["forward"]
-                                            + scaled["environment"])
-    for ic in ("unconnected", "full"):
-        res[f"ratio_500_to_4_{ic}"] = res[f"500in_{ic}_total_random_s"] / res[f"4in_{ic}_total_random_s"]
-    return res

@@ -48,7 +48,7 @@ import pybullet_data
 from gymnasium import spaces
 from mujoco import batch as mjbatch
 
-from replication.tasks.base import BatchController, Evaluation, LinearController
+from replication.tasks.base import BatchController, Evaluation, LinearController, TaskSpec
 
 ENV_ID = "replication/A1-v0"
 FRAME_SKIP = 5
@@ -334,3 +334,12 @@ def steps_per_second(n_robots: int = 256, n_steps: int = 200, threads: int = 1) 
         "physics_steps_per_s": ev.steps * FRAME_SKIP / wall,
         "single_env_steps_per_s": n_steps / env_wall,
     }
+
+
+TASK = TaskSpec(
+    name="a1", n_obs=N_OBS, n_out=N_ACT, evaluate=evaluate, env_id=ENV_ID,
+    params_schema={"type": "object", "additionalProperties": False,
+                   "properties": {"alpha": {"type": "number", "minimum": 0},
+                                  "omega": {"type": "number", "minimum": 0}}},
+    description="MuJoCo Unitree A1 (pybullet_data's a1.urdf), forward reward - control cost",
+)

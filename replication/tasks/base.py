@@ -9,7 +9,7 @@ stateful input pipelines (an echo state network, random extra inputs) start from
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Callable, Protocol
 
 import numpy as np
 
@@ -54,3 +54,23 @@ class LinearController:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return np.einsum("pej,pkj->pek", obs, self.weights) + self.bias[:, None, :]
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """What a task module declares (as ``TASK``) so the runner can use it without knowing it.
+
+    ``evaluate(controller, rng, n_episodes, **task_params[, max_steps=...])`` scores a whole
+    population (``controller.n_individuals``) on ``n_episodes`` episodes drawn from ``rng`` and
+    returns an :class:`Evaluation`; ``max_steps`` is passed only when the budget sets it.
+    ``params_schema`` is the JSON schema of the condition's ``task_params`` (an object schema
+    with ``additionalProperties: false``), ``env_id`` the gymnasium id of the one-episode env.
+    """
+
+    name: str
+    n_obs: int
+    n_out: int
+    evaluate: Callable[..., Evaluation]
+    params_schema: dict
+    env_id: str | None = None
+    description: str = ""

@@ -29,7 +29,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.envs.box2d import bipedal_walker as _bw
 
-from replication.tasks.base import BatchController, Evaluation
+from replication.tasks.base import BatchController, Evaluation, TaskSpec
 
 ENV_ID = "BipedalWalker-v3"
 N_OBS = 24
@@ -147,3 +147,10 @@ def evaluate_env_reference(
         return total, steps
     finally:
         env.close()
+
+
+TASK = TaskSpec(
+    name="bipedal", n_obs=N_OBS, n_out=N_ACT, evaluate=evaluate, env_id=ENV_ID,
+    params_schema={"type": "object", "additionalProperties": False, "properties": {}},
+    description="gymnasium BipedalWalker-v3 (Box2D), fitness = mean return",
+)

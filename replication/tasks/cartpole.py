@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from replication.tasks.base import BatchController, Evaluation
+from replication.tasks.base import BatchController, Evaluation, TaskSpec
 
 GRAVITY = 9.8
 MASSCART = 1.0
@@ -118,3 +118,11 @@ def evaluate(
     """Evaluate a population on fresh episodes drawn from ``rng``; fitness = mean return."""
     states = reset_states(rng, (controller.n_individuals, n_episodes))
     return rollout(controller, states, rng, alpha=alpha, max_steps=max_steps)
+
+
+TASK = TaskSpec(
+    name="cartpole", n_obs=N_OBS, n_out=1, evaluate=evaluate, env_id="CartPole-v1",
+    params_schema={"type": "object", "additionalProperties": False,
+                   "properties": {"alpha": {"type": "number", "minimum": 0}}},
+    description="CartPole-v1, batched; fitness = steps balanced - alpha * sum |x| (Ono 2023, Eq. 2)",
+)

@@ -148,6 +148,32 @@ def _build_esn(
     )
 
 
+def check_input_scheme(name: str, n_obs: int, n_inputs: int, **esn_params: Any) -> dict[str, Any]:
+    """Validate a scheme's sizes and parameters without building it; returns the ESN parameters.
+
+    The config loader calls this when the workflow is parsed, so a bad combination fails there."""
+    if name not in SCHEMES:
+        raise ValueError(f"scheme must be one of {SCHEMES}, got {name!r}")
+    n_obs = _positive_int(n_obs, "n_obs")
+    n_inputs = _positive_int(n_inputs, "n_inputs")
+    if name in ("plain", "random"):
+        _esn_params(name, esn_params, {})
+        if name == "plain" and n_inputs != n_obs:
+            raise ValueError(f"n_inputs must equal n_obs={n_obs} for scheme 'plain', got {n_inputs}")
+        if name == "random" and n_inputs < n_obs:
+            raise ValueError(f"n_inputs must be >= n_obs={n_obs} for scheme 'random', got {n_inputs}")
+        return {}
+    if name == "esn_reduction":
+        p = _esn_params(name, esn_params, _REDUCTION_DEFAULTS)
+        if _positive_int(p["raw_inputs"], "raw_inputs") < n_obs:
+            raise ValueError(f"raw_inputs must be >= n_obs={n_obs}, got {p['raw_inputs']}")
+        return p
+    p = _esn_params(name, esn_params, _ESN_DEFAULTS)
+    if name == "esn_combined" and n_inputs <= n_obs:
+        raise ValueError(f"n_inputs must be > n_obs={n_obs} for scheme 'esn_combined', got {n_inputs}")
+    return p
+
+
 def make_input_scheme(
     name: str, n_obs: int, n_inputs: int, rng: np.random.Generator, **esn_params: Any
 ) -> InputScheme:
@@ -156,39 +182,16 @@ def make_input_scheme(
     ``esn_params``: ``reservoir``, ``spectral_radius``, ``connectivity``, ``input_scaling`` for
     the ESN schemes, plus ``raw_inputs`` for ``esn_reduction``; ``plain`` and ``random`` take none.
     """
-    if name not in SCHEMES:
-        raise ValueError(f"scheme must be one of {SCHEMES}, got {name!r}")
-    n_obs = _positive_int(n_obs, "n_obs")
-    n_inputs = _positive_int(n_inputs, "n_inputs")
+    p = check_input_scheme(name, n_obs, n_inputs, **esn_params)
     if name == "plain":
-        _esn_params(name, esn_params, {})
-        if n_inputs != n_obs:
-            raise ValueError(
-                f"n_inputs must equal n_obs={n_obs} for scheme 'plain', got {n_inputs}"
-            )
         return PlainInputs(n_obs, n_inputs)
     if name == "random":
-        _esn_params(name, esn_params, {})
-        if n_inputs < n_obs:
-            raise ValueError(
-                f"n_inputs must be >= n_obs={n_obs} for scheme 'random', got {n_inputs}"
-            )
         return RandomInputs(n_obs, n_inputs)
     if name == "esn_combined":
-        p = _esn_params(name, esn_params, _ESN_DEFAULTS)
-        if n_inputs <= n_obs:
-            raise ValueError(
-                f"n_inputs must be > n_obs={n_obs} for scheme 'esn_combined', got {n_inputs}"
-            )
         return EsnInputs(n_obs, n_inputs, _build_esn(n_obs, n_inputs - n_obs, p, rng), True)
     if name == "esn_only":
-        p = _esn_params(name, esn_params, _ESN_DEFAULTS)
         return EsnInputs(n_obs, n_inputs, _build_esn(n_obs, n_inputs, p, rng), False)
-    p = _esn_params(name, esn_params, _REDUCTION_DEFAULTS)  # esn_reduction
-    raw = _positive_int(p["raw_inputs"], "raw_inputs")
-    if raw < n_obs:
-        raise ValueError(f"raw_inputs must be >= n_obs={n_obs}, got {raw}")
-    return EsnReductionInputs(n_obs, n_inputs, _build_esn(raw, n_inputs, p, rng))
+    return EsnReductionInputs(n_obs, n_inputs, _build_esn(p["raw_inputs"], n_inputs, p, rng))
 
 
 class Network(Protocol):

@@ -1,4 +1,4 @@
-"""Benchmarks (printed figures, never timed tests) and the serial reference pipeline.
+"""neat_a1 benchmark (printed figures, never a timed test) and the serial reference pipeline.
 
 ``serial_cartpole_trial`` is the usual way to run neat-python on CartPole: ``Population.run``
 with an evaluation function that builds ``FeedForwardNetwork`` per genome and steps
@@ -40,7 +40,7 @@ def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: flo
     import neat
 
     from replication.tasks.cartpole import reset_states
-    from replication.trial import STREAM_EVAL, STREAM_NEAT, seed_sequence, stream
+    from replication.trial import STREAM_EVAL, STREAM_METHOD, seed_sequence, stream
 
     config = neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
                          neat.DefaultStagnation, str(ini))
@@ -57,7 +57,7 @@ def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: flo
             env.unwrapped.state = starts[j, 0].copy()
             genome.fitness = _serial_episode(net, env, starts[j, 0].astype(np.float32), alpha)
 
-    pop = neat.Population(config, seed=int(stream(root, STREAM_NEAT).integers(2**63)))
+    pop = neat.Population(config, seed=int(stream(root, STREAM_METHOD).integers(2**63)))
     try:
         winner = pop.run(eval_genomes, max_generations)
     except RuntimeError as exc:  # neat-python's spawn-count bug (see algorithms/neat.py)
@@ -73,14 +73,14 @@ def _time_neat_cartpole(n_generations: int, seed: int = 0) -> dict:
     import gymnasium as gym
     import neat
 
-    from replication.algorithms.neat import Neat, load_config
+    from replication.algorithms.neat import NeatPopulation, load_config
     from replication.nets.neat_compile import compile_population
     from replication.tasks import cartpole
 
     ini = EXPERIMENTS / "neat_a1" / "neat-cartpole.ini"
     config = load_config(ini)
     config.no_fitness_termination = True  # keep evolving: time many generations alike
-    algo = Neat(config, seed)
+    algo = NeatPopulation(config, seed)
     env = gym.make("CartPole-v1")
     rng = np.random.default_rng(seed)
     t_batch = t_serial = t_repro = 0.0
@@ -102,7 +102,7 @@ def _time_neat_cartpole(n_generations: int, seed: int = 0) -> dict:
             "batched_gen_per_s": n / (t_batch + t_repro), "serial_gen_per_s": n / (t_serial + t_repro)}
 
 
-def bench_neat_a1(quick: bool = False) -> dict:
+def run(quick: bool = False) -> dict:
     """Batched vs serial NEAT CartPole generations per second; A1 env steps per second."""
     from replication.tasks import a1
 
@@ -113,23 +113,6 @@ def bench_neat_a1(quick: bool = False) -> dict:
     res["speedup_ceiling"] = (res["serial_eval_s"] + res["reproduction_s"]) / res["reproduction_s"]
     a1_speed = a1.steps_per_second(n_robots=64 if quick else 256, n_steps=50 if quick else 200)
     res.update({f"a1_{k}": v for k, v in a1_speed.items()})
-    return res
-
-
-def run_benchmark(study: str, quick: bool = False) -> dict:
-    """Print a study's speed figures."""
-    benches = {"neat_a1": bench_neat_a1}
-    try:
-        from replication.studies.neat_esn_scaling import bench as esn_bench
-        benches["neat_esn_scaling"] = esn_bench
-    except ImportError:
-        pass
-    if study not in benches:
-        raise ValueError(f"no benchmark for study {study!r}; known: {', '.join(benches)}")
-    res = benches[study](quick=quick)
-    width = max(len(k) for k in res)
-    for k, v in res.items():
-        print(f"{k:<{width}}  {v:.4g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
     return res
 
 
@@ -147,7 +130,7 @@ def batched_vs_serial(seeds: list[int], max_generations: int = 1000) -> "pd.Data
     with tempfile.TemporaryDirectory() as tmp:
         for seed in seeds:
             b = run_trial(cond, seed, Path(tmp), log=lambda m: None)
-            s = serial_cartpole_trial(cond.ini, seed, max_generations)
+            s = serial_cartpole_trial(cond.base_dir / cond.method_params["ini"], seed, max_generations)
             rows.append({"seed": seed, "pipeline": "batched", "generations": b["generations"],
                          "solved": b["solved"], "nodes": b["nodes"], "connections": b["connections"]})
             rows.append({"seed": seed, "pipeline": "serial", "generations": s.get("generations"),
