@@ -16,7 +16,7 @@ PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
-STUDIES = ["neat_a1", "neat_esn_scaling"]
+STUDIES = ["neat_a1", "neat_esn_scaling", "neat_sane_gathering"]
 PY = sys.executable
 
 
@@ -40,6 +40,16 @@ module neat_esn_scaling:
 use rule * from neat_esn_scaling as neat_esn_scaling_*
 
 
+module neat_sane_gathering:
+    snakefile:
+        "experiments/neat_sane_gathering/Snakefile"
+    config:
+        config
+
+
+use rule * from neat_sane_gathering as neat_sane_gathering_*
+
+
 rule all:
     default_target: True
     input:
@@ -56,6 +66,11 @@ rule neat_a1:
 rule neat_esn_scaling:
     input:
         f"{PAPER}/neat_esn_scaling/claims.csv",
+
+
+rule neat_sane_gathering:
+    input:
+        f"{PAPER}/neat_sane_gathering/claims.csv",
 
 
 rule report:

@@ -90,6 +90,12 @@ def _budgets(args: argparse.Namespace) -> None:
     atomic_write(readme, readme.read_text().replace(old, table))
 
 
+def _settings(args: argparse.Namespace) -> None:
+    from replication.settings import write_settings
+
+    write_settings(args.study, Path(args.out))
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m replication``."""
     p = argparse.ArgumentParser(prog="python -m replication", description=__doc__.splitlines()[0])
@@ -134,6 +140,10 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--seeds", type=int, required=True)
     q.add_argument("--out", required=True)
     q.set_defaults(func=_pipeline)
+    e = sub.add_parser("settings", help="a study's settings-as-run tables (used by Snakemake)")
+    e.add_argument("study")
+    e.add_argument("--out", required=True)
+    e.set_defaults(func=_settings)
     g = sub.add_parser("budgets", help="a study's budget table (as kept in its README)")
     g.add_argument("study")
     g.add_argument("--write", action="store_true", help="update the table in the study README")

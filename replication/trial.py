@@ -138,13 +138,21 @@ def _csv(rows: list[tuple], header: tuple[str, ...]) -> str:
     return buf.getvalue()
 
 
-def _row(gen: int, totals: list[int], stats, extra_columns: tuple[str, ...]) -> tuple:
-    """One log row: the common columns, then the method's extra ones (``None`` -> empty cell)."""
+def log_columns(cond: "Condition") -> tuple[str, ...]:
+    """The columns of a trial's log: common ones, the method's extras, the task's counters."""
+    return LOG_COLUMNS + get_method(cond.method).extra_columns + get_task(cond.task).counters
+
+
+def _row(gen: int, totals: list[int], stats, extra_columns: tuple[str, ...],
+         counts: tuple[int, ...]) -> tuple:
+    """One log row: the common columns, the method's extra ones (``None`` -> empty cell), then
+    the task's failure counts of this generation."""
     unknown = set(stats.extra) - set(extra_columns)
     if unknown:
         raise ValueError(f"GenerationStats.extra has undeclared columns {sorted(unknown)}")
     return (gen, totals[0], totals[1], stats.best, stats.mean, stats.std, stats.best_nodes,
-            stats.best_connections, stats.n_species, *(stats.extra.get(c) for c in extra_columns))
+            stats.best_connections, stats.n_species, *(stats.extra.get(c) for c in extra_columns),
+            *counts)
 
 
 def run_trial(cond: "Condition", seed: int, out_dir: Path, log: Callable[[str], None] | None = None
@@ -185,7 +193,8 @@ def run_trial(cond: "Condition", seed: int, out_dir: Path, log: Callable[[str], 
         stats = algo.tell(ev.fitness)
         totals[0] += controller.n_individuals * cond.episodes
         totals[1] += int(ev.steps)
-        rows.append(_row(gen, totals, stats, method.extra_columns))
+        counts = tuple(int(np.sum(ev.terms[c])) for c in get_task(cond.task).counters)
+        rows.append(_row(gen, totals, stats, method.extra_columns, counts))
         timing.append((gen, time.perf_counter() - t0))
         solved = bool(stats.solved)
         ck = {"version": CHECKPOINT_VERSION, "trial": (cond.study, cond.name, seed, fingerprint),
@@ -213,11 +222,15 @@ def _finish(cond: "Condition", seed: int, paths: TrialPaths, algo: Algorithm, ro
         "fitness": champ["fitness"], "nodes": champ["nodes"], "connections": champ["connections"],
         "evaluations": rows[-1][1], "steps": rows[-1][2], **algo.summary(), "champion": champ,
     }
+    columns = log_columns(cond)
+    counters = get_task(cond.task).counters
+    if counters:  # failures the task caught (worst fitness given), summed over the trial
+        summary["failures"] = {c: int(sum(r[columns.index(c)] for r in rows)) for c in counters}
     if cond.test_episodes:
         test = evaluate(algo.champion_controller(), stream(root, STREAM_TEST), cond.test_episodes)
         summary["test_mean"] = float(test.returns.mean())
         summary["test_returns"] = [float(r) for r in test.returns[0]]
-    atomic_write(paths.log, _csv(rows, LOG_COLUMNS + type(algo).extra_columns))
+    atomic_write(paths.log, _csv(rows, columns))
     for suffix, data in algo.artifacts().items():
         atomic_write(paths.with_suffix(suffix), data)
     atomic_write(paths.timing, _csv(timing, ("generation", "wall_seconds")))

@@ -1,6 +1,7 @@
 # Rules shared by every study: trials in jobs of several seeds, then the study's analysis.
 # The including Snakefile sets STUDY; all paths are relative to the working directory (the
 # repository root). Each rule is a thin wrapper around `python -m replication ...`.
+import importlib.util
 import os
 import sys
 
@@ -13,6 +14,10 @@ CONDITIONS = _conditions(STUDY, SCALE)
 CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS for k in range(len(c.chunks))]
 PY = sys.executable
 EXTRA_INPUTS = [f"{RESULTS}/{name}" for name in globals().get("ANALYSE_EXTRA", [])]
+# a study with replication/settings/<study>.py gets its settings-as-run tables written by a rule
+HAS_SETTINGS = importlib.util.find_spec(f"replication.settings.{STUDY}") is not None
+if HAS_SETTINGS:
+    EXTRA_INPUTS.append(f"{RESULTS}/settings")
 
 
 rule all:
@@ -45,6 +50,22 @@ rule trials:
     shell:
         "{params.py} -m replication chunk {params.study} {wildcards.condition} --scale {params.scale}"
         " --chunk {wildcards.chunk} --out {params.out} 2> {log}"
+
+
+if HAS_SETTINGS:
+
+    rule settings:
+        output:
+            directory(f"{RESULTS}/settings"),
+        log:
+            f"{RESULTS}/logs/settings.log",
+        params:
+            py=PY,
+            study=STUDY,
+        conda:
+            "../environment.yaml"
+        shell:
+            "{params.py} -m replication settings {params.study} --out {output} 2> {log}"
 
 
 rule analyse:

@@ -15,6 +15,7 @@ if TYPE_CHECKING:  # the registry itself imports no method
 METHODS: dict[str, str] = {
     "neat": "replication.algorithms.neat:Neat",
     "cmaes": "replication.algorithms.cmaes:CmaEs",
+    "sane": "replication.algorithms.sane:Sane",
 }
 
 

@@ -16,6 +16,7 @@ TASKS: dict[str, str] = {
     "cartpole": "replication.tasks.cartpole",
     "a1": "replication.tasks.a1",
     "bipedal": "replication.tasks.bipedal",
+    "gathering": "replication.tasks.gathering",
 }
 
 

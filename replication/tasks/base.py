@@ -65,6 +65,9 @@ class TaskSpec:
     returns an :class:`Evaluation`; ``max_steps`` is passed only when the budget sets it.
     ``params_schema`` is the JSON schema of the condition's ``task_params`` (an object schema
     with ``additionalProperties: false``), ``env_id`` the gymnasium id of the one-episode env.
+    ``counters`` names entries of ``Evaluation.terms`` that count failures per individual
+    (summed over its episodes: NaN states, objects through walls); the runner logs their
+    totals per generation as extra log columns and in the trial summary.
     """
 
     name: str
@@ -74,3 +77,4 @@ class TaskSpec:
     params_schema: dict
     env_id: str | None = None
     description: str = ""
+    counters: tuple[str, ...] = ()
