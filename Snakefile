@@ -16,7 +16,7 @@ PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
-STUDIES = ["neat_a1", "neat_esn_scaling", "neat_sane_gathering"]
+STUDIES = ["neat_a1", "neat_esn_scaling", "ga_pso_robot_ball", "neat_sane_gathering"]
 PY = sys.executable
 
 
@@ -38,6 +38,16 @@ module neat_esn_scaling:
 
 
 use rule * from neat_esn_scaling as neat_esn_scaling_*
+
+
+module ga_pso_robot_ball:
+    snakefile:
+        "experiments/ga_pso_robot_ball/Snakefile"
+    config:
+        config
+
+
+use rule * from ga_pso_robot_ball as ga_pso_robot_ball_*
 
 
 module neat_sane_gathering:
@@ -66,6 +76,11 @@ rule neat_a1:
 rule neat_esn_scaling:
     input:
         f"{PAPER}/neat_esn_scaling/claims.csv",
+
+
+rule ga_pso_robot_ball:
+    input:
+        f"{PAPER}/ga_pso_robot_ball/claims.csv",
 
 
 rule neat_sane_gathering:

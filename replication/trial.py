@@ -108,7 +108,8 @@ def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator
 def make_setup(cond: "Condition") -> Setup:
     """The :class:`Setup` of the condition's method."""
     return Setup(params=cond.method_params, n_inputs=n_controller_inputs(cond),
-                 n_outputs=get_task(cond.task).n_out, base_dir=Path(cond.base_dir))
+                 n_outputs=get_task(cond.task).n_out, base_dir=Path(cond.base_dir),
+                 max_generations=cond.max_generations)
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ class Setup:
     n_inputs: int
     n_outputs: int
     base_dir: Path  # the study folder: files named in params (INIs) are relative to it
+    max_generations: int | None = None  # the trial's generation budget (for schedules over a run)
 
 
 @dataclass

@@ -16,6 +16,8 @@ TASKS: dict[str, str] = {
     "cartpole": "replication.tasks.cartpole",
     "a1": "replication.tasks.a1",
     "bipedal": "replication.tasks.bipedal",
+    "robot_ball": "replication.tasks.robot_ball",
+    "xor": "replication.tasks.xor",
     "gathering": "replication.tasks.gathering",
 }
 

@@ -1,0 +1,283 @@
+"""Jarsim rebuilt: a differential-drive robot among bouncing balls, batched over many worlds.
+
+Source: the MSc thesis (Complex Adaptive Systems) "Particle swarm optimization of artificial
+neural networks for autonomous robots" (author and year are not in the text available here;
+Jarsim, a Java port of M. Wahde's ARSim; thesis Ch. 6-7, App. A). Constants follow the
+thesis's App. A (motor, IR) and ARSim v1.1.9's sample robot (body); what neither states is a
+documented choice (``experiments/ga_pso_robot_ball/README.md``, assumptions table).
+
+Every function works on arrays of ``W`` independent worlds (robot arrays ``(W,)``, balls
+``(W, B)``); ``robot_ball_ref.py`` is the one-world pymunk reference they are tested against.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+# DC motor, thesis Table A.1 (= ARSim CreateMotor.m)
+K_T = 0.0333  # torque constant
+K_E = 0.0333  # back-EMF constant
+R_A = 0.62  # armature resistance
+F_C = 0.008  # Coulomb friction
+F_V = 0.02  # viscous friction
+T_MAX = 1.0  # axis torque limit
+V_MAX = 12.0  # voltage
+G_R = 2.0  # gear ratio
+G_E = 1.0  # gear efficiency
+EPS = 1e-6  # Table A.2
+
+DT = 0.01  # thesis Sec. 6.2
+
+
+@dataclass(frozen=True)
+class World:
+    """Geometry and sensor constants of one arena (all worlds of a batch share them)."""
+
+    arena_diameter: float = 4.0  # l; circular arena (assumption 3)
+    n_balls: int = 4
+    ball_radius: float = 0.2
+    ball_speed_min: float = 0.1
+    ball_speed_max: float = 0.5
+    robot_radius: float = 0.2  # ARSim
+    mass: float = 3.0  # ARSim
+    inertia: float = 0.2  # ARSim
+    wheel_radius: float = 0.1  # ARSim
+    ir_rays: int = 3  # ARSim default
+    ir_angle: float = 0.5  # opening angle (rad), ARSim default
+    ir_range: float = 1.0
+    ir_c1: float = 0.03  # thesis App. A.1
+    ir_c2: float = 0.1
+    ir_noise: float = 0.02  # ARSim
+    pu_gain: float = 10.0  # k of the preprocessing unit (assumption 4)
+    touch_margin: float = 0.05  # touch: robot centre within R + margin of the target
+    start_min_radius: float = 1.0  # robot starts at least this far from the target
+
+    @property
+    def wall_radius(self) -> float:
+        return 0.5 * self.arena_diameter
+
+    @property
+    def k(self) -> float:
+        """Fitness decay k = 2 / l (Eq. 7.1)."""
+        return 2.0 / self.arena_diameter
+
+    @property
+    def signal_c(self) -> float:
+        """Signal constant c = 1 / l (Sec. 7.1)."""
+        return 1.0 / self.arena_diameter
+
+    def ray_angles(self) -> np.ndarray:
+        """kappa_i = -gamma/2 + (i-1) gamma/(n-1) (ARSim GetIRSensorReading)."""
+        return _ray_angles(self.ir_rays, self.ir_angle)
+
+
+@lru_cache(maxsize=None)
+def _ray_angles(n: int, gamma: float) -> np.ndarray:
+    if n == 1:
+        out = np.zeros(1)
+    else:
+        out = -0.5 * gamma + np.arange(n) * gamma / (n - 1)
+    out.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=None)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.triu_indices(n, 1)
+
+
+def motor_torque(signal: np.ndarray, omega_axis: np.ndarray) -> np.ndarray:
+    """Axis torque of a DC motor driven at ``signal`` in [-1, 1] (thesis Eqs. A.3-A.4, Table A.2)."""
+    omega_s = G_R * omega_axis
+    tau = (K_T / R_A) * (signal * V_MAX - K_E * omega_s)  # Eq. (A.3)
+    moving = np.abs(omega_s) > EPS
+    tau = np.where(moving, tau - np.sign(omega_axis) * F_C - omega_s * F_V, tau)
+    still_big = ~moving & (np.abs(tau) >= F_C)
+    tau = np.where(still_big, tau - np.sign(tau) * F_C, np.where(moving, tau, 0.0))
+    return np.minimum(np.maximum(tau * G_E * G_R, -T_MAX), T_MAX)  # Eq. (A.4)
+
+
+def robot_step(r: dict[str, np.ndarray], s_left: np.ndarray, s_right: np.ndarray, w: World) -> None:
+    """One Euler step of the robots in ``r`` (keys x, y, phi, v, omega, wl, wr), in place.
+
+    Wheel forces F = tau / r_w; M dV/dt = F_L + F_R; I dphi'/dt = R (F_R - F_L); no body
+    damping (ARSim's MoveRobot.m is unavailable: assumption 1); velocities first, then pose
+    (semi-implicit Euler); wheel axis speeds from the rigid-body kinematics (wheels at +-R).
+    """
+    f_l = motor_torque(s_left, r["wl"]) / w.wheel_radius
+    f_r = motor_torque(s_right, r["wr"]) / w.wheel_radius
+    r["v"] = r["v"] + DT * (f_l + f_r) / w.mass
+    r["omega"] = r["omega"] + DT * w.robot_radius * (f_r - f_l) / w.inertia
+    r["x"] = r["x"] + DT * r["v"] * np.cos(r["phi"])
+    r["y"] = r["y"] + DT * r["v"] * np.sin(r["phi"])
+    r["phi"] = r["phi"] + DT * r["omega"]
+    r["wl"] = (r["v"] - w.robot_radius * r["omega"]) / w.wheel_radius
+    r["wr"] = (r["v"] + w.robot_radius * r["omega"]) / w.wheel_radius
+
+
+def ray_distance(px: np.ndarray, py: np.ndarray, ux: np.ndarray, uy: np.ndarray,
+                 bx: np.ndarray, by: np.ndarray, w: World) -> np.ndarray:
+    """Distance along unit rays from p (W,) in directions u (W,) or (W, K) to the arena wall or
+    the nearest ball (balls (W, B)); a sensor inside a ball reads 0."""
+    squeeze = ux.ndim == 1
+    ux, uy = (ux[:, None], uy[:, None]) if squeeze else (ux, uy)
+    px, py = px[:, None], py[:, None]
+    pu = px * ux + py * uy
+    pp = px * px + py * py
+    d = -pu + np.sqrt(np.maximum(pu * pu - (pp - w.wall_radius**2), 0.0))  # inside the circle
+    if bx.shape[-1]:
+        cx, cy = (bx - px)[:, None, :], (by - py)[:, None, :]  # (W, 1, B)
+        b = cx * ux[..., None] + cy * uy[..., None]  # (W, K, B)
+        cc = cx * cx + cy * cy - w.ball_radius**2
+        disc = b * b - cc
+        t = b - np.sqrt(np.maximum(disc, 0.0))
+        t = np.where((disc >= 0.0) & (t >= 0.0), t, np.inf)
+        t = np.where(cc <= 0.0, 0.0, t)
+        d = np.minimum(d, t.min(axis=-1))
+    d = np.maximum(d, 0.0)
+    return d[:, 0] if squeeze else d
+
+
+def ir_from_distances(dist: np.ndarray, w: World) -> np.ndarray:
+    """Noise-free reading from ray distances (..., rays): mean of cos k (c1/d^2 + c2) (Eqs. A.1-A.2)."""
+    kappa = w.ray_angles()
+    with np.errstate(divide="ignore"):
+        ri = np.cos(kappa) * (w.ir_c1 / np.square(dist) + w.ir_c2)
+    ri = np.where(dist <= 0.0, 1.0, np.minimum(ri, 1.0))
+    ri = np.where(dist < w.ir_range, ri, 0.0)
+    return ri.mean(axis=-1)
+
+
+def ir_reading(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World,
+               noise: np.ndarray | None) -> np.ndarray:
+    """Front IR sensor on the robot's rim; ``noise`` (W,) standard normals or None (ARSim)."""
+    sx = r["x"] + w.robot_radius * np.cos(r["phi"])
+    sy = r["y"] + w.robot_radius * np.sin(r["phi"])
+    ang = r["phi"][:, None] + w.ray_angles()
+    dist = ray_distance(sx, sy, np.cos(ang), np.sin(ang), bx, by, w)
+    reading = ir_from_distances(dist, w)
+    if noise is not None and w.ir_noise > 0:
+        reading = np.minimum(np.maximum(reading * (1.0 + noise * w.ir_noise), 0.0), 1.0)
+    return reading
+
+
+def pu_reading(r: dict[str, np.ndarray], w: World) -> np.ndarray:
+    """k (a - b): a, b the left and right receivers' s = 1/(1 + c r^2) (Sec. 7.1, Fig. 6.3)."""
+    def signal(side: float) -> np.ndarray:
+        ang = r["phi"] + side * 0.5 * np.pi
+        qx = r["x"] + w.robot_radius * np.cos(ang)
+        qy = r["y"] + w.robot_radius * np.sin(ang)
+        return 1.0 / (1.0 + w.signal_c * (qx * qx + qy * qy))
+
+    return w.pu_gain * (signal(+1.0) - signal(-1.0))
+
+
+def balls_step(b: dict[str, np.ndarray], w: World) -> None:
+    """Move the balls (W, B) one step; elastic bounces off the wall and each other, in place.
+
+    Equal masses: a ball-ball contact exchanges the normal velocity components (momentum and
+    kinetic energy conserved); the wall reflects the normal component. A contact is resolved
+    only while the bodies approach, so overlapping bodies separate instead of sticking.
+    """
+    b["x"] = b["x"] + DT * b["vx"]
+    b["y"] = b["y"] + DT * b["vy"]
+    x, y, vx, vy = b["x"], b["y"], b["vx"].copy(), b["vy"].copy()
+    dist = np.sqrt(x * x + y * y)
+    nx, ny = x / np.maximum(dist, 1e-12), y / np.maximum(dist, 1e-12)
+    vn = vx * nx + vy * ny
+    hit = (dist + w.ball_radius >= w.wall_radius) & (vn > 0.0)
+    vx = np.where(hit, vx - 2.0 * vn * nx, vx)
+    vy = np.where(hit, vy - 2.0 * vn * ny, vy)
+    n_b = x.shape[-1]
+    if n_b >= 2:  # pairs resolved in a fixed order, only where a pair is in contact
+        ii, jj = _pairs(n_b)
+        close = (x[:, jj] - x[:, ii]) ** 2 + (y[:, jj] - y[:, ii]) ** 2 < (2.0 * w.ball_radius) ** 2
+        count = close.sum(axis=-1)
+        one = np.flatnonzero(count == 1)  # the usual case: one contact, one vectorised update
+        if one.size:
+            k = close[one].argmax(axis=-1)
+            _bounce(x, y, vx, vy, one, ii[k], jj[k])
+        for world in np.flatnonzero(count >= 2):  # rare: several contacts, in pair order
+            for i, j in zip(ii, jj):
+                if (x[world, j] - x[world, i]) ** 2 + (y[world, j] - y[world, i]) ** 2 < (2.0 * w.ball_radius) ** 2:
+                    _bounce(x, y, vx, vy, np.array([world]), np.array([i]), np.array([j]))
+    b["vx"], b["vy"] = vx, vy
+
+
+def _bounce(x: np.ndarray, y: np.ndarray, vx: np.ndarray, vy: np.ndarray, rows: np.ndarray,
+            i: np.ndarray, j: np.ndarray) -> None:
+    """Elastic contact of balls i and j (equal masses) in worlds ``rows``: if they approach,
+    exchange the velocity components along the line of centres, in place."""
+    dx, dy = x[rows, j] - x[rows, i], y[rows, j] - y[rows, i]
+    d = np.sqrt(dx * dx + dy * dy)
+    ex, ey = dx / np.maximum(d, 1e-12), dy / np.maximum(d, 1e-12)
+    rel = (vx[rows, i] - vx[rows, j]) * ex + (vy[rows, i] - vy[rows, j]) * ey  # > 0: approaching
+    rel = np.maximum(rel, 0.0)
+    vx[rows, i] -= rel * ex
+    vy[rows, i] -= rel * ey
+    vx[rows, j] += rel * ex
+    vy[rows, j] += rel * ey
+
+
+def contacts(r: dict[str, np.ndarray], b: dict[str, np.ndarray], w: World) -> tuple[np.ndarray, np.ndarray]:
+    """(touched the target, collided with the wall or a ball) per world."""
+    dist = np.sqrt(r["x"] ** 2 + r["y"] ** 2)
+    touched = dist <= w.robot_radius + w.touch_margin
+    collided = dist + w.robot_radius >= w.wall_radius
+    if b["x"].shape[-1]:
+        dbx, dby = b["x"] - r["x"][:, None], b["y"] - r["y"][:, None]
+        collided = collided | ((dbx * dbx + dby * dby) <= (w.robot_radius + w.ball_radius) ** 2).any(-1)
+    return touched, collided
+
+
+def _in_disc(rng: np.random.Generator, n: int, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    rad = radius * np.sqrt(rng.uniform(size=n))
+    ang = rng.uniform(0.0, 2.0 * np.pi, size=n)
+    return rad * np.cos(ang), rad * np.sin(ang)
+
+
+def draw_snapshots(rng: np.random.Generator, n: int, w: World) -> dict[str, np.ndarray]:
+    """``n`` snapshots xi = {X, V, X_b, V_b} (Eq. 7.2) by rejection sampling, vectorised.
+
+    Robot at rest, uniform in the disc at least ``start_min_radius`` from the target, heading
+    uniform; balls uniform in the arena, not overlapping each other (gap 0.05) nor within 0.3 m
+    of the robot's rim; speed U[min, max], direction uniform (assumption 5).
+    """
+    rx, ry = np.empty(n), np.empty(n)
+    todo = np.arange(n)
+    while todo.size:
+        x, y = _in_disc(rng, todo.size, w.wall_radius - w.robot_radius - 0.05)
+        ok = np.hypot(x, y) >= w.start_min_radius
+        rx[todo[ok]], ry[todo[ok]] = x[ok], y[ok]
+        todo = todo[~ok]
+    phi = rng.uniform(0.0, 2.0 * np.pi, size=n)
+    bx, by = np.zeros((n, w.n_balls)), np.zeros((n, w.n_balls))
+    for k in range(w.n_balls):
+        todo = np.arange(n)
+        while todo.size:
+            x, y = _in_disc(rng, todo.size, w.wall_radius - w.ball_radius - 0.01)
+            ok = np.hypot(x - rx[todo], y - ry[todo]) >= w.robot_radius + w.ball_radius + 0.3
+            for j in range(k):
+                ok &= np.hypot(x - bx[todo, j], y - by[todo, j]) >= 2 * w.ball_radius + 0.05
+            bx[todo[ok], k], by[todo[ok], k] = x[ok], y[ok]
+            todo = todo[~ok]
+    speed = rng.uniform(w.ball_speed_min, w.ball_speed_max, size=(n, w.n_balls))
+    ang = rng.uniform(0.0, 2.0 * np.pi, size=(n, w.n_balls))
+    return {"x": rx, "y": ry, "phi": phi, "bx": bx, "by": by,
+            "bvx": speed * np.cos(ang), "bvy": speed * np.sin(ang)}
+
+
+def robot_from(snap: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Robot state arrays (at rest) from snapshots."""
+    z = np.zeros_like(snap["x"])
+    return {"x": snap["x"].copy(), "y": snap["y"].copy(), "phi": snap["phi"].copy(),
+            "v": z.copy(), "omega": z.copy(), "wl": z.copy(), "wr": z.copy()}
+
+
+def balls_from(snap: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Ball state arrays from snapshots."""
+    return {"x": snap["bx"].copy(), "y": snap["by"].copy(),
+            "vx": snap["bvx"].copy(), "vy": snap["bvy"].copy()}
