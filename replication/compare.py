@@ -2,12 +2,14 @@
 what differs and by how much; wall-clock outputs shown beside, not compared.
 
 A study module may declare ``WALL_CLOCK`` (globs of its outputs that hold wall-clock seconds,
-relative to its folder) and ``WALL_CLOCK_CLAIMS`` (claim ids whose values are timings). Those
-cannot be byte-reproducible: they are listed with both values, never counted as differences.
+relative to its folder), ``WALL_CLOCK_CLAIMS`` (claim ids whose values are timings) and
+``WALL_CLOCK_COLUMNS`` (table columns of timings). Those cannot be byte-reproducible: they are
+listed, never counted as differences. A Markdown table with a CSV twin is judged by the CSV.
 """
 
 from __future__ import annotations
 
+import difflib
 import fnmatch
 import importlib
 import json
@@ -41,16 +43,20 @@ def _is_wall_clock(rel: str) -> bool:
     return any(fnmatch.fnmatch(parts[1], g) for g in _study_attr(parts[0], "WALL_CLOCK"))
 
 
-def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...]) -> str:
+def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...],
+                    skip_columns: tuple[str, ...] = ()) -> str:
     """How two tables differ: shape, differing cells, largest numeric difference."""
     x, y = pd.read_csv(a, keep_default_na=False), pd.read_csv(b, keep_default_na=False)
+    skipped = bool(skip_columns and set(skip_columns) & set(x.columns))
+    x, y = (d.drop(columns=[c for c in skip_columns if c in d.columns]) for d in (x, y))
     if "claim_id" in x.columns and skip_claims:
+        skipped = skipped or bool(x.claim_id.isin(skip_claims).any())
         x, y = (d[~d.claim_id.isin(skip_claims)].reset_index(drop=True) for d in (x, y))
     if list(x.columns) != list(y.columns) or x.shape != y.shape:
         return f"shape or columns differ: {x.shape} vs {y.shape}"
     diff = x.astype(str).to_numpy() != y.astype(str).to_numpy()
     if not diff.any():
-        return "same values (bytes differ only in timing rows)" if skip_claims else "same values"
+        return "same values apart from timings" if skipped else "same values (formatting differs)"
     xs = pd.DataFrame(x).apply(pd.to_numeric, errors="coerce").to_numpy(float)
     ys = pd.DataFrame(y).apply(pd.to_numeric, errors="coerce").to_numpy(float)
     num = diff & np.isfinite(xs) & np.isfinite(ys)
@@ -77,8 +83,8 @@ def _text_difference(a: Path, b: Path, skip_prefixes: tuple[str, ...]) -> str:
     ka, kb = keep(la), keep(lb)
     if ka == kb:
         return "same apart from timing rows"
-    n = sum(1 for u, v in zip(ka, kb) if u != v) + abs(len(ka) - len(kb))
-    return f"{n} of {max(len(ka), len(kb))} lines differ"
+    n = sum(1 for d in difflib.ndiff(kb, ka) if d[:1] in "+-")
+    return f"{n} lines added or removed (of {len(kb)} committed lines)"
 
 
 def compare(new: Path, committed: Path) -> dict:
@@ -88,6 +94,7 @@ def compare(new: Path, committed: Path) -> dict:
     studies = sorted({f.split("/", 1)[0] for f in a | b if "/" in f})
     timing_claims = tuple(c for s in studies for c in _study_attr(s, "WALL_CLOCK_CLAIMS"))
     prefixes = tuple(f"| {c} |" for c in timing_claims) + tuple(f"{c}," for c in timing_claims)
+    timing_columns = tuple(c for s in studies for c in _study_attr(s, "WALL_CLOCK_COLUMNS"))
     out: dict = {"identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
                  "only_committed": sorted(b - a), "timing_claims": list(timing_claims)}
     for rel in sorted(a & b):
@@ -108,8 +115,11 @@ def compare(new: Path, committed: Path) -> dict:
             out["identical"].append(rel)
             continue
         suffix = x.suffix
+        twin = Path(rel).with_suffix(".csv")
+        if suffix == ".md" and (new / twin).is_file() and (committed / twin).is_file():
+            x, y, suffix = new / twin, committed / twin, ".csv"  # a rendering of its CSV twin
         if suffix == ".csv":
-            how = _csv_difference(x, y, timing_claims)
+            how = _csv_difference(x, y, timing_claims, timing_columns)
         elif suffix == ".png":
             how = _png_difference(x, y)
         elif suffix in (".md", ".txt", ".json"):

@@ -24,6 +24,7 @@ N_OBS = {"cartpole": 4, "bipedal": 24}
 #: outputs holding wall-clock seconds: shown beside a rerun, never compared (replication.compare)
 WALL_CLOCK = ("tables/generation_times.*", "tables/generation_time_ratio.*", "figures/generation_times.*")
 WALL_CLOCK_CLAIMS = ("generation_times",)
+WALL_CLOCK_COLUMNS = ("s_per_generation",)
 IC_LABEL = {"unconnected": "unconnected", "full_direct": "full", "partial_direct 0.5": "partial 0.5"}
 IC_ORDER = ["unconnected", "partial 0.5", "full"]
 SCHEME_LABEL = {"plain": "plain", "random": "random", "esn_combined": "ESN-combined",
