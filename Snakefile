@@ -16,7 +16,7 @@ PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
-STUDIES = ["neat_a1", "neat_esn_scaling", "ga_pso_robot_ball", "neat_sane_gathering"]
+STUDIES = ["neat_a1", "neat_esn_scaling", "eant2_servoing", "ga_pso_robot_ball", "neat_sane_gathering"]
 PY = sys.executable
 
 
@@ -38,6 +38,16 @@ module neat_esn_scaling:
 
 
 use rule * from neat_esn_scaling as neat_esn_scaling_*
+
+
+module eant2_servoing:
+    snakefile:
+        "experiments/eant2_servoing/Snakefile"
+    config:
+        config
+
+
+use rule * from eant2_servoing as eant2_servoing_*
 
 
 module ga_pso_robot_ball:
@@ -76,6 +86,11 @@ rule neat_a1:
 rule neat_esn_scaling:
     input:
         f"{PAPER}/neat_esn_scaling/claims.csv",
+
+
+rule eant2_servoing:
+    input:
+        f"{PAPER}/eant2_servoing/claims.csv",
 
 
 rule ga_pso_robot_ball:

@@ -2,7 +2,7 @@
 
 Samples are 1-D array-likes; NaNs are dropped (except in the censored helpers). Randomness comes
 only from an explicit ``numpy.random.Generator`` (or int seed). Empty samples raise a plain
-``ValueError`` in the test functions; the ``verdict_*`` functions return "not testable".
+``ValueError`` in the test functions; the ``verdict_*`` functions return "not testable at this scale".
 Censored generations-to-solve: set unsolved runs to the cap and flag them. Mann-Whitney on such
 data is conservative when both samples share the cap (the censored runs tie at the top and ties
 only remove evidence); prefer :func:`logrank` when censoring is heavy or the caps differ.
@@ -19,7 +19,7 @@ from scipy import stats as st
 
 ArrayLike = Sequence[float] | np.ndarray
 Rng = np.random.Generator | int
-VERDICTS = ("replicated", "partly", "not replicated", "not testable")
+VERDICTS = ("replicated", "partly", "not replicated", "not testable at this scale")
 
 
 def _sample(x: ArrayLike, name: str = "sample", allow_empty: bool = False) -> np.ndarray:
@@ -299,18 +299,18 @@ _CONST = "all values are equal (no variation, e.g. every run hit the cap)"
 
 
 def combine_verdicts(verdicts: Sequence[str]) -> str:
-    """One verdict from the verdicts of a claim's parts ("not testable" parts left out):
+    """One verdict from the verdicts of a claim's parts ("not testable at this scale" parts left out):
     all replicated -> replicated; some replicated or partly -> partly; else not replicated."""
-    tested = [v for v in verdicts if v != "not testable"]
+    tested = [v for v in verdicts if v != "not testable at this scale"]
     if not tested:
-        return "not testable"
+        return "not testable at this scale"
     if all(v == "replicated" for v in tested):
         return "replicated"
     return "partly" if any(v in ("replicated", "partly") for v in tested) else "not replicated"
 
 
 def _not_testable(claim_id: str, test: str, why: str, n: str = "") -> Verdict:
-    return Verdict(claim_id, "not testable", test, math.nan, math.nan, None, n, why)
+    return Verdict(claim_id, "not testable at this scale", test, math.nan, math.nan, None, n, why)
 
 
 def _directional(p: float, side: bool, alpha: float, two_sided: bool) -> str:
@@ -323,7 +323,7 @@ def verdict_from_tests(claim_id: str, parts: list[tuple[str, float, bool]],
                        alpha: float = 0.05) -> Verdict:
     """Combine (description, p or NaN, direction_ok) parts: a part counts if its Holm p < alpha
     and its direction is as claimed. All -> "replicated", some -> "partly", none -> "not
-    replicated"; no finite p -> "not testable"."""
+    replicated"; no finite p -> "not testable at this scale"."""
     test = f"Holm over {len(parts)} parts"
     ps = np.array([p for _, p, _ in parts], dtype=float)
     if not np.isfinite(ps).any():
@@ -366,7 +366,7 @@ def verdict_difference(claim_id: str, a: ArrayLike, b: ArrayLike, alternative: s
                        alpha: float = 0.05) -> Verdict:
     """"A > B" ("greater"), "A < B" ("less"), "A != B" ("two-sided") via Mann-Whitney + A12.
     Significant -> "replicated"; A12 on the claimed side of 0.5 but p >= alpha -> "partly"
-    (one-sided only); else "not replicated"; empty or all-equal data -> "not testable"."""
+    (one-sided only); else "not replicated"; empty or all-equal data -> "not testable at this scale"."""
     test = f"Mann-Whitney U ({alternative})"
     x, y = _sample(a, allow_empty=True), _sample(b, allow_empty=True)
     n = f"n={x.size} vs {y.size}"
@@ -406,7 +406,7 @@ def verdict_trend(claim_id: str, groups: Sequence[ArrayLike], x: Sequence[float]
                   alternative: str = "increasing", alpha: float = 0.05) -> Verdict:
     """Monotone-trend claim via Jonckheere-Terpstra (effect: Kendall's tau). Significant ->
     "replicated"; tau in the claimed direction but p >= alpha -> "partly" (one-sided only);
-    else "not replicated"; < 2 non-empty groups or all-equal values -> "not testable"."""
+    else "not replicated"; < 2 non-empty groups or all-equal values -> "not testable at this scale"."""
     test = f"Jonckheere-Terpstra ({alternative})"
     gs = [_sample(g, allow_empty=True) for g in groups]
     n = "n=" + "/".join(str(g.size) for g in gs)

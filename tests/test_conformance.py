@@ -43,6 +43,7 @@ def experiments(tmp_path_factory) -> Path:
     """A study 'conformance' with one short condition per registered method."""
     root = tmp_path_factory.mktemp("experiments")
     shutil.copytree(EXPERIMENTS / "rules", root / "rules")
+    shutil.copy(EXPERIMENTS / "environment.yaml", root / "environment.yaml")
     study = root / "conformance"
     study.mkdir()
     conditions, budgets = {}, {}

@@ -78,7 +78,7 @@ def test_planted_effects_are_found(written):
     assert v["pso_small_nets"] == "replicated"
     assert v["xor_check"] == "replicated"
     # absolute table numbers are not comparable below the paper scale
-    assert v["ga_tuning"] == "not testable" and v["pso_tuning"] == "not testable"
+    assert v["ga_tuning"] == "not testable at this scale" and v["pso_tuning"] == "not testable at this scale"
     t1 = pd.read_csv(out / "tables" / "table7_1_ga_tuning.csv")
     assert len(t1) == 24 and (t1.runs == 10).all() and t1.original.iloc[0] == 4.11
 
@@ -98,7 +98,7 @@ def test_too_few_runs_are_not_testable():
     rows, _, _ = an.claims(results, "quick", np.random.default_rng(0))
     v = {r["claim_id"]: r for r in rows}
     for cid in ("best_pso_setting", "best_ga_mutation", "pso_small_nets", "ga_medium_nets", "large_nets"):
-        assert v[cid]["verdict"] == "not testable" and "not testable at this scale" in v[cid]["detail"]
+        assert v[cid]["verdict"] == "not testable at this scale" and "not testable at this scale" in v[cid]["detail"]
 
 
 def test_paper_scale_compares_cells_to_the_originals():

@@ -66,7 +66,7 @@ def test_no_difference_is_not_replicated():
 def test_too_few_runs_are_not_testable():
     runs = ana.runs_table(_results(4, gap=30.0, seed=2))
     rows = cl.relation_claims(runs) + cl.number_claims(runs, np.random.default_rng(0))
-    assert all(r["verdict"] == "not testable" for r in rows)
+    assert all(r["verdict"] == "not testable at this scale" for r in rows)
     assert all("not testable at this scale" in r["detail"] for r in rows)
 
 

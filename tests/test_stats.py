@@ -244,8 +244,8 @@ def test_verdict_from_tests():
     # Holm matters: 0.03 and 0.04 are each < 0.05 but 0.03 * 2 is not
     v = S.verdict_from_tests("c", [("a", 0.03, True), ("b", 0.04, True)])
     assert v.verdict == "not replicated"
-    assert S.verdict_from_tests("c", []).verdict == "not testable"
-    assert S.verdict_from_tests("c", [("a", np.nan, True)]).verdict == "not testable"
+    assert S.verdict_from_tests("c", []).verdict == "not testable at this scale"
+    assert S.verdict_from_tests("c", [("a", np.nan, True)]).verdict == "not testable at this scale"
 
 
 def test_verdict_number():
@@ -255,7 +255,7 @@ def test_verdict_number():
     v = S.verdict_number("n", 200.0, x, rng(0))
     assert v.verdict == "not replicated" and v.effect == pytest.approx(1.0, abs=0.1)
     assert S.verdict_number("n", 100.0, x, rng(0), statistic="mean").test.endswith("mean")
-    assert S.verdict_number("n", 1.0, [], rng(0)).verdict == "not testable"
+    assert S.verdict_number("n", 1.0, [], rng(0)).verdict == "not testable at this scale"
     assert S.verdict_number("n", 5.0, [5, 5, 5], rng(0)).verdict == "replicated"
     assert S.verdict_number("n", 0.0, [0, 0], rng(0)).verdict == "replicated"
     assert S.verdict_number("n", 1.0, [0, 0], rng(0)).verdict == "not replicated"
@@ -272,8 +272,8 @@ def test_verdict_difference():
     assert S.verdict_difference("d", g.normal(-2, 1, 30), b, "greater").verdict == "not replicated"
     assert S.verdict_difference("d", g.normal(-2, 1, 30), b, "less").verdict == "replicated"
     assert S.verdict_difference("d", g.normal(-2, 1, 30), b, "two-sided").verdict == "replicated"
-    assert S.verdict_difference("d", [], b).verdict == "not testable"
-    assert S.verdict_difference("d", [7, 7, 7], [7, 7]).verdict == "not testable"
+    assert S.verdict_difference("d", [], b).verdict == "not testable at this scale"
+    assert S.verdict_difference("d", [7, 7, 7], [7, 7]).verdict == "not testable at this scale"
 
 
 def test_verdict_equivalence():
@@ -286,7 +286,7 @@ def test_verdict_equivalence():
     v = S.verdict_equivalence("e", g.normal(50, 5, 40), b, rel_margin=0.1)
     assert v.verdict == "replicated"
     assert S.verdict_equivalence("e", [3, 3, 3], [3, 3, 3], margin=1.0).verdict == "replicated"
-    assert S.verdict_equivalence("e", [], b, margin=1.0).verdict == "not testable"
+    assert S.verdict_equivalence("e", [], b, margin=1.0).verdict == "not testable at this scale"
 
 
 def test_verdict_trend():
@@ -297,8 +297,8 @@ def test_verdict_trend():
     weak = [np.array([0.0, 2.1, 1.0]), np.array([0.5, 1.9, 1.4]), np.array([1.1, 0.2, 2.4])]
     assert S.verdict_trend("t", weak, [1, 2, 3]).verdict == "partly"
     assert S.verdict_trend("t", inc, [1, 2, 3], "decreasing").verdict == "not replicated"
-    assert S.verdict_trend("t", [[1.0], [], []], [1, 2, 3]).verdict == "not testable"
-    assert S.verdict_trend("t", [[2, 2], [2, 2]], [1, 2]).verdict == "not testable"
+    assert S.verdict_trend("t", [[1.0], [], []], [1, 2, 3]).verdict == "not testable at this scale"
+    assert S.verdict_trend("t", [[2, 2], [2, 2]], [1, 2]).verdict == "not testable at this scale"
     assert S.verdict_trend("t", [inc[0], [], inc[2]], [1, 2, 3]).verdict == "replicated"
 
 

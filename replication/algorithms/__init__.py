@@ -15,6 +15,7 @@ if TYPE_CHECKING:  # the registry itself imports no method
 METHODS: dict[str, str] = {
     "neat": "replication.algorithms.neat:Neat",
     "cmaes": "replication.algorithms.cmaes:CmaEs",
+    "eant2": "replication.algorithms.eant2:Eant2",
     "ga": "replication.algorithms.ga:Ga",
     "pso": "replication.algorithms.pso:Pso",
     "sane": "replication.algorithms.sane:Sane",

@@ -1,6 +1,8 @@
-"""Settings as run: per study, tables read from the task's and method's own code (``<study>.py``
-with ``tables() -> dict[str, DataFrame]``), written by ``python -m replication settings`` so
-that the analysis, which imports no task or method module, can show them."""
+"""Tables computed from a study's task and method code without trials: the settings as run,
+learning-free baselines. Per study a module ``<study>.py`` with ``tables() -> dict[str,
+DataFrame]``; ``python -m replication settings <study>`` (the Snakemake rule ``settings``)
+writes them as CSV files, so that the analysis, which imports no task or method module, can
+show them."""
 
 from __future__ import annotations
 

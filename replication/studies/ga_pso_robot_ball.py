@@ -132,7 +132,7 @@ def _at_generation(results: dict, method: str, hs: tuple[int, ...], frac: float)
 def _too_few(claim_id: str, test: str, *samples: np.ndarray) -> st.Verdict | None:
     n = "n=" + " vs ".join(str(s.size) for s in samples)
     if min(s.size for s in samples) < MIN_RUNS:
-        return st.Verdict(claim_id, "not testable", test, np.nan, np.nan, None, n,
+        return st.Verdict(claim_id, "not testable at this scale", test, np.nan, np.nan, None, n,
                           f"not testable at this scale: fewer than {MIN_RUNS} runs in a compared cell")
     return None
 
@@ -142,7 +142,7 @@ def _table_claim(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], 
     done = table.dropna(subset=["mean"])
     replicated = "; ".join(f"{r.mean:.2f}" for r in done.itertuples())
     if scale != "paper" or done.empty:
-        v = st.Verdict(claim_id, "not testable", "bootstrap 95% CI of the mean per cell", np.nan,
+        v = st.Verdict(claim_id, "not testable at this scale", "bootstrap 95% CI of the mean per cell", np.nan,
                        np.nan, None, f"{len(done)} cells",
                        f"not testable at this scale: the {scale} budget is far below the thesis's "
                        "300 generations x 2000-step snapshots, so absolute fitness is not comparable; "
@@ -223,7 +223,7 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
               for m in ("ga", "pso")}
     n = f"n={solved['ga'].size} vs {solved['pso'].size}"
     if min(s.size for s in solved.values()) == 0:
-        v = st.Verdict("xor_check", "not testable", "solved fraction", np.nan, np.nan, None, n, "no XOR runs")
+        v = st.Verdict("xor_check", "not testable at this scale", "solved fraction", np.nan, np.nan, None, n, "no XOR runs")
     else:
         rate = {m: float(s.mean()) for m, s in solved.items()}
         verdict = ("replicated" if min(rate.values()) >= 0.9 else
@@ -235,7 +235,7 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
                           if all(s.size for s in solved.values()) else "no runs"))
     if scale != "paper":  # the orderings are tested, on a budget far below the thesis's
         for r in rows:
-            if r["claim_id"] in PROXY_CLAIMS and r["verdict"] != "not testable":
+            if r["claim_id"] in PROXY_CLAIMS and r["verdict"] != "not testable at this scale":
                 r["detail"] += f" ({scale}-scale proxy: short runs, see notes.md)"
     rows.append(claim_row(st.Verdict(
         "setup", "partly", "configuration review", np.nan, np.nan, None, "",
@@ -244,7 +244,7 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
         "operators' distributions, n, m and the arena are choices (study README)"),
         "see quantity", "as configured"))
     rows.append(claim_row(st.Verdict(
-        "figures", "not testable", "visual comparison", np.nan, np.nan, None, "",
+        "figures", "not testable at this scale", "visual comparison", np.nan, np.nan, None, "",
         "the source's figure images are lost (captions only); Tables 7.1-7.3 and Figs 7.3-7.4 are "
         "regenerated in paper/ga_pso_robot_ball/"), "see quantity", "regenerated"))
     return rows, t1, t2

@@ -31,9 +31,9 @@ RATIO_TOL = 0.25
 
 def _combine(claim_id: str, parts: list[tuple[str, st.Verdict]], test: str) -> st.Verdict:
     """All parts replicated -> replicated; none replicated or partly -> not replicated."""
-    verdicts = [v.verdict for _, v in parts if v.verdict != "not testable"]
+    verdicts = [v.verdict for _, v in parts if v.verdict != "not testable at this scale"]
     verdict = st.combine_verdicts(verdicts)
-    untested = sum(v.verdict == "not testable" for _, v in parts)
+    untested = sum(v.verdict == "not testable at this scale" for _, v in parts)
     detail = " / ".join(f"{name}: {v.verdict}" + (f" ({v.detail})" if v.detail else "") for name, v in parts)
     if untested and verdicts:
         detail += f" [{untested} part(s) not testable, left out]"
@@ -42,9 +42,9 @@ def _combine(claim_id: str, parts: list[tuple[str, st.Verdict]], test: str) -> s
 
 def _parts_from(claim_id: str, parts: list[tuple[str, st.Verdict, bool]]) -> st.Verdict:
     """Holm over directional parts (p of each part's own one-sided test, direction from its
-    effect); parts without data ("not testable") leave the family and are named in the detail."""
-    kept = [(d, v, ok) for d, v, ok in parts if v.verdict != "not testable"]
-    dropped = [f"{d} ({v.detail.rstrip('.')})" for d, v, ok in parts if v.verdict == "not testable"]
+    effect); parts without data ("not testable at this scale") leave the family and are named in the detail."""
+    kept = [(d, v, ok) for d, v, ok in parts if v.verdict != "not testable at this scale"]
+    dropped = [f"{d} ({v.detail.rstrip('.')})" for d, v, ok in parts if v.verdict == "not testable at this scale"]
     if not kept:
         return st._not_testable(claim_id, "Holm", "no part has data: " + "; ".join(dropped))
     v = st.verdict_from_tests(claim_id, [(f"{d}: {t.test}, {t.n}", t.p, ok) for d, t, ok in kept])

@@ -30,7 +30,7 @@ MIN_RUNS = 10
 REL_TOL = 0.25
 ORIGINAL = {("neat", 1): 94.0, ("sane", 1): 61.0, ("neat", 2): 76.0, ("sane", 2): 44.0,
             ("neat", 3): 58.0, ("sane", 3): 13.0}
-NOT_TESTABLE = "not testable"
+NOT_TESTABLE = "not testable at this scale"
 
 
 def _sample(runs: pd.DataFrame, method: str, env: int, col: str) -> np.ndarray:

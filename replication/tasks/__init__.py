@@ -16,6 +16,7 @@ TASKS: dict[str, str] = {
     "cartpole": "replication.tasks.cartpole",
     "a1": "replication.tasks.a1",
     "bipedal": "replication.tasks.bipedal",
+    "servoing": "replication.tasks.servoing",
     "robot_ball": "replication.tasks.robot_ball",
     "xor": "replication.tasks.xor",
     "gathering": "replication.tasks.gathering",

@@ -1,0 +1,1 @@
+"""Learning-free baselines of the studies (what is reachable without evolution)."""

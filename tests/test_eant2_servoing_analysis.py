@@ -1,0 +1,87 @@
+"""The eant2_servoing analysis on synthetic tables shaped like the runner's."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from replication.algorithms.eant2_mutation import minimal_genome
+from replication.baselines.servoing import write_test_scores
+from replication.nets.linear_genome import size
+from replication.studies import eant2_servoing as study
+
+CONDS = {"eant2": -0.15, "eant2_long": -0.14, "neat_sparse_30": -0.30, "neat_sparse_150": -0.28,
+         "neat_dense_150": -0.6, "cmaes_linear": -0.17}
+
+
+def _results(runs: int, tmp_path):
+    from replication.settings import write_settings
+
+    write_settings("eant2_servoing", tmp_path / "settings")  # the rule `settings` does this
+    rng = np.random.default_rng(0)
+    results = {}
+    for cond, level in CONDS.items():
+        trials, logs = [], []
+        for seed in range(runs):
+            n = 40
+            best = level - 0.5 * np.exp(-np.arange(n) / 8) + rng.normal(0, 0.005, n)
+            log = pd.DataFrame({"generation": np.arange(n), "evaluations": 100 * (np.arange(n) + 1),
+                                "steps": 0, "best": best, "mean": best - 0.1, "std": 0.05,
+                                "best_nodes": 3, "best_connections": 15 + np.arange(n) // 10,
+                                "n_species": None if cond.startswith("eant2") else 2})
+            if cond.startswith("eant2"):
+                log["eant_generation"] = np.arange(n) // 5
+                log["active_runs"] = 4
+            log.insert(0, "seed", seed)
+            log.insert(0, "condition", cond)
+            logs.append(log)
+            trials.append({"condition": cond, "seed": seed, "fitness": float(best.max()), "nodes": 3,
+                           "connections": 17, "evaluations": 4000, "generations": n})
+        results[cond] = (pd.DataFrame(trials), pd.concat(logs, ignore_index=True))
+    g = minimal_genome(10, 3, np.random.default_rng(1))
+    pop = [[{"eant_generation": k, "fitness": -0.8 + 0.01 * k, "size": size(g), "genome": g.to_dict()}]
+           for k in range(8)]
+    (tmp_path / "eant2").mkdir()
+    (tmp_path / "eant2" / "seed_0.networks.json").write_text(json.dumps(pop))
+    write_test_scores(tmp_path / "eant2")
+    return results
+
+
+def test_analysis_writes_every_claim_and_figure(tmp_path):
+    paper = tmp_path / "paper"
+    study.analyse(_results(5, tmp_path), "quick", paper, tmp_path)
+    out = paper / "eant2_servoing"
+    claims = pd.read_csv(out / "claims.csv").set_index("claim_id")
+    orig = pd.read_csv(study.Path(__file__).parents[1] / "experiments" / "eant2_servoing" / "original.csv")
+    assert list(claims.index) == list(orig.claim_id)
+    assert claims.loc["eant2_better_than_neat", "verdict"] == "replicated"
+    assert claims.loc["both_beat_jacobian", "verdict"] == "replicated"
+    assert claims.loc["eant2_fitness_gen5", "verdict"] != "not testable at this scale"
+    assert claims.loc["eant2_fitness_gen15", "verdict"] == "not testable at this scale"
+    assert claims.loc["start_error", "verdict"] == "replicated"
+    assert claims.loc["size17_fitness_neat", "verdict"] in ("replicated", "partly", "not replicated")
+    for fig in ("fig6_best_fitness", "fig7a_size", "fig7b_long_run", "fig8_train_test"):
+        assert (out / "figures" / f"{fig}.png").is_file()
+    fig8 = pd.read_csv(out / "tables" / "fig8_train_test.csv")
+    assert len(fig8) == 8
+    np.testing.assert_allclose(fig8.train_check, -0.847, atol=1e-3)  # zero-weight networks
+    assert "Baselines" in (out / "notes.md").read_text()
+
+
+def test_too_few_runs_are_not_testable(tmp_path):
+    paper = tmp_path / "paper"
+    study.analyse(_results(2, tmp_path), "smoke", paper, tmp_path)
+    claims = pd.read_csv(paper / "eant2_servoing" / "claims.csv").set_index("claim_id")
+    assert claims.loc["eant2_better_than_neat", "verdict"] == "not testable at this scale"
+    assert claims.loc["both_beat_jacobian", "verdict"] == "not testable at this scale"
+
+
+def test_on_grid_takes_the_last_row_before_each_point():
+    prog = pd.DataFrame({"condition": "a", "seed": 0, "generation": [0, 1, 2],
+                         "evaluations": [10, 20, 30], "best_so_far": [-1.0, -0.5, -0.2],
+                         "size": [3, 4, 5]})
+    grid = study.on_grid(prog, points=3)
+    assert grid.best_so_far.tolist() == pytest.approx([-1.0, -0.5, -0.2])

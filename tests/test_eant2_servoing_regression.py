@@ -1,0 +1,77 @@
+"""Regression tests of the eant2_servoing study: one smoke trial exactly, and the study's
+comparison claims on fixed seeds at a small budget (statistical regression tests)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+from scipy.stats import binomtest
+
+from replication import stats as st
+from replication.algorithms.base import Setup
+from replication.algorithms.eant2 import Eant2
+from replication.algorithms.neat import Neat
+from replication.baselines.servoing import jacobian_moves, summarise
+from replication.tasks import servoing
+from replication.trial import STREAM_METHOD, seed_sequence, stream
+
+STUDY_DIR = Path(__file__).resolve().parents[1] / "experiments" / "eant2_servoing"
+CONFIG = yaml.safe_load((STUDY_DIR / "config.yaml").read_text())
+
+
+def _run(cls, params: dict, cond: str, seed: int, move_scale: float, max_evals: int,
+         max_rounds: int = 10**9) -> tuple[object, list[tuple]]:
+    root = seed_sequence("eant2_servoing", cond, seed)
+    algo = cls.create(Setup(params, 10, 3, STUDY_DIR), stream(root, STREAM_METHOD))
+    evals, rows = 0, []
+    while evals < max_evals and len(rows) < max_rounds:
+        c = algo.ask()
+        st_ = algo.tell(servoing.evaluate(c, None, 1, move_scale=move_scale).fitness)
+        evals += c.n_individuals
+        rows.append((evals, st_.best, st_.mean, st_.std, st_.best_connections))
+    return algo, rows
+
+
+def test_smoke_trial_of_eant2_exactly():
+    """The condition ``eant2`` at smoke scale, seed 0 (3 rounds of the 60 CMA-ES runs)."""
+    cond = CONFIG["conditions"]["eant2"]
+    budget = CONFIG["budgets"]["smoke"][cond["budget"]]
+    algo, rows = _run(Eant2, cond["method_params"], "eant2", 0, cond["task_params"]["move_scale"],
+                      budget["max_evaluations"], budget["max_generations"])
+    assert [r[0] for r in rows] == [682, 1364, 2046]
+    assert [r[1] for r in rows] == [-0.447335616381237, -0.3581079984359899, -0.3964227475231855]
+    assert rows[1][2] == -2.451466790546278 and rows[2][4] == 12
+    assert algo.champion()["fitness"] == -0.3581079984359899
+
+
+SMALL = {"population": 3, "cma_max_iterations": 40}  # a small EANT2, so 5 runs take seconds
+BUDGET = 4000
+
+
+def _eant2_finals() -> np.ndarray:
+    return np.array([_run(Eant2, SMALL, "eant2", s, 100.0, BUDGET)[0].champion()["fitness"]
+                     for s in range(5)])
+
+
+def test_claims_on_fixed_seeds():
+    """EANT2 beats the Image Jacobian (sign test) and NEAT at the same evaluations (MWU)."""
+    eant2 = _eant2_finals()
+    jac = summarise(servoing.task_set("train"), jacobian_moves(servoing.task_set("train")))["F"]
+    assert binomtest(int((eant2 > jac).sum()), len(eant2), 0.5, alternative="greater").pvalue < 0.05
+    neat = np.array([_run(Neat, {"ini": "neat-servoing.ini"}, "neat_sparse_30", s, 300.0, BUDGET)[0]
+                     .champion()["fitness"] for s in range(5)])
+    assert st.mann_whitney(eant2, neat, "greater").p < 0.05
+    assert np.all(neat > -0.85)  # NEAT improves on not moving
+
+
+def test_smoke_trial_through_the_runner(tmp_path):
+    """The registered runner gives the same smoke trial, row for row."""
+    from replication import trial
+    from replication.config import condition
+
+    s = trial.run_trial(condition("eant2_servoing", "eant2", "smoke"), 0, tmp_path, log=lambda m: None)
+    assert s["fitness"] == -0.3581079984359899 and s["evaluations"] == 2046
+    log = (tmp_path / "seed_0.csv").read_text().splitlines()
+    assert log[2].startswith("1,1364,") and ",-0.3581079984359899," in log[2]
