@@ -11,6 +11,8 @@ layouts (common random numbers within a generation; a fresh draw each call). Fit
 team score over the episodes (``gathering_env``, Eq. (S)); ``terms`` holds the efficiency
 ("% of maximum efficiency"), the time bonus, boxes brought home, and the counts of episodes
 ended by a body pushed through a wall or by a non-finite state (those score the worst).
+With ``REPLICATION_WORKERS`` = n > 1 (``replication.tasks.workers``) the individuals are split
+into n contiguous blocks whose episodes run in n processes; the results are the same bytes.
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ import numpy as np
 from replication.tasks.base import BatchController, Evaluation, TaskSpec
 from replication.tasks.gathering_env import ENV_ID, rollout
 from replication.tasks.gathering_sensors import N_OBS
-from replication.tasks.gathering_world import ENVIRONMENTS, Arena, random_layout
+from replication.tasks.gathering_world import ENVIRONMENTS, Arena, Layout, random_layout
+from replication.tasks.workers import blocks, map_blocks, take_individuals, workers_from_env
 
 N_OUT = 2
 COUNTERS = ("escaped", "nan")  # episodes caught failing (worst score), summed per individual
@@ -93,20 +96,29 @@ def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: 
     arena, counts, n_r = arena_of(p), counts_of(p), int(p["n_robots"])
     layouts = [random_layout(rng, arena, n_r, counts) for _ in range(n_episodes)]
     n_pop = controller.n_individuals
-    controller.reset(n_episodes * n_r, rng)
+    controller.reset(n_episodes * n_r, rng)  # once, here: the workers get the reset copies
+    jobs = [(take_individuals(controller, lo, hi), layouts, arena, int(p["wait_steps"]), int(max_steps))
+            for lo, hi in blocks(n_pop, workers_from_env())]
+    parts = map_blocks(play_block, jobs)
+    shaped = {k: np.concatenate([np.asarray(part[k], dtype=float) for part in parts]).reshape(n_pop, n_episodes)
+              for k in parts[0] if k != "steps"}
+    returns = shaped.pop("score")
+    terms = {k: v.sum(axis=1) if k in COUNTERS else v.mean(axis=1) for k, v in shaped.items()}
+    return Evaluation(fitness=returns.mean(axis=1), returns=returns,
+                      steps=sum(int(part["steps"]) for part in parts), terms=terms)
+
+
+def play_block(controller: BatchController, layouts: list[Layout], arena: Arena, wait_steps: int,
+               max_steps: int) -> dict[str, np.ndarray | int]:
+    """Episodes of every individual of ``controller`` on every layout, stepped together (one
+    network batch per step); the rollout's per-world results, individual-major."""
+    n_pop, n_episodes, n_r = controller.n_individuals, len(layouts), len(layouts[0].robots)
 
     def policy(obs: np.ndarray) -> np.ndarray:
         out = controller(obs.reshape(n_pop, n_episodes * n_r, N_OBS))
         return np.asarray(out, dtype=np.float64).reshape(n_pop * n_episodes, n_r, N_OUT)
 
-    res = rollout(policy, [lay for _ in range(n_pop) for lay in layouts], arena,
-                  int(p["wait_steps"]), int(max_steps))
-    shaped = {k: np.asarray(v, dtype=float).reshape(n_pop, n_episodes)
-              for k, v in res.items() if k != "steps"}
-    returns = shaped.pop("score")
-    terms = {k: v.sum(axis=1) if k in COUNTERS else v.mean(axis=1) for k, v in shaped.items()}
-    return Evaluation(fitness=returns.mean(axis=1), returns=returns, steps=int(res["steps"]),
-                      terms=terms)
+    return rollout(policy, [lay for _ in range(n_pop) for lay in layouts], arena, wait_steps, max_steps)
 
 
 TASK = TaskSpec(

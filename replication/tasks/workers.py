@@ -1,0 +1,99 @@
+"""Spreading a batched evaluation over processes: contiguous blocks of individuals per worker.
+
+The number of workers comes from the environment variable ``REPLICATION_WORKERS`` (default 1),
+not from a trial's configuration: it changes how fast a trial runs, never its bytes, so it must
+not enter the trial's fingerprint. A task splits its population into contiguous blocks
+(:func:`blocks`), gives each block a copy of the controller restricted to its individuals
+(:func:`take_individuals`, picklable), and runs the blocks with :func:`map_blocks`: block 0 in
+the calling process, the others in worker processes. Every block keeps its own per-step
+network batch. Results are byte-identical for any number of workers as long as individuals do
+not interact (each one's worlds and network outputs depend on its own inputs only);
+``tests/test_gathering_workers.py`` compares 1 and 2 workers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing
+import os
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from replication.tasks.base import BatchController
+
+ENV_VAR = "REPLICATION_WORKERS"
+
+
+def workers_from_env() -> int:
+    """``REPLICATION_WORKERS`` as a positive integer (1 when unset); ``ValueError`` otherwise."""
+    raw = os.environ.get(ENV_VAR, "1").strip() or "1"
+    try:
+        n = int(raw)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise ValueError(f"{ENV_VAR}: must be an integer >= 1, got {raw!r}")
+    return n
+
+
+def blocks(n_individuals: int, n_workers: int) -> list[tuple[int, int]]:
+    """Contiguous ``(lo, hi)`` ranges of individuals, as even as possible, none empty."""
+    edges = np.linspace(0, n_individuals, min(n_workers, n_individuals) + 1).round().astype(int)
+    return [(int(lo), int(hi)) for lo, hi in zip(edges[:-1], edges[1:])]
+
+
+class PaddedSlice:
+    """Individuals ``lo:hi`` of any batched controller: the others get zero inputs, their outputs
+    are dropped. Correct for every controller whose individuals are independent; used when the
+    controller cannot be sliced (:func:`take_individuals`)."""
+
+    def __init__(self, inner: BatchController, lo: int, hi: int) -> None:
+        self.inner, self.lo, self.hi = inner, lo, hi
+        self.n_individuals = hi - lo
+
+    def reset(self, n_episodes: int, rng: np.random.Generator) -> None:
+        """The caller resets the full controller before slicing it; nothing to do here."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        full = np.zeros((self.inner.n_individuals,) + obs.shape[1:])
+        full[self.lo:self.hi] = obs
+        return np.asarray(self.inner(full))[self.lo:self.hi]
+
+
+def take_individuals(controller: BatchController, lo: int, hi: int) -> BatchController:
+    """The controller of individuals ``lo:hi`` (the controller itself when that is all of them).
+
+    A dataclass whose array fields all lead with the individual axis (SANE's
+    ``LayeredPopulation``, NEAT's ``CompiledPopulation``) is sliced field by field; any other
+    controller is wrapped in :class:`PaddedSlice`.
+    """
+    n = controller.n_individuals
+    if (lo, hi) == (0, n):
+        return controller
+    if dataclasses.is_dataclass(controller):
+        arrays = {f.name: getattr(controller, f.name) for f in dataclasses.fields(controller)
+                  if isinstance(getattr(controller, f.name), np.ndarray)}
+        if arrays and all(a.ndim > 0 and a.shape[0] == n for a in arrays.values()):
+            return dataclasses.replace(controller, **{k: a[lo:hi].copy() for k, a in arrays.items()})
+    return PaddedSlice(controller, lo, hi)
+
+
+def _context() -> multiprocessing.context.BaseContext:
+    """'fork' where the platform has it (no re-import per call), else 'spawn'."""
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+
+
+def map_blocks(fn: Callable[..., Any], jobs: Sequence[tuple]) -> list[Any]:
+    """``[fn(*job) for job in jobs]``, the first job here and the others in worker processes.
+
+    The pool lives for one call: workers exit when their block is done, so a killed trial
+    leaves no process behind for longer than one block.
+    """
+    if len(jobs) == 1:
+        return [fn(*jobs[0])]
+    with _context().Pool(len(jobs) - 1) as pool:
+        pending = pool.starmap_async(fn, jobs[1:])
+        first = fn(*jobs[0])
+        return [first] + pending.get()
