@@ -6,11 +6,13 @@ together; the time of each step is split between physics (pymunk stepping plus t
 grip and collection code around it), sensors (numpy rays and cones) and networks. The
 paper-scale estimate times a world of the source's size (40 m arena, 20 robots) the same way
 and multiplies by the world-steps of the paper's budget (Jang 2015: 6 tests x 20 runs x 250
-generations x 100 teams x 5 episodes x 10000 steps = 1.5e11).
+generations x 100 teams x 5 episodes x 10000 steps = 1.5e11). The same population is then
+played with 1 and 2 worker processes (``REPLICATION_WORKERS``, the teams split in blocks).
 """
 
 from __future__ import annotations
 
+import os
 import time
 from contextlib import contextmanager
 from pathlib import Path
@@ -22,6 +24,7 @@ from replication.algorithms.base import Setup
 from replication.algorithms.sane import Sane
 from replication.nets.layered import LayeredPopulation
 from replication.tasks import gathering, gathering_env
+from replication.tasks.workers import ENV_VAR
 
 PAPER_WORLD_STEPS = 6 * 20 * 250 * 100 * 5 * 10_000
 
@@ -65,14 +68,42 @@ class _TimedNets:
         return out
 
 
+@contextmanager
+def _workers(n: int) -> Iterator[None]:
+    """``REPLICATION_WORKERS`` set to ``n`` for the block (the previous value restored)."""
+    old = os.environ.get(ENV_VAR)
+    os.environ[ENV_VAR] = str(n)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop(ENV_VAR)
+        else:
+            os.environ[ENV_VAR] = old
+
+
+def _population(n_teams: int) -> LayeredPopulation:
+    """The first ``n_teams`` networks of a Table 4 SANE population (100 blueprints)."""
+    setup = Setup({}, gathering.N_OBS, gathering.N_OUT, Path("."))
+    full = Sane.create(setup, np.random.default_rng(0)).ask()
+    return LayeredPopulation(full.w_in[:n_teams], full.w_out[:n_teams])
+
+
+def episodes_per_s(n_teams: int, max_steps: int, workers: int, **task_params) -> float:
+    """Team-episodes per second of one evaluation with ``workers`` processes."""
+    nets = _population(n_teams)
+    with _workers(workers):
+        t0 = time.perf_counter()
+        gathering.evaluate(nets, np.random.default_rng(1), 1, max_steps=max_steps, **task_params)
+    return n_teams / (time.perf_counter() - t0)
+
+
 def measure(n_teams: int, max_steps: int, **task_params) -> dict[str, float]:
     """One generation-like evaluation; seconds per part and world-steps."""
-    setup = Setup({}, gathering.N_OBS, gathering.N_OUT, Path("."))  # Table 4: 100 blueprints
-    full = Sane.create(setup, np.random.default_rng(0)).ask()
-    nets = LayeredPopulation(full.w_in[:n_teams], full.w_out[:n_teams])
+    nets = _population(n_teams)
     clock = {"sensors": 0.0, "physics": 0.0, "networks": 0.0}
     t0 = time.perf_counter()
-    with _timed(clock):
+    with _timed(clock), _workers(1):  # the split is timed in this process
         ev = gathering.evaluate(_TimedNets(nets, clock), np.random.default_rng(1), 1,
                                 max_steps=max_steps, **task_params)
     clock["total"] = time.perf_counter() - t0
@@ -96,4 +127,7 @@ def run(quick: bool = False) -> dict[str, float]:
     per_step = p["total"] / p["world_steps"]
     out["paper_world_us_per_step"] = 1e6 * per_step
     out["paper_scale_core_hours"] = PAPER_WORLD_STEPS * per_step / 3600.0
+    for workers in (1, 2):
+        out[f"env1_team_episodes_per_s_{workers}_workers"] = episodes_per_s(teams, steps, workers, environment=1)
+    out["speedup_2_workers"] = out["env1_team_episodes_per_s_2_workers"] / out["env1_team_episodes_per_s_1_workers"]
     return out
