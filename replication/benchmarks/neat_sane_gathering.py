@@ -127,7 +127,8 @@ def run(quick: bool = False) -> dict[str, float]:
     per_step = p["total"] / p["world_steps"]
     out["paper_world_us_per_step"] = 1e6 * per_step
     out["paper_scale_core_hours"] = PAPER_WORLD_STEPS * per_step / 3600.0
-    for workers in (1, 2):
-        out[f"env1_team_episodes_per_s_{workers}_workers"] = episodes_per_s(teams, steps, workers, environment=1)
-    out["speedup_2_workers"] = out["env1_team_episodes_per_s_2_workers"] / out["env1_team_episodes_per_s_1_workers"]
+    rate = {w: episodes_per_s(teams, steps, w, environment=1) for w in (1, 2)}
+    for w, r in rate.items():
+        out[f"env1_team_episodes_per_s_{w}_workers"] = r
+    out["speedup_2_workers"] = rate[2] / rate[1]
     return out

@@ -100,8 +100,8 @@ def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: 
     jobs = [(take_individuals(controller, lo, hi), layouts, arena, int(p["wait_steps"]), int(max_steps))
             for lo, hi in blocks(n_pop, workers_from_env())]
     parts = map_blocks(play_block, jobs)
-    shaped = {k: np.concatenate([np.asarray(part[k], dtype=float) for part in parts]).reshape(n_pop, n_episodes)
-              for k in parts[0] if k != "steps"}
+    shaped = {k: np.concatenate([np.asarray(part[k], dtype=float) for part in parts])
+              .reshape(n_pop, n_episodes) for k in parts[0] if k != "steps"}
     returns = shaped.pop("score")
     terms = {k: v.sum(axis=1) if k in COUNTERS else v.mean(axis=1) for k, v in shaped.items()}
     return Evaluation(fitness=returns.mean(axis=1), returns=returns,
