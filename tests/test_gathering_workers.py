@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import multiprocessing
+import os
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +20,7 @@ from replication.config import condition
 from replication.nets.layered import LayeredPopulation
 from replication.tasks import gathering
 from replication.tasks.base import LinearController
-from replication.tasks.workers import PaddedSlice, blocks, take_individuals, workers_from_env
+from replication.tasks.workers import PaddedSlice, blocks, map_blocks, take_individuals, workers_from_env
 from replication.trial import TrialPaths, run_trial
 
 from conftest import EXPERIMENTS
@@ -111,3 +113,23 @@ def test_bad_worker_count_fails_loudly(monkeypatch, raw):
 def test_worker_count_defaults_to_one(monkeypatch):
     monkeypatch.delenv("REPLICATION_WORKERS", raising=False)
     assert workers_from_env() == 1
+
+
+def _square_or_fail(x: int) -> int:
+    if x == 3:
+        raise ValueError("three is bad")
+    if x == 4:
+        os._exit(7)  # a worker that dies without a word
+    return x * x
+
+
+def test_map_blocks_returns_in_order_and_leaves_no_process():
+    assert map_blocks(_square_or_fail, [(1,), (2,), (5,)]) == [1, 4, 25]
+    assert multiprocessing.active_children() == []
+
+
+@pytest.mark.parametrize("bad,message", [(3, "failed: ValueError: three is bad"), (4, "died")])
+def test_a_failing_worker_raises_in_the_parent(bad, message):
+    with pytest.raises(RuntimeError, match=message):
+        map_blocks(_square_or_fail, [(1,), (bad,)])
+    assert multiprocessing.active_children() == []

@@ -5,7 +5,7 @@ not from a trial's configuration: it changes how fast a trial runs, never its by
 not enter the trial's fingerprint. A task splits its population into contiguous blocks
 (:func:`blocks`), gives each block a copy of the controller restricted to its individuals
 (:func:`take_individuals`, picklable), and runs the blocks with :func:`map_blocks`: block 0 in
-the calling process, the others in worker processes. Every block keeps its own per-step
+the calling process, each other one in a worker process of its own that exits after it. Every block keeps its own per-step
 network batch. Results are byte-identical for any number of workers as long as individuals do
 not interact (each one's worlds and network outputs depend on its own inputs only);
 ``tests/test_gathering_workers.py`` compares 1 and 2 workers.
@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+from multiprocessing.connection import Connection
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -85,15 +86,51 @@ def _context() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
 
 
-def map_blocks(fn: Callable[..., Any], jobs: Sequence[tuple]) -> list[Any]:
-    """``[fn(*job) for job in jobs]``, the first job here and the others in worker processes.
+def _child(fn: Callable[..., Any], job: tuple, reader: Connection, writer: Connection) -> None:
+    """Worker process: run one block, send ``("ok", result)`` or ``("error", message)``, exit."""
+    reader.close()  # only the parent reads: if it dies, the send fails instead of blocking
+    try:
+        out: tuple[str, Any] = ("ok", fn(*job))
+    except Exception as e:  # reported by the parent, which raises
+        out = ("error", f"{type(e).__name__}: {e}")
+    writer.send(out)
+    writer.close()
 
-    The pool lives for one call: workers exit when their block is done, so a killed trial
-    leaves no process behind for longer than one block.
+
+def map_blocks(fn: Callable[..., Any], jobs: Sequence[tuple]) -> list[Any]:
+    """``[fn(*job) for job in jobs]``, the first job here and each other one in its own process.
+
+    A worker process lives for one block and then exits, so a trial killed mid-evaluation
+    leaves no process behind for longer than one block; on an error here the workers are
+    terminated. A failed worker raises ``RuntimeError`` with its message.
     """
     if len(jobs) == 1:
         return [fn(*jobs[0])]
-    with _context().Pool(len(jobs) - 1) as pool:
-        pending = pool.starmap_async(fn, jobs[1:])
-        first = fn(*jobs[0])
-        return [first] + pending.get()
+    ctx = _context()
+    started: list[tuple[multiprocessing.process.BaseProcess, Connection]] = []
+    results: list[Any] = []
+    try:
+        for job in jobs[1:]:
+            reader, writer = ctx.Pipe(duplex=False)
+            proc = ctx.Process(target=_child, args=(fn, job, reader, writer), daemon=True)
+            proc.start()
+            writer.close()
+            started.append((proc, reader))
+        results.append(fn(*jobs[0]))
+        for proc, reader in started:
+            try:
+                status, value = reader.recv()
+            except EOFError:
+                proc.join()
+                raise RuntimeError(f"worker process {proc.pid} died (exit code {proc.exitcode})") from None
+            if status != "ok":
+                raise RuntimeError(f"worker process {proc.pid} failed: {value}")
+            results.append(value)
+        return results
+    finally:  # after a success the workers have sent and are exiting; after an error, stop them
+        for proc, reader in started:
+            reader.close()
+            proc.join(timeout=5.0 if len(results) == len(jobs) else 0.0)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join()
