@@ -93,7 +93,10 @@ def _child(fn: Callable[..., Any], job: tuple, reader: Connection, writer: Conne
         out: tuple[str, Any] = ("ok", fn(*job))
     except Exception as e:  # reported by the parent, which raises
         out = ("error", f"{type(e).__name__}: {e}")
-    writer.send(out)
+    try:
+        writer.send(out)
+    except BrokenPipeError:  # the parent is gone (a killed trial): nothing to report to
+        pass
     writer.close()
 
 
