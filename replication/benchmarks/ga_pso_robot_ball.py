@@ -35,10 +35,9 @@ def batched_rate(batch: int, steps: int) -> float:
     rng = np.random.default_rng(2)
     t0 = time.perf_counter()
     for _ in range(steps):
-        obs = np.stack([ph.ir_reading(r, b["x"], b["y"], w, rng.standard_normal(batch)),
-                        ph.pu_reading(r, w)], -1)
+        obs, trig = ph.sense(r, b["x"], b["y"], w, rng.standard_normal(batch))
         s = np.clip(net(obs[:, None, :]).reshape(batch, 2), -1, 1)
-        ph.robot_step(r, s[:, 0], s[:, 1], w)
+        ph.robot_step(r, s[:, 0], s[:, 1], w, trig)
         ph.balls_step(b, w)
         ph.contacts(r, b, w)
     return batch * steps / (time.perf_counter() - t0)

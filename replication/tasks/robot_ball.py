@@ -93,12 +93,11 @@ def rollout(controller: BatchController, snaps: dict[str, np.ndarray], rng: np.r
     steps = 0
     with np.errstate(all="ignore"):
         for _ in range(m * max_steps):
-            obs = np.stack([ph.ir_reading(r, b["x"], b["y"], w, rng.standard_normal(n_w)),
-                            ph.pu_reading(r, w)], axis=-1)
+            obs, trig = ph.sense(r, b["x"], b["y"], w, rng.standard_normal(n_w))
             out = np.asarray(controller(obs.reshape(n_pop, n_rows, N_OBS))).reshape(n_w, N_OUT)
             bad = ~np.isfinite(out).all(axis=-1)
             s = np.minimum(np.maximum(np.where(np.isfinite(out), out, 0.0), -1.0), 1.0)
-            ph.robot_step(r, s[:, 0], s[:, 1], w)  # output 1 -> left motor (assumption 8)
+            ph.robot_step(r, s[:, 0], s[:, 1], w, trig)  # output 1 -> left motor (assumption 8)
             ph.balls_step(b, w)
             steps += int(active.sum())
             t += 1

@@ -100,19 +100,23 @@ def motor_torque(signal: np.ndarray, omega_axis: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(tau * G_E * G_R, -T_MAX), T_MAX)  # Eq. (A.4)
 
 
-def robot_step(r: dict[str, np.ndarray], s_left: np.ndarray, s_right: np.ndarray, w: World) -> None:
+def robot_step(r: dict[str, np.ndarray], s_left: np.ndarray, s_right: np.ndarray, w: World,
+               trig: tuple[np.ndarray, np.ndarray] | None = None) -> None:
     """One Euler step of the robots in ``r`` (keys x, y, phi, v, omega, wl, wr), in place.
 
     Wheel forces F = tau / r_w; M dV/dt = F_L + F_R; I dphi'/dt = R (F_R - F_L); no body
     damping (ARSim's MoveRobot.m is unavailable: assumption 1); velocities first, then pose
     (semi-implicit Euler); wheel axis speeds from the rigid-body kinematics (wheels at +-R).
+    ``trig`` = (cos phi, sin phi) if the caller has them already (``sense`` does), else computed.
     """
-    f_l = motor_torque(s_left, r["wl"]) / w.wheel_radius
-    f_r = motor_torque(s_right, r["wr"]) / w.wheel_radius
+    n = s_left.shape[0]
+    tau = motor_torque(np.concatenate((s_left, s_right)), np.concatenate((r["wl"], r["wr"])))
+    f_l, f_r = tau[:n] / w.wheel_radius, tau[n:] / w.wheel_radius
+    cos_phi, sin_phi = trig if trig is not None else (np.cos(r["phi"]), np.sin(r["phi"]))
     r["v"] = r["v"] + DT * (f_l + f_r) / w.mass
     r["omega"] = r["omega"] + DT * w.robot_radius * (f_r - f_l) / w.inertia
-    r["x"] = r["x"] + DT * r["v"] * np.cos(r["phi"])
-    r["y"] = r["y"] + DT * r["v"] * np.sin(r["phi"])
+    r["x"] = r["x"] + DT * r["v"] * cos_phi
+    r["y"] = r["y"] + DT * r["v"] * sin_phi
     r["phi"] = r["phi"] + DT * r["omega"]
     r["wl"] = (r["v"] - w.robot_radius * r["omega"]) / w.wheel_radius
     r["wr"] = (r["v"] + w.robot_radius * r["omega"]) / w.wheel_radius
@@ -121,22 +125,34 @@ def robot_step(r: dict[str, np.ndarray], s_left: np.ndarray, s_right: np.ndarray
 def ray_distance(px: np.ndarray, py: np.ndarray, ux: np.ndarray, uy: np.ndarray,
                  bx: np.ndarray, by: np.ndarray, w: World) -> np.ndarray:
     """Distance along unit rays from p (W,) in directions u (W,) or (W, K) to the arena wall or
-    the nearest ball (balls (W, B)); a sensor inside a ball reads 0."""
+    the nearest ball (balls (W, B)); a sensor inside a ball reads 0.
+
+    A ray from outside a ball hits it iff b = c.u >= 0 and b^2 >= |c|^2 - r^2 (then
+    t = b - sqrt(b^2 - cc) >= 0 exactly, since sqrt(fl(b^2)) = |b|), so the square root is
+    taken only at the hits, which are few.
+    """
     squeeze = ux.ndim == 1
     ux, uy = (ux[:, None], uy[:, None]) if squeeze else (ux, uy)
     px, py = px[:, None], py[:, None]
     pu = px * ux + py * uy
     pp = px * px + py * py
     d = -pu + np.sqrt(np.maximum(pu * pu - (pp - w.wall_radius**2), 0.0))  # inside the circle
-    if bx.shape[-1]:
-        cx, cy = (bx - px)[:, None, :], (by - py)[:, None, :]  # (W, 1, B)
-        b = cx * ux[..., None] + cy * uy[..., None]  # (W, K, B)
+    n_b = bx.shape[-1]
+    if n_b:
+        cx, cy = bx - px, by - py  # (W, B)
         cc = cx * cx + cy * cy - w.ball_radius**2
-        disc = b * b - cc
-        t = b - np.sqrt(np.maximum(disc, 0.0))
-        t = np.where((disc >= 0.0) & (t >= 0.0), t, np.inf)
-        t = np.where(cc <= 0.0, 0.0, t)
-        d = np.minimum(d, t.min(axis=-1))
+        b = cx[:, None, :] * ux[..., None]  # (W, K, B)
+        b += cy[:, None, :] * uy[..., None]
+        bb = b * b
+        ccb = np.broadcast_to(cc[:, None, :], b.shape)
+        hit = np.flatnonzero((bb >= ccb) & (b >= 0.0))  # flat (world, ray, ball) indices
+        if hit.size:
+            t = b.ravel()[hit] - np.sqrt(bb.ravel()[hit] - ccb.ravel()[hit])
+            flat = d.ravel()  # d is a fresh contiguous (W, K) array: a view
+            np.minimum.at(flat, hit // n_b, t)
+        inside = cc <= 0.0
+        if inside.any():
+            d[inside.any(axis=-1)] = 0.0
     d = np.maximum(d, 0.0)
     return d[:, 0] if squeeze else d
 
@@ -151,28 +167,58 @@ def ir_from_distances(dist: np.ndarray, w: World) -> np.ndarray:
     return ri.mean(axis=-1)
 
 
-def ir_reading(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World,
-               noise: np.ndarray | None) -> np.ndarray:
-    """Front IR sensor on the robot's rim; ``noise`` (W,) standard normals or None (ARSim)."""
-    sx = r["x"] + w.robot_radius * np.cos(r["phi"])
-    sy = r["y"] + w.robot_radius * np.sin(r["phi"])
-    ang = r["phi"][:, None] + w.ray_angles()
-    dist = ray_distance(sx, sy, np.cos(ang), np.sin(ang), bx, by, w)
+@lru_cache(maxsize=None)
+def _offsets(kappa: tuple[float, ...]) -> np.ndarray:
+    """Angles added to the heading: 0 (the body), +-pi/2 (the receivers), then the IR rays."""
+    out = np.array((0.0, 0.5 * np.pi, -0.5 * np.pi) + kappa)
+    out.setflags(write=False)
+    return out
+
+
+def _trig(phi: np.ndarray, w: World) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of every angle the sensors and the body use, (W, 3 + rays), in one call each."""
+    ang = phi[:, None] + _offsets(tuple(w.ray_angles()))
+    return np.cos(ang), np.sin(ang)
+
+
+def _ir(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World, noise: np.ndarray | None,
+        cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    sx = r["x"] + w.robot_radius * cos[:, 0]
+    sy = r["y"] + w.robot_radius * sin[:, 0]
+    dist = ray_distance(sx, sy, cos[:, 3:], sin[:, 3:], bx, by, w)
     reading = ir_from_distances(dist, w)
     if noise is not None and w.ir_noise > 0:
         reading = np.minimum(np.maximum(reading * (1.0 + noise * w.ir_noise), 0.0), 1.0)
     return reading
 
 
+def _pu(r: dict[str, np.ndarray], w: World, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    qx = r["x"][:, None] + w.robot_radius * cos[:, 1:3]  # left, right receiver
+    qy = r["y"][:, None] + w.robot_radius * sin[:, 1:3]
+    s = 1.0 / (1.0 + w.signal_c * (qx * qx + qy * qy))
+    return w.pu_gain * (s[:, 0] - s[:, 1])
+
+
+def ir_reading(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World,
+               noise: np.ndarray | None) -> np.ndarray:
+    """Front IR sensor on the robot's rim; ``noise`` (W,) standard normals or None (ARSim)."""
+    return _ir(r, bx, by, w, noise, *_trig(r["phi"], w))
+
+
 def pu_reading(r: dict[str, np.ndarray], w: World) -> np.ndarray:
     """k (a - b): a, b the left and right receivers' s = 1/(1 + c r^2) (Sec. 7.1, Fig. 6.3)."""
-    def signal(side: float) -> np.ndarray:
-        ang = r["phi"] + side * 0.5 * np.pi
-        qx = r["x"] + w.robot_radius * np.cos(ang)
-        qy = r["y"] + w.robot_radius * np.sin(ang)
-        return 1.0 / (1.0 + w.signal_c * (qx * qx + qy * qy))
+    return _pu(r, w, *_trig(r["phi"], w))
 
-    return w.pu_gain * (signal(+1.0) - signal(-1.0))
+
+def sense(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World,
+          noise: np.ndarray | None) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
+    """Observations (W, 2) = (IR, PU), the same values as ``ir_reading`` and ``pu_reading``, from
+    one shared cos/sin evaluation; also (cos phi, sin phi) for ``robot_step`` of this step."""
+    cos, sin = _trig(r["phi"], w)
+    obs = np.empty((r["x"].shape[0], 2))
+    obs[:, 0] = _ir(r, bx, by, w, noise, cos, sin)
+    obs[:, 1] = _pu(r, w, cos, sin)
+    return obs, (cos[:, 0], sin[:, 0])
 
 
 def balls_step(b: dict[str, np.ndarray], w: World) -> None:
@@ -180,31 +226,42 @@ def balls_step(b: dict[str, np.ndarray], w: World) -> None:
 
     Equal masses: a ball-ball contact exchanges the normal velocity components (momentum and
     kinetic energy conserved); the wall reflects the normal component. A contact is resolved
-    only while the bodies approach, so overlapping bodies separate instead of sticking.
+    only while the bodies approach, so overlapping bodies separate instead of sticking. The
+    exact tests run only on the few balls near the wall (a squared-distance pre-test with a
+    margin, so the same balls bounce) and on the few worlds with a touching pair.
     """
-    b["x"] = b["x"] + DT * b["vx"]
-    b["y"] = b["y"] + DT * b["vy"]
-    x, y, vx, vy = b["x"], b["y"], b["vx"].copy(), b["vy"].copy()
-    dist = np.sqrt(x * x + y * y)
-    nx, ny = x / np.maximum(dist, 1e-12), y / np.maximum(dist, 1e-12)
-    vn = vx * nx + vy * ny
-    hit = (dist + w.ball_radius >= w.wall_radius) & (vn > 0.0)
-    vx = np.where(hit, vx - 2.0 * vn * nx, vx)
-    vy = np.where(hit, vy - 2.0 * vn * ny, vy)
+    x, y, vx, vy = b["x"], b["y"], b["vx"], b["vy"]
+    x += DT * vx
+    y += DT * vy
+    near = np.nonzero(x * x + y * y >= (w.wall_radius - w.ball_radius - 1e-9) ** 2)
+    if near[0].size:
+        xs, ys, vxs, vys = x[near], y[near], vx[near], vy[near]
+        dist = np.sqrt(xs * xs + ys * ys)
+        nx, ny = xs / np.maximum(dist, 1e-12), ys / np.maximum(dist, 1e-12)
+        vn = vxs * nx + vys * ny
+        hit = (dist + w.ball_radius >= w.wall_radius) & (vn > 0.0)
+        vx[near] = np.where(hit, vxs - 2.0 * vn * nx, vxs)
+        vy[near] = np.where(hit, vys - 2.0 * vn * ny, vys)
     n_b = x.shape[-1]
     if n_b >= 2:  # pairs resolved in a fixed order, only where a pair is in contact
         ii, jj = _pairs(n_b)
-        close = (x[:, jj] - x[:, ii]) ** 2 + (y[:, jj] - y[:, ii]) ** 2 < (2.0 * w.ball_radius) ** 2
-        count = close.sum(axis=-1)
-        one = np.flatnonzero(count == 1)  # the usual case: one contact, one vectorised update
-        if one.size:
-            k = close[one].argmax(axis=-1)
-            _bounce(x, y, vx, vy, one, ii[k], jj[k])
-        for world in np.flatnonzero(count >= 2):  # rare: several contacts, in pair order
-            for i, j in zip(ii, jj):
-                if (x[world, j] - x[world, i]) ** 2 + (y[world, j] - y[world, i]) ** 2 < (2.0 * w.ball_radius) ** 2:
-                    _bounce(x, y, vx, vy, np.array([world]), np.array([i]), np.array([j]))
-    b["vx"], b["vy"] = vx, vy
+        dx, dy = _pair_differences(x), _pair_differences(y)
+        contact = np.flatnonzero(dx * dx + dy * dy < (2.0 * w.ball_radius) ** 2)  # world * pairs + pair
+        if contact.size:
+            world, pair = np.divmod(contact, ii.size)
+            several = np.zeros(world.size, dtype=bool)
+            several[1:] = world[1:] == world[:-1]
+            several[:-1] |= several[1:]
+            one = ~several  # the usual case: one contact in the world, one vectorised update
+            _bounce(x, y, vx, vy, world[one], ii[pair[one]], jj[pair[one]])
+            for wi, pi in zip(world[several], pair[several]):  # rare: several contacts, in pair order
+                _bounce(x, y, vx, vy, wi[None], ii[pi][None], jj[pi][None])
+
+
+def _pair_differences(a: np.ndarray) -> np.ndarray:
+    """a[:, j] - a[:, i] for the pairs i < j in ``_pairs`` order, (W, B(B-1)/2), by column slices."""
+    n = a.shape[-1]
+    return np.concatenate([a[:, i + 1:] - a[:, i:i + 1] for i in range(n - 1)], axis=1)
 
 
 def _bounce(x: np.ndarray, y: np.ndarray, vx: np.ndarray, vy: np.ndarray, rows: np.ndarray,
