@@ -125,78 +125,99 @@ def robot_step(r: dict[str, np.ndarray], s_left: np.ndarray, s_right: np.ndarray
 def ray_distance(px: np.ndarray, py: np.ndarray, ux: np.ndarray, uy: np.ndarray,
                  bx: np.ndarray, by: np.ndarray, w: World) -> np.ndarray:
     """Distance along unit rays from p (W,) in directions u (W,) or (W, K) to the arena wall or
-    the nearest ball (balls (W, B)); a sensor inside a ball reads 0.
-
-    A ray from outside a ball hits it iff b = c.u >= 0 and b^2 >= |c|^2 - r^2 (then
-    t = b - sqrt(b^2 - cc) >= 0 exactly, since sqrt(fl(b^2)) = |b|), so the square root is
-    taken only at the hits, which are few.
-    """
+    the nearest ball (balls (W, B)); a sensor inside a ball reads 0."""
     squeeze = ux.ndim == 1
     ux, uy = (ux[:, None], uy[:, None]) if squeeze else (ux, uy)
-    px, py = px[:, None], py[:, None]
-    pu = px * ux + py * uy
-    pp = px * px + py * py
-    d = -pu + np.sqrt(np.maximum(pu * pu - (pp - w.wall_radius**2), 0.0))  # inside the circle
-    n_b = bx.shape[-1]
-    if n_b:
-        cx, cy = bx - px, by - py  # (W, B)
-        cc = cx * cx + cy * cy - w.ball_radius**2
-        b = cx[:, None, :] * ux[..., None]  # (W, K, B)
-        b += cy[:, None, :] * uy[..., None]
-        bb = b * b
-        ccb = np.broadcast_to(cc[:, None, :], b.shape)
-        hit = np.flatnonzero((bb >= ccb) & (b >= 0.0))  # flat (world, ray, ball) indices
-        if hit.size:
-            t = b.ravel()[hit] - np.sqrt(bb.ravel()[hit] - ccb.ravel()[hit])
-            flat = d.ravel()  # d is a fresh contiguous (W, K) array: a view
-            np.minimum.at(flat, hit // n_b, t)
-        inside = cc <= 0.0
-        if inside.any():
-            d[inside.any(axis=-1)] = 0.0
-    d = np.maximum(d, 0.0)
+    d = _ray_distance_t(px, py, np.ascontiguousarray(ux.T), np.ascontiguousarray(uy.T),
+                        np.ascontiguousarray(bx.T), np.ascontiguousarray(by.T), w).T
     return d[:, 0] if squeeze else d
 
 
-def ir_from_distances(dist: np.ndarray, w: World) -> np.ndarray:
-    """Noise-free reading from ray distances (..., rays): mean of cos k (c1/d^2 + c2) (Eqs. A.1-A.2)."""
-    kappa = w.ray_angles()
+def _ray_distance_t(px: np.ndarray, py: np.ndarray, ux: np.ndarray, uy: np.ndarray,
+                    bx: np.ndarray, by: np.ndarray, w: World, reach: float = np.inf) -> np.ndarray:
+    """``ray_distance`` with the worlds last: p (W,), u (K, W), balls (B, W) -> (K, W), so every
+    elementwise loop runs over the W worlds (long inner loops, not the 3 rays or 4 balls).
+
+    Only balls whose centre is within ``reach`` + r (+1e-6) of p are tested: a distance >= ``reach``
+    is then only known to be >= ``reach`` (the IR reads 0 there, so its readings are exact). A
+    ray from outside a ball hits it iff b = c.u >= 0 and b^2 >= |c|^2 - r^2 (then
+    t = b - sqrt(b^2 - cc) >= 0 exactly, since sqrt(fl(b^2)) = |b|), so the square root is
+    taken only at the hits.
+    """
+    pu = px * ux
+    pu += py * uy
+    d = pu * pu
+    d -= px * px + py * py - w.wall_radius**2
+    np.maximum(d, 0.0, out=d)
+    np.sqrt(d, out=d)
+    d -= pu  # -pu + sqrt(...): inside the circle
+    n_b, n_w = bx.shape[0], px.shape[0]
+    if n_b:
+        cx, cy = bx - px, by - py  # (B, W)
+        cc = cx * cx
+        cc += cy * cy
+        cc -= w.ball_radius**2
+        inside = cc <= 0.0
+        near = np.flatnonzero(cc < (reach + w.ball_radius + 1e-6) ** 2 - w.ball_radius**2)
+        if near.size:
+            world = near % n_w
+            c_near = cc.ravel()[near]
+            b = cx.ravel()[near] * ux[:, world]  # (K, n near)
+            b += cy.ravel()[near] * uy[:, world]
+            bb = b * b
+            hit = np.flatnonzero((bb >= c_near) & (b >= 0.0))  # flat (ray, near pair) indices
+            if hit.size:
+                ray, k = np.divmod(hit, near.size)
+                t = b.ravel()[hit] - np.sqrt(bb.ravel()[hit] - c_near[k])
+                np.minimum.at(d.ravel(), ray * n_w + world[k], t)  # d: a fresh contiguous (K, W)
+        if inside.any():
+            d[:, inside.any(axis=0)] = 0.0
+    return np.maximum(d, 0.0, out=d)
+
+
+def ir_from_distances(dist: np.ndarray, w: World, axis: int = -1) -> np.ndarray:
+    """Noise-free reading from ray distances (rays along ``axis``): mean of cos k (c1/d^2 + c2)
+    (Eqs. A.1-A.2)."""
+    kappa = np.cos(w.ray_angles())
+    if axis == 0 and np.ndim(dist) > 1:
+        kappa = kappa.reshape(-1, *([1] * (np.ndim(dist) - 1)))
     with np.errstate(divide="ignore"):
-        ri = np.cos(kappa) * (w.ir_c1 / np.square(dist) + w.ir_c2)
+        ri = kappa * (w.ir_c1 / np.square(dist) + w.ir_c2)
     ri = np.where(dist <= 0.0, 1.0, np.minimum(ri, 1.0))
     ri = np.where(dist < w.ir_range, ri, 0.0)
-    return ri.mean(axis=-1)
+    return ri.mean(axis=axis)
 
 
 @lru_cache(maxsize=None)
 def _offsets(kappa: tuple[float, ...]) -> np.ndarray:
-    """Angles added to the heading: 0 (the body), +-pi/2 (the receivers), then the IR rays."""
-    out = np.array((0.0, 0.5 * np.pi, -0.5 * np.pi) + kappa)
+    """Angles added to the heading, (3 + rays, 1): 0 (the body), +-pi/2 (the receivers), the rays."""
+    out = np.array((0.0, 0.5 * np.pi, -0.5 * np.pi) + kappa)[:, None]
     out.setflags(write=False)
     return out
 
 
 def _trig(phi: np.ndarray, w: World) -> tuple[np.ndarray, np.ndarray]:
-    """cos and sin of every angle the sensors and the body use, (W, 3 + rays), in one call each."""
-    ang = phi[:, None] + _offsets(tuple(w.ray_angles()))
+    """cos and sin of every angle the sensors and the body use, (3 + rays, W), in one call each."""
+    ang = phi + _offsets(tuple(w.ray_angles()))
     return np.cos(ang), np.sin(ang)
 
 
 def _ir(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World, noise: np.ndarray | None,
         cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    sx = r["x"] + w.robot_radius * cos[:, 0]
-    sy = r["y"] + w.robot_radius * sin[:, 0]
-    dist = ray_distance(sx, sy, cos[:, 3:], sin[:, 3:], bx, by, w)
-    reading = ir_from_distances(dist, w)
+    sx = r["x"] + w.robot_radius * cos[0]
+    sy = r["y"] + w.robot_radius * sin[0]
+    dist = _ray_distance_t(sx, sy, cos[3:], sin[3:], bx.T, by.T, w, reach=w.ir_range)
+    reading = ir_from_distances(dist, w, axis=0)
     if noise is not None and w.ir_noise > 0:
         reading = np.minimum(np.maximum(reading * (1.0 + noise * w.ir_noise), 0.0), 1.0)
     return reading
 
 
 def _pu(r: dict[str, np.ndarray], w: World, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    qx = r["x"][:, None] + w.robot_radius * cos[:, 1:3]  # left, right receiver
-    qy = r["y"][:, None] + w.robot_radius * sin[:, 1:3]
+    qx = r["x"] + w.robot_radius * cos[1:3]  # left, right receiver
+    qy = r["y"] + w.robot_radius * sin[1:3]
     s = 1.0 / (1.0 + w.signal_c * (qx * qx + qy * qy))
-    return w.pu_gain * (s[:, 0] - s[:, 1])
+    return w.pu_gain * (s[0] - s[1])
 
 
 def ir_reading(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World,
@@ -218,7 +239,7 @@ def sense(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World,
     obs = np.empty((r["x"].shape[0], 2))
     obs[:, 0] = _ir(r, bx, by, w, noise, cos, sin)
     obs[:, 1] = _pu(r, w, cos, sin)
-    return obs, (cos[:, 0], sin[:, 0])
+    return obs, (cos[0], sin[0])
 
 
 def balls_step(b: dict[str, np.ndarray], w: World) -> None:
