@@ -27,7 +27,7 @@ STUDY = "ga_pso_robot_ball"
 # `python -m replication trial ga_pso_robot_ball <condition> --seed 0 --scale smoke`
 # (generated once from the code as it is)
 DIGESTS = {
-    "cmp_ga_h5": ("81cbb6b7c9364de297952d0980cc214041fa306bb772de01002613c4b7b7282d",
+    "cmp_ga_h5": ("27597fad35943f52c67a0c4d267a303362400c87cca5632fa3885ac470f3a08b",
                   "70a9fc3564f478c4e0dd93594dbb509ebd7d1919e57a58a669fe9cd8b48c4332"),
     "cmp_pso_h5": ("5fb5cd6a74a8792d10b488c5fda65efebbd5009230772841876ad4cd004748e1",
                    "0c5eac387b3f6c2b0634ce9152df01f5c1e725490bbb5c4166d68eac4085b1bf"),

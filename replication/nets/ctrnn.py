@@ -117,39 +117,61 @@ def random_genomes(lay: Layout, n: int, rng: np.random.Generator) -> np.ndarray:
 
 
 class CTRNN:
-    """A population of CTRNNs stepped together: ``(P, E, n_in) -> (P, E, n_out)``, one Euler step per call."""
+    """A population of CTRNNs stepped together: ``(P, E, n_in) -> (P, E, n_out)``, one Euler step per call.
+
+    One stacked matmul per step: the state lives in a buffer x = [h, o, inputs, 1] (P, E, .) and
+    a (P, H + n_out + n_in + 1, H + n_out) matrix maps it to every unit's activation (W_hh and
+    W_ih to the hidden units, W_ho to the outputs, the biases from the constant 1, zero rows
+    for o, which feeds nothing).
+    """
 
     def __init__(self, genomes: np.ndarray, lay: Layout) -> None:
         p = lay.decode(genomes)
         self.layout = lay
-        self.n_individuals = p["W_ih"].shape[0]
-        self.w_ih_t = np.ascontiguousarray(np.swapaxes(p["W_ih"], 1, 2))  # (P, n_in, H)
-        self.w_hh_t = np.ascontiguousarray(np.swapaxes(p["W_hh"], 1, 2))  # (P, H, H)
-        self.w_ho_t = np.ascontiguousarray(np.swapaxes(p["W_ho"], 1, 2))  # (P, H, n_out)
-        self.b_h = p["b_h"][:, :, :]  # (P, 1, H)
-        self.b_o = p["b_o"][:, :, :]
+        self.n_individuals = n = p["W_ih"].shape[0]
+        h, s = lay.hidden, lay.hidden + lay.n_out
+        m = np.zeros((n, s + lay.n_in + 1, s))
+        m[:, :h, :h] = np.swapaxes(p["W_hh"], 1, 2)
+        m[:, :h, h:] = np.swapaxes(p["W_ho"], 1, 2)
+        m[:, s:s + lay.n_in, :h] = np.swapaxes(p["W_ih"], 1, 2)
+        m[:, -1, :h] = p["b_h"][:, 0, :]
+        m[:, -1, h:] = p["b_o"][:, 0, :]
+        self.matrix = m
         self.rate = (DT / np.clip(p["tau"], *TAU_RANGE))[:, None, None]  # dt / tau, (P,1,1)
         self.c = p["c"][:, None, None]
-        self.h = np.zeros((self.n_individuals, 1, lay.hidden))
-        self.o = np.zeros((self.n_individuals, 1, lay.n_out))
+        self.reset(1)
+
+    @property
+    def h(self) -> np.ndarray:
+        """Hidden states (P, E, H) (a view)."""
+        return self.x[..., :self.layout.hidden]
+
+    @property
+    def o(self) -> np.ndarray:
+        """Output states (P, E, n_out) (a view)."""
+        return self.x[..., self.layout.hidden:self.layout.nodes]
 
     def reset(self, n_episodes: int, rng: np.random.Generator | None = None) -> None:
         """Zero the state of ``n_episodes`` episodes per individual."""
-        self.h = np.zeros((self.n_individuals, n_episodes, self.layout.hidden))
-        self.o = np.zeros((self.n_individuals, n_episodes, self.layout.n_out))
+        self.x = np.zeros((self.n_individuals, n_episodes, self.layout.nodes + self.layout.n_in + 1))
+        self.x[..., -1] = 1.0
 
     def reset_where(self, mask: np.ndarray) -> None:
         """Zero the state of the episodes where ``mask`` (P, E) is true (a new snapshot)."""
-        self.h[mask] = 0.0
-        self.o[mask] = 0.0
+        self.x[mask, :self.layout.nodes] = 0.0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """One synchronous Euler step (Eq. 2.3); returns the output units' new states."""
-        a_h = np.matmul(self.h, self.w_hh_t) + np.matmul(obs, self.w_ih_t) + self.b_h
-        a_o = np.matmul(self.h, self.w_ho_t) + self.b_o
-        self.h = self.h + self.rate * (np.tanh(self.c * a_h) - self.h)
-        self.o = self.o + self.rate * (np.tanh(self.c * a_o) - self.o)
-        return self.o
+        s = self.layout.nodes
+        self.x[..., s:s + self.layout.n_in] = obs
+        a = np.matmul(self.x, self.matrix)  # every unit reads the previous state
+        a *= self.c
+        np.tanh(a, out=a)
+        state = self.x[..., :s]
+        a -= state
+        a *= self.rate
+        state += a
+        return self.o.copy()
 
 
 class Feedforward:

@@ -189,17 +189,32 @@ def ir_from_distances(dist: np.ndarray, w: World, axis: int = -1) -> np.ndarray:
 
 
 @lru_cache(maxsize=None)
-def _offsets(kappa: tuple[float, ...]) -> np.ndarray:
-    """Angles added to the heading, (3 + rays, 1): 0 (the body), +-pi/2 (the receivers), the rays."""
-    out = np.array((0.0, 0.5 * np.pi, -0.5 * np.pi) + kappa)[:, None]
-    out.setflags(write=False)
+def _ray_cos_sin(kappa: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of the rays' offsets, (rays, 1)."""
+    k = np.array(kappa)[:, None]
+    out = (np.cos(k), np.sin(k))
+    for a in out:
+        a.setflags(write=False)
     return out
 
 
 def _trig(phi: np.ndarray, w: World) -> tuple[np.ndarray, np.ndarray]:
-    """cos and sin of every angle the sensors and the body use, (3 + rays, W), in one call each."""
-    ang = phi + _offsets(tuple(w.ray_angles()))
-    return np.cos(ang), np.sin(ang)
+    """cos and sin of every angle the sensors and the body use, (3 + rays, W): the heading, the
+    receivers at +-pi/2 (exactly -+sin, +-cos) and the rays phi + kappa by the angle-addition
+    formulas (within a few ulp of cos(phi + kappa)): two transcendental calls instead of 12."""
+    c0, s0 = np.cos(phi), np.sin(phi)
+    ck, sk = _ray_cos_sin(tuple(w.ray_angles()))
+    cos, sin = np.empty((3 + ck.shape[0], phi.shape[0])), np.empty((3 + ck.shape[0], phi.shape[0]))
+    cos[0], sin[0] = c0, s0
+    np.negative(s0, out=cos[1])
+    sin[1] = c0
+    cos[2] = s0
+    np.negative(c0, out=sin[2])
+    np.multiply(ck, c0, out=cos[3:])
+    cos[3:] -= sk * s0
+    np.multiply(ck, s0, out=sin[3:])
+    sin[3:] += sk * c0
+    return cos, sin
 
 
 def _ir(r: dict[str, np.ndarray], bx: np.ndarray, by: np.ndarray, w: World, noise: np.ndarray | None,
@@ -279,10 +294,21 @@ def balls_step(b: dict[str, np.ndarray], w: World) -> None:
                 _bounce(x, y, vx, vy, wi[None], ii[pi][None], jj[pi][None])
 
 
+@lru_cache(maxsize=None)
+def _pair_matrix(n: int) -> np.ndarray:
+    """(B, pairs) with +1 at j and -1 at i per pair i < j (``_pairs`` order)."""
+    ii, jj = _pairs(n)
+    out = np.zeros((n, ii.size))
+    out[jj, np.arange(ii.size)], out[ii, np.arange(ii.size)] = 1.0, -1.0
+    out.setflags(write=False)
+    return out
+
+
 def _pair_differences(a: np.ndarray) -> np.ndarray:
-    """a[:, j] - a[:, i] for the pairs i < j in ``_pairs`` order, (W, B(B-1)/2), by column slices."""
-    n = a.shape[-1]
-    return np.concatenate([a[:, i + 1:] - a[:, i:i + 1] for i in range(n - 1)], axis=1)
+    """a[:, j] - a[:, i] for the pairs i < j in ``_pairs`` order, (W, pairs), as one matmul by
+    +-1/0: exact (x_j and -x_i are exact products, the zeros add nothing, so the sum rounds once,
+    to fl(x_j - x_i), whatever order or FMA the BLAS uses), and much cheaper than column gathers."""
+    return a @ _pair_matrix(a.shape[-1])
 
 
 def _bounce(x: np.ndarray, y: np.ndarray, vx: np.ndarray, vy: np.ndarray, rows: np.ndarray,
