@@ -153,7 +153,7 @@ def _ray_distance_t(px: np.ndarray, py: np.ndarray, ux: np.ndarray, uy: np.ndarr
     d -= pu  # -pu + sqrt(...): inside the circle
     n_b, n_w = bx.shape[0], px.shape[0]
     if n_b:
-        cx, cy = bx - px, by - py  # (B, W)
+        cx, cy = np.subtract(bx, px, order="C"), np.subtract(by, py, order="C")  # (B, W)
         cc = cx * cx
         cc += cy * cy
         cc -= w.ball_radius**2
@@ -161,9 +161,9 @@ def _ray_distance_t(px: np.ndarray, py: np.ndarray, ux: np.ndarray, uy: np.ndarr
         near = np.flatnonzero(cc < (reach + w.ball_radius + 1e-6) ** 2 - w.ball_radius**2)
         if near.size:
             world = near % n_w
-            c_near = cc.ravel()[near]
-            b = cx.ravel()[near] * ux[:, world]  # (K, n near)
-            b += cy.ravel()[near] * uy[:, world]
+            c_near = np.take(cc, near)
+            b = np.take(cx, near) * np.take(ux, world, axis=1)  # (K, n near)
+            b += np.take(cy, near) * np.take(uy, world, axis=1)
             bb = b * b
             hit = np.flatnonzero((bb >= c_near) & (b >= 0.0))  # flat (ray, near pair) indices
             if hit.size:
