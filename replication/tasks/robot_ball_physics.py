@@ -94,9 +94,10 @@ def motor_torque(signal: np.ndarray, omega_axis: np.ndarray) -> np.ndarray:
     omega_s = G_R * omega_axis
     tau = (K_T / R_A) * (signal * V_MAX - K_E * omega_s)  # Eq. (A.3)
     moving = np.abs(omega_s) > EPS
-    tau = np.where(moving, tau - np.sign(omega_axis) * F_C - omega_s * F_V, tau)
-    still_big = ~moving & (np.abs(tau) >= F_C)
-    tau = np.where(still_big, tau - np.sign(tau) * F_C, np.where(moving, tau, 0.0))
+    # Coulomb friction against the motion, or against the torque while at rest (then only if
+    # the torque overcomes it); viscous friction while moving
+    coulomb = tau - np.sign(np.where(moving, omega_axis, tau)) * F_C
+    tau = np.where(moving, coulomb - omega_s * F_V, np.where(np.abs(tau) >= F_C, coulomb, 0.0))
     return np.minimum(np.maximum(tau * G_E * G_R, -T_MAX), T_MAX)  # Eq. (A.4)
 
 
