@@ -10,9 +10,13 @@ censored at the budget). All two-sample tests form one family at alpha = 0.01,
 Bonferroni-corrected (``ALPHA`` each). The table rows ``ga_tuning`` and ``pso_tuning`` are "not
 testable at this scale" and have no test here.
 
-``REFERENCE`` was generated once from the code as it is (commit of this file) by
+``REFERENCE`` was generated from the code as it is (the commit that last changed it) by
 ``PYTHONPATH=. python tests/test_ga_pso_robot_ball_regression.py``, which prints it; regenerate
-it only on a deliberate change of behaviour (and say so in the commit message).
+it only on a deliberate change of behaviour (and say so in the commit message). The tests can
+fail: with the robot step limit cut from 100 to 60 (checked once, not kept), the GA at H = 2
+(pso_small_nets, p = 9e-5) and the GA's quarter-run best at H = 10 (ga_medium_nets, p = 5e-4)
+fall below ``ALPHA``; the recorded sample of the previous, bit-exact simulator (before the
+angle-addition and fused-CTRNN rewrites) passed every test against the current code.
 """
 
 from __future__ import annotations
@@ -78,8 +82,8 @@ REFERENCE: dict[tuple[str, str], list[float]] = {  # recorded: see the module do
         0.656031, 0.610073, 0.665342, 0.645665, 0.811631, 0.62684, 0.551688, 0.647623, 0.620288,
         1.266467, 0.635473],
     ('cmp_pso_h30', 'fitness'): [
-        0.704033, 0.648246, 0.750779, 0.620246, 0.707379, 0.602668, 0.979723, 0.611115, 1.028038,
-        0.614129, 0.738592, 0.645046, 0.753298, 0.644613, 0.699839, 0.681068, 0.648336, 0.600901,
+        0.704033, 0.648246, 0.750779, 0.620246, 0.906468, 0.602668, 0.979723, 0.611115, 1.028038,
+        0.614129, 0.738592, 0.645046, 0.753298, 0.646765, 0.699839, 0.682547, 0.648336, 0.600901,
         0.701267, 0.635374],
     ('ga_pc05_pm005_n2', 'fitness'): [
         0.706781, 0.624837, 0.740957, 0.608181, 0.650256, 0.632164, 0.618978, 0.720656, 0.669796,
