@@ -119,7 +119,7 @@ def random_genomes(lay: Layout, n: int, rng: np.random.Generator) -> np.ndarray:
 class CTRNN:
     """A population of CTRNNs stepped together: ``(P, E, n_in) -> (P, E, n_out)``, one Euler step per call.
 
-    One stacked matmul per step: the state lives in a buffer x = [h, o, inputs, 1] (P, E, .) and
+    One stacked matmul per step: the state [h, o] is copied into a buffer x = [h, o, inputs, 1] and
     a (P, H + n_out + n_in + 1, H + n_out) matrix maps it to every unit's activation (W_hh and
     W_ih to the hidden units, W_ho to the outputs, the biases from the constant 1, zero rows
     for o, which feeds nothing).
@@ -144,33 +144,34 @@ class CTRNN:
     @property
     def h(self) -> np.ndarray:
         """Hidden states (P, E, H) (a view)."""
-        return self.x[..., :self.layout.hidden]
+        return self.state[..., :self.layout.hidden]
 
     @property
     def o(self) -> np.ndarray:
         """Output states (P, E, n_out) (a view)."""
-        return self.x[..., self.layout.hidden:self.layout.nodes]
+        return self.state[..., self.layout.hidden:]
 
     def reset(self, n_episodes: int, rng: np.random.Generator | None = None) -> None:
         """Zero the state of ``n_episodes`` episodes per individual."""
+        self.state = np.zeros((self.n_individuals, n_episodes, self.layout.nodes))  # [h, o], contiguous
         self.x = np.zeros((self.n_individuals, n_episodes, self.layout.nodes + self.layout.n_in + 1))
         self.x[..., -1] = 1.0
 
     def reset_where(self, mask: np.ndarray) -> None:
         """Zero the state of the episodes where ``mask`` (P, E) is true (a new snapshot)."""
-        self.x[mask, :self.layout.nodes] = 0.0
+        self.state[mask] = 0.0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """One synchronous Euler step (Eq. 2.3); returns the output units' new states."""
         s = self.layout.nodes
+        self.x[..., :s] = self.state
         self.x[..., s:s + self.layout.n_in] = obs
         a = np.matmul(self.x, self.matrix)  # every unit reads the previous state
         a *= self.c
         np.tanh(a, out=a)
-        state = self.x[..., :s]
-        a -= state
+        a -= self.state
         a *= self.rate
-        state += a
+        self.state += a
         return self.o.copy()
 
 
