@@ -270,7 +270,8 @@ def balls_step(b: dict[str, np.ndarray], w: World) -> None:
     x, y, vx, vy = b["x"], b["y"], b["vx"], b["vy"]
     x += DT * vx
     y += DT * vy
-    near = np.nonzero(x * x + y * y >= (w.wall_radius - w.ball_radius - 1e-9) ** 2)
+    near_wall = np.flatnonzero(x * x + y * y >= (w.wall_radius - w.ball_radius - 1e-9) ** 2)
+    near = np.divmod(near_wall, x.shape[-1])  # (worlds, balls)
     if near[0].size:
         xs, ys, vxs, vys = x[near], y[near], vx[near], vy[near]
         dist = np.sqrt(xs * xs + ys * ys)
