@@ -335,7 +335,9 @@ def contacts(r: dict[str, np.ndarray], b: dict[str, np.ndarray], w: World) -> tu
     collided = dist + w.robot_radius >= w.wall_radius
     if b["x"].shape[-1]:
         dbx, dby = b["x"] - r["x"][:, None], b["y"] - r["y"][:, None]
-        collided = collided | ((dbx * dbx + dby * dby) <= (w.robot_radius + w.ball_radius) ** 2).any(-1)
+        touching = (dbx * dbx + dby * dby) <= (w.robot_radius + w.ball_radius) ** 2  # (W, B)
+        for k in range(touching.shape[-1]):  # column ORs: much cheaper than .any(-1) over 4 balls
+            collided |= touching[:, k]
     return touched, collided
 
 
