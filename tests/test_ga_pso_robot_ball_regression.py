@@ -156,7 +156,7 @@ def test_the_test_detects_a_drift():
 
 
 def _record() -> None:
-    """Print the reference block (seeds ``REFERENCE_SEEDS``) to paste below."""
+    """Print the reference sample (seeds ``REFERENCE_SEEDS``), one line per key of ``REFERENCE``."""
     import tempfile
 
     names = sorted({c for pairs in CLAIMS.values() for c, _ in pairs})
