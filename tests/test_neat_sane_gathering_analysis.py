@@ -80,3 +80,14 @@ def test_convergence_fraction():
     log = pd.DataFrame({"generation": range(5), "best": [0.0, 5.0, 9.5, 10.0, 10.0]})
     assert ana.convergence_fraction(log) == pytest.approx(2 / 4)
     assert np.isnan(ana.convergence_fraction(log.assign(best=0.0)))
+
+
+def test_end_of_run_values_need_the_source_run_length():
+    """An efficiency after 6 generations is not the source's 250-generation value."""
+    rng = np.random.default_rng(0)
+    sample = np.full(10, 12.5)
+    short = cl.best_of_runs("neat_env1", 94.0, sample, rng, generations=6)
+    assert short.verdict == "not testable at this scale" and "6 generations" in short.detail
+    full = cl.best_of_runs("neat_env1", 94.0, sample, rng, generations=250)
+    assert full.verdict == "not replicated"
+    assert cl.best_of_runs("neat_env1", 12.5, sample, rng, generations=250).verdict == "replicated"

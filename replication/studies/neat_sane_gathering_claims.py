@@ -46,8 +46,22 @@ def _too_few(*samples: np.ndarray) -> str | None:
     return None
 
 
-def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.random.Generator) -> st.Verdict:
-    """The source's best-of-runs value vs our maximum over runs and its bootstrap CI."""
+SOURCE_GENERATIONS = 250  # the source's runs: an end-of-run value needs runs this long
+
+
+def verdict_if_tested(dev: float, lo: float, hi: float, original: float) -> str:
+    """The value rule: in the CI or within the tolerance -> replicated; within twice -> partly."""
+    return ("replicated" if lo <= original <= hi or dev <= REL_TOL
+            else "partly" if dev <= 2 * REL_TOL else "not replicated")
+
+
+def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.random.Generator,
+                 generations: int = SOURCE_GENERATIONS) -> st.Verdict:
+    """The source's best-of-runs value vs our maximum over runs and its bootstrap CI.
+
+    The source's value is reached after 250 generations: runs of fewer generations measure
+    an earlier point of the curve, so the verdict is "not testable at this scale" (the value
+    and its CI are still reported)."""
     test = "bootstrap 95% CI of the maximum over runs"
     why = _too_few(sample)
     if why:
@@ -55,11 +69,15 @@ def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.ran
     est = float(np.max(sample))
     lo, hi = st.bootstrap_ci(sample, np.max, rng=rng)
     dev = abs(original - est) / abs(est) if est else math.inf
-    verdict = ("replicated" if lo <= original <= hi or dev <= REL_TOL
-               else "partly" if dev <= 2 * REL_TOL else "not replicated")
+    verdict = verdict_if_tested(dev, lo, hi, original)
     detail = (f"original {original:g}% vs replicated maximum {est:.3g}% [95% CI {lo:.3g}, {hi:.3g}], "
               f"median {np.median(sample):.3g}%; relative deviation "
               f"{'inf' if not math.isfinite(dev) else f'{dev:.0%}'} (tolerance {REL_TOL:.0%}).")
+    if generations < SOURCE_GENERATIONS:
+        verdict = NOT_TESTABLE
+        detail = (f"not testable at this scale: runs of {generations} generations (the source's value "
+                  f"is after {SOURCE_GENERATIONS}, with longer episodes); would be '{verdict_if_tested(dev, lo, hi, original)}' "
+                  f"by the rule. " + detail)
     return st.Verdict(claim_id, verdict, test, est, math.nan, dev if math.isfinite(dev) else None,
                       f"n={len(sample)}", detail)
 
@@ -91,11 +109,12 @@ def _holm(claim_id: str, parts: list[tuple[str, np.ndarray, np.ndarray, str]]) -
 def number_claims(runs: pd.DataFrame, rng: np.random.Generator) -> list[dict]:
     """The six best-team efficiencies beside the source's."""
     rows = []
+    gens = int(runs.generations.max()) if len(runs) else 0
     for (method, env), orig in ORIGINAL.items():
         x = _sample(runs, method, env, "efficiency")
-        v = best_of_runs(f"{method}_env{env}", orig, x, rng)
+        v = best_of_runs(f"{method}_env{env}", orig, x, rng, gens)
         rep = f"max {np.max(x):.3g}%, median {np.median(x):.3g}% over {len(x)} runs" if len(x) else "no runs"
-        ci = "" if v.verdict == NOT_TESTABLE else v.detail.split("[95% CI ")[1].split("]")[0]
+        ci = v.detail.split("[95% CI ")[1].split("]")[0] if "[95% CI " in v.detail else ""
         rows.append(claim_row(v, f"{orig:g}%", rep, f"[{ci}]" if ci else ""))
     return rows
 
