@@ -9,6 +9,8 @@ import sys
 
 from snakemake.utils import validate
 
+from replication.codehash import code_digest
+
 
 validate(config, "workflow.schema.yaml")
 SCALE = config["scale"]
@@ -116,6 +118,7 @@ rule report:
         studies=" ".join(STUDIES),
         paper=lambda w, output: os.path.dirname(output[0]),
         scale=SCALE,
+        code=code_digest(["replication.report"]),
     conda:
         "experiments/environment.yaml"
     shell:
@@ -135,6 +138,7 @@ rule compare:
         py=PY,
         new=lambda w, input: os.path.dirname(input[0]),
         committed=COMMITTED,
+        code=code_digest(["replication.compare"]),
     conda:
         "experiments/environment.yaml"
     shell:

@@ -5,6 +5,7 @@ import importlib.util
 import os
 import sys
 
+from replication.codehash import code_digest
 from replication.config import conditions as _conditions
 
 SCALE = config.get("scale", "quick")
@@ -62,6 +63,7 @@ if HAS_SETTINGS:
         params:
             py=PY,
             study=STUDY,
+            code=code_digest([f"replication.settings.{STUDY}"]),
         conda:
             "../environment.yaml"
         shell:
@@ -85,6 +87,8 @@ rule analyse:
         scale=SCALE,
         results=lambda w, input: os.path.dirname(os.path.dirname(input[0])),
         paper=lambda w, output: os.path.dirname(os.path.dirname(output.claims)),
+        # reruns the analysis (never a trial) when the study's analysis code changes
+        code=code_digest([f"replication.studies.{STUDY}"]),
     conda:
         "../environment.yaml"
     shell:
