@@ -9,6 +9,7 @@ reach p < 0.05 after the correction, or when no run reached the generation a cla
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from math import comb
 
@@ -72,7 +73,9 @@ def _min_p_mwu(n1: int, n2: int) -> float:
     return 1.0 / comb(n1 + n2, n1) if n1 and n2 else 1.0
 
 
-def better_than_neat(final: pd.DataFrame) -> dict:
+def better_than_neat(final: pd.DataFrame, completed: int = -1) -> dict:
+    """EANT2 vs each NEAT population at equal evaluations; ``completed`` = the last EANT2
+    structural generation any run finished (-1: none, so no structural mutation took part)."""
     cid = "eant2_better_than_neat"
     e = final.loc[final.condition == EANT2, "fitness"].to_numpy(float)
     parts, minp = [], []
@@ -91,6 +94,11 @@ def better_than_neat(final: pd.DataFrame) -> dict:
                 f"runs too few for p < 0.05 after Holm (n = {len(e)} EANT2 runs)", f"n={len(e)}")
     else:
         v = st.verdict_from_tests(cid, parts)
+    if completed < 0:  # say what was compared: EANT2 before its first structural step
+        v = dataclasses.replace(v, detail=v.detail + (
+            " At this scale no EANT2 run finished its structural generation 0: the EANT2 runs "
+            "compared here are CMA-ES on EANT2's minimal networks, before any structural "
+            "mutation; the structural part needs the paper scale."))
     return claim_row(v, "EANT2 > NEAT at equal evaluations", rep + " (final best F, equal budget)")
 
 
@@ -153,7 +161,9 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
                     "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000).")]
     for cid, g, orig in (("eant2_fitness_gen5", 5, -0.25), ("eant2_fitness_gen15", 15, -0.23)):
         rows.append(number(cid, orig, _gen_best(gens, EANT2, g), rng, _why_gen(gens, EANT2, g)))
-    rows += [better_than_neat(final), beat_jacobian(final, jac)]
+    done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
+    completed = int(done.eant_generation.max()) if len(done) else -1
+    rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
     sparse = final[final.condition.isin(NEAT)]
     rows += [number("neat_sparse_size", 17, sparse.connections, rng, "no NEAT run"),
              number("neat_sparse_hidden", 2, sparse.nodes - N_OUT, rng, "no NEAT run")]
