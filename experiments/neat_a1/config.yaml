@@ -54,8 +54,8 @@ budgets:
     cartpole_discount: {runs: 4, max_generations: 30, seeds_per_job: 4}
     a1: {runs: 2, max_generations: 2, max_steps: 50, seeds_per_job: 2}
   quick:
-    cartpole: {runs: 60, max_generations: 1000, seeds_per_job: 20}
-    cartpole_discount: {runs: 30, max_generations: 1000, seeds_per_job: 5}
+    cartpole: {runs: 150, max_generations: 1000, seeds_per_job: 50}
+    cartpole_discount: {runs: 150, max_generations: 1000, seeds_per_job: 25}
     a1: {runs: 4, max_generations: 8, max_steps: 100, seeds_per_job: 1}
   paper:
     cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}

@@ -45,6 +45,9 @@ rule trials:
         scale=SCALE,
         out=lambda w, output: os.path.dirname(output[0]),
         fingerprint=lambda w: _BY_NAME[w.condition].fingerprint,
+        # the job's seeds: a change of runs or seeds_per_job rewrites the chunk files (the
+        # trials themselves are reused: their fingerprint does not include the chunking)
+        seeds=lambda w: ",".join(map(str, _BY_NAME[w.condition].chunks[int(w.chunk)])),
     threads: 1
     conda:
         "../environment.yaml"
