@@ -338,6 +338,18 @@ def verdict_from_tests(claim_id: str, parts: list[tuple[str, float, bool]],
                    f"{len(parts)} parts", f"{k}/{len(parts)} parts significant: {desc}.")
 
 
+def number_rule(original: float, estimate: float, lo: float = math.nan, hi: float = math.nan,
+                rel_tol: float = 0.25) -> tuple[str, float]:
+    """The rule of every reported-number claim: (verdict, relative deviation). "replicated" if
+    the original lies in the CI [lo, hi] (none: NaN) or within ``rel_tol`` of the estimate
+    (relative to it), "partly" if within ``2 * rel_tol``, else "not replicated"."""
+    dev = (abs(original - estimate) / abs(estimate) if estimate
+           else (0.0 if original == estimate else math.inf))
+    verdict = ("replicated" if lo <= original <= hi or dev <= rel_tol
+               else "partly" if dev <= 2 * rel_tol else "not replicated")
+    return verdict, dev
+
+
 def verdict_number(claim_id: str, original: float, sample: ArrayLike, rng: Rng,
                    rel_tol: float = 0.25, statistic: str = "median") -> Verdict:
     """A reported number vs the replicated median (or mean) and its 95% bootstrap CI. Rule:
@@ -352,9 +364,7 @@ def verdict_number(claim_id: str, original: float, sample: ArrayLike, rng: Rng,
     fn = np.median if statistic == "median" else np.mean
     est = float(fn(x))
     lo, hi = bootstrap_ci(x, fn, rng=rng)
-    dev = abs(original - est) / abs(est) if est else (0.0 if original == est else math.inf)
-    verdict = ("replicated" if lo <= original <= hi or dev <= rel_tol
-               else "partly" if dev <= 2 * rel_tol else "not replicated")
+    verdict, dev = number_rule(original, est, lo, hi, rel_tol)
     detail = (f"original {original:.4g} vs replicated {statistic} {est:.4g} "
               f"[95% CI {lo:.4g}, {hi:.4g}], relative deviation {dev:.0%} "
               f"(tolerance {rel_tol:.0%}).")

@@ -25,10 +25,6 @@ NEAT = ("neat_sparse_30", "neat_sparse_150")
 N_OUT = 3
 
 
-def _nt(cid: str, test: str, why: str, n: str = "") -> st.Verdict:
-    return st.Verdict(cid, "not testable at this scale", test, math.nan, math.nan, None, n, why)
-
-
 def _fmt_ci(x, rng) -> str:
     x = np.asarray(x, float)
     if x.size < 2 or np.ptp(x) == 0:
@@ -41,11 +37,10 @@ def number(cid: str, original: float, sample, rng, why_empty: str, original_text
            note: str = "") -> dict:
     x = np.asarray(sample, float)
     if x.size == 0:
-        v = _nt(cid, "bootstrap 95% CI of the mean", why_empty, "n=0")
+        v = st._not_testable(cid, "bootstrap 95% CI of the mean", why_empty, "n=0")
         return claim_row(v, original_text or f"{original:g}", "")
     if x.size == 1:  # one deterministic value (a baseline, one run): the deviation rule alone
-        dev = abs(original - x[0]) / abs(x[0]) if x[0] else math.inf
-        verdict = "replicated" if dev <= 0.25 else "partly" if dev <= 0.5 else "not replicated"
+        verdict, dev = st.number_rule(original, float(x[0]))
         v = st.Verdict(cid, verdict, "relative deviation of one value (tolerance 25%)", float(x[0]),
                        math.nan, dev if math.isfinite(dev) else None, "n=1",
                        f"original {original:.4g} vs replicated {x[0]:.4g}, relative deviation {dev:.0%}.")
@@ -60,7 +55,7 @@ def in_range(cid: str, lo: float, hi: float, sample, rng, why_empty: str, text: 
     x = np.asarray(sample, float)
     test = "mean within the range / CI overlap"
     if x.size == 0:
-        return claim_row(_nt(cid, test, why_empty, "n=0"), text, "")
+        return claim_row(st._not_testable(cid, test, why_empty, "n=0"), text, "")
     m = float(x.mean())
     clo, chi = st.bootstrap_ci(x, np.mean, rng=rng) if x.size > 1 and np.ptp(x) else (m, m)
     verdict = "replicated" if lo <= m <= hi else "partly" if clo <= hi and chi >= lo else "not replicated"
@@ -90,7 +85,7 @@ def better_than_neat(final: pd.DataFrame, completed: int = -1) -> dict:
     rep = ", ".join(f"{c} median {final.loc[final.condition == c, 'fitness'].median():.4g}"
                     for c in (EANT2, *NEAT) if (final.condition == c).any())
     if not parts or np.max(st.holm(minp)) >= 0.05:
-        v = _nt(cid, "one-sided Mann-Whitney per NEAT population, Holm",
+        v = st._not_testable(cid, "one-sided Mann-Whitney per NEAT population, Holm",
                 f"runs too few for p < 0.05 after Holm (n = {len(e)} EANT2 runs)", f"n={len(e)}")
     else:
         v = st.verdict_from_tests(cid, parts)
@@ -116,7 +111,7 @@ def beat_jacobian(final: pd.DataFrame, jac: float) -> dict:
         minp.append(0.5 ** len(x))
     rep = "; ".join(f"{n} mean {x.mean():.4g}" for n, x in groups.items() if len(x))
     if len(parts) < 2 or np.max(st.holm(minp)) >= 0.05:
-        v = _nt(cid, "exact sign tests vs the Jacobian's F, Holm",
+        v = st._not_testable(cid, "exact sign tests vs the Jacobian's F, Holm",
                 "runs too few for p < 0.05 after Holm", ", ".join(str(len(x)) for x in groups.values()))
     else:
         v = st.verdict_from_tests(cid, parts)
@@ -185,7 +180,7 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     parts = [st.verdict_number("long_run_fitness", o, x, rng) for o, x in
              ((-0.2288, _gen_best(gens, LONG, 15)), (-0.2256, _gen_best(gens, LONG, 106))) if len(x)]
     if len(parts) < 2:
-        v = _nt("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
+        v = st._not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
     else:
         v = st.Verdict("long_run_fitness", st.combine_verdicts([p.verdict for p in parts]),
                        parts[0].test, math.nan, math.nan, None, parts[0].n,

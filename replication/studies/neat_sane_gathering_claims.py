@@ -49,12 +49,6 @@ def _too_few(*samples: np.ndarray) -> str | None:
 SOURCE_GENERATIONS = 250  # the source's runs: an end-of-run value needs runs this long
 
 
-def verdict_if_tested(dev: float, lo: float, hi: float, original: float) -> str:
-    """The value rule: in the CI or within the tolerance -> replicated; within twice -> partly."""
-    return ("replicated" if lo <= original <= hi or dev <= REL_TOL
-            else "partly" if dev <= 2 * REL_TOL else "not replicated")
-
-
 def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.random.Generator,
                  generations: int = SOURCE_GENERATIONS) -> st.Verdict:
     """The source's best-of-runs value vs our maximum over runs and its bootstrap CI.
@@ -68,15 +62,14 @@ def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.ran
         return st.Verdict(claim_id, NOT_TESTABLE, test, math.nan, math.nan, None, f"n={len(sample)}", why)
     est = float(np.max(sample))
     lo, hi = st.bootstrap_ci(sample, np.max, rng=rng)
-    dev = abs(original - est) / abs(est) if est else math.inf
-    verdict = verdict_if_tested(dev, lo, hi, original)
+    verdict, dev = st.number_rule(original, est, lo, hi, REL_TOL)
     detail = (f"original {original:g}% vs replicated maximum {est:.3g}% [95% CI {lo:.3g}, {hi:.3g}], "
               f"median {np.median(sample):.3g}%; relative deviation "
               f"{'inf' if not math.isfinite(dev) else f'{dev:.0%}'} (tolerance {REL_TOL:.0%}).")
     if generations < SOURCE_GENERATIONS:
-        verdict = NOT_TESTABLE
+        tested, verdict = verdict, NOT_TESTABLE
         detail = (f"not testable at this scale: runs of {generations} generations (the source's value "
-                  f"is after {SOURCE_GENERATIONS}, with longer episodes); would be '{verdict_if_tested(dev, lo, hi, original)}' "
+                  f"is after {SOURCE_GENERATIONS}, with longer episodes); would be '{tested}' "
                   f"by the rule. " + detail)
     return st.Verdict(claim_id, verdict, test, est, math.nan, dev if math.isfinite(dev) else None,
                       f"n={len(sample)}", detail)
