@@ -9,10 +9,11 @@ only remove evidence); prefer :func:`logrank` when censoring is heavy or the cap
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from scipy import stats as st
@@ -311,6 +312,38 @@ def combine_verdicts(verdicts: Sequence[str]) -> str:
 
 def _not_testable(claim_id: str, test: str, why: str, n: str = "") -> Verdict:
     return Verdict(claim_id, "not testable at this scale", test, math.nan, math.nan, None, n, why)
+
+
+#: the least a compared cell needs before a failed test says anything: runs, share censored
+MIN_RUNS, MAX_CENSORED = 10, 0.2
+
+
+def underpowered(cells: Mapping[str, tuple[int, int]], min_runs: int = MIN_RUNS,
+                 max_censored: float = MAX_CENSORED) -> str:
+    """Why cells ``{label: (runs, censored runs)}`` cannot show an effect ("" if they can):
+    fewer than ``min_runs`` runs, or more than ``max_censored`` of them censored at the cap."""
+    bad = [f"{label} n={n}" + (f", {k} censored" if k else "")
+           for label, (n, k) in cells.items() if n < min_runs or k > max_censored * n]
+    if not bad:
+        return ""
+    return (f"cells below >= {min_runs} runs with <= {max_censored:.0%} censored: " + "; ".join(bad))
+
+
+def power_gate(v: Verdict, cells: Mapping[str, tuple[int, int]], *, always: bool = False,
+               min_runs: int = MIN_RUNS, max_censored: float = MAX_CENSORED) -> Verdict:
+    """A verdict that underpowered cells could not have reached becomes "not testable at this scale".
+
+    A significant directional result stands: censored runs count at the cap, which only
+    removes evidence, so the test was conservative. A result that is not significant, from cells
+    with too few runs or too many censored, says nothing about the claim: "not testable", the
+    reason and the test's own outcome in the detail. ``always`` (equivalence tests, where runs
+    tied at a common cap look alike) gates every outcome.
+    """
+    why = underpowered(cells, min_runs, max_censored)
+    if not why or v.verdict == "not testable at this scale" or (v.verdict == "replicated" and not always):
+        return v
+    return dataclasses.replace(v, verdict="not testable at this scale",
+                               detail=f"{why} (at this scale the test gave: {v.verdict}; {v.detail})")
 
 
 def _directional(p: float, side: bool, alpha: float, two_sided: bool) -> str:

@@ -168,3 +168,17 @@ def test_generation_cost_grows_with_inputs():
             net.forward(scheme(obs))
         cost[n] = time.perf_counter() - t0
     assert cost[500] > 2 * cost[4], cost
+
+
+def test_parts_from_leaves_out_only_underpowered_failures():
+    from replication import stats as st
+    from replication.studies.neat_esn_scaling_claims import _parts_from
+
+    def part(p: float, cells: dict) -> tuple:
+        return ("part", st.Verdict("c", "partly", "JT", 0.0, p, 0.3, "n", ""), True, cells)
+
+    powered, few = {"x": (20, 0)}, {"x": (4, 0)}
+    assert _parts_from("c", [part(0.001, few), part(0.5, few)]).verdict == "replicated"
+    assert _parts_from("c", [part(0.5, few)]).verdict == "not testable at this scale"
+    assert _parts_from("c", [part(0.001, powered), part(0.5, powered)]).verdict == "partly"
+    assert _parts_from("c", [part(0.5, powered), part(0.5, few)]).verdict == "not replicated"

@@ -306,3 +306,17 @@ def test_verdict_fields():
     v = S.verdict_difference("x", [1, 2, 3, 4], [2, 3, 4, 5], "less")
     assert v.verdict in S.VERDICTS and isinstance(v.detail, str) and v.detail.endswith(".")
     assert isinstance(v.statistic, float) and isinstance(v.p, float)
+
+
+def test_power_gate_makes_underpowered_failures_not_testable():
+    fail = S.Verdict("c", "not replicated", "MWU", 1.0, 0.4, 0.5, "n=6 vs 6", "p=0.4")
+    win = S.Verdict("c", "replicated", "MWU", 1.0, 0.01, 0.9, "n=6 vs 6", "p=0.01")
+    few, ok, censored = {"a": (6, 0)}, {"a": (10, 2)}, {"a": (10, 3)}
+    assert S.underpowered(ok) == ""
+    assert "a n=10, 3 censored" in S.underpowered(censored)
+    gated = S.power_gate(fail, few)
+    assert gated.verdict == "not testable at this scale" and "p=0.4" in gated.detail
+    assert S.power_gate(fail, censored).verdict == "not testable at this scale"
+    assert S.power_gate(fail, ok).verdict == "not replicated"  # enough runs: the failure stands
+    assert S.power_gate(win, few).verdict == "replicated"  # conservative test: significance stands
+    assert S.power_gate(win, few, always=True).verdict == "not testable at this scale"

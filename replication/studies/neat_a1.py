@@ -12,8 +12,14 @@ from replication import figures
 from replication import stats as st
 from replication.report import claim_row, claims_table, write_table
 from replication.atomic import atomic_write
+from replication.config import EXPERIMENTS, read_study
 
 STUDY = "neat_a1"
+#: outputs holding wall-clock seconds: shown beside a rerun, never compared (replication.compare)
+WALL_CLOCK = ("tables/a1_cost.*",)
+A1_CONDITIONS = ("a1_conservative", "a1_radical")
+#: the source's best A1 networks have more than 30 hidden nodes (Sec. 5.4)
+A1_HIDDEN_CLAIMED = 30
 INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "pole angular velocity"}
 DESCRIBE = ["count", "mean", "std", "min", "25%", "50%", "75%", "max"]
 
@@ -124,8 +130,58 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
     return rows
 
 
+def _ini_int(ini: str, section: str, key: str) -> int:
+    import configparser
+
+    parser = configparser.ConfigParser(interpolation=None)
+    parser.read(EXPERIMENTS / STUDY / ini)
+    return int(parser.get(section, key))
+
+
+def a1_generations_needed() -> tuple[int, str]:
+    """The fewest generations in which the A1 claim's effects can appear at all, and why.
+
+    Extinction of a stagnating species needs ``max_stagnation`` + 1 generations without
+    improvement (neat-python's ``DefaultStagnation``); a genome gains at most one node per
+    generation of descent (one add-node draw per ``mutate``), so > 30 hidden nodes needs > 30.
+    """
+    raw = read_study(STUDY)["conditions"]
+    stag = max(_ini_int(raw[c]["method_params"]["ini"], "DefaultStagnation", "max_stagnation")
+               for c in A1_CONDITIONS)
+    need = max(stag + 1, A1_HIDDEN_CLAIMED + 1)
+    return need, (f"extinction needs > max_stagnation = {stag} generations without improvement, and "
+                  f"> {A1_HIDDEN_CLAIMED} hidden nodes need > {A1_HIDDEN_CLAIMED} generations (at most "
+                  f"one new node per generation of descent)")
+
+
+def a1_cost_table(results_dir: Path | None, scale: str) -> pd.DataFrame:
+    """Measured seconds per A1 generation at this scale, and the paper scale's core-hours.
+
+    The paper estimate scales the measured generation by the episode length (evaluation
+    dominates): an upper bound, since reproduction does not grow with the episode.
+    """
+    raw = read_study(STUDY)
+    rows = []
+    for c in A1_CONDITIONS:
+        here = raw["budgets"][scale][raw["conditions"][c]["budget"]]
+        paper = raw["budgets"]["paper"][raw["conditions"][c]["budget"]]
+        files = sorted((Path(results_dir) / c).glob("seed_*.timing.csv")) if results_dir else []
+        secs = float(pd.concat([pd.read_csv(f) for f in files]).wall_seconds.mean()) if files else np.nan
+        per_paper_gen = secs * paper["max_steps"] / here["max_steps"]
+        rows.append({"condition": c, "scale": scale, "generations": here["max_generations"],
+                     "max_steps": here["max_steps"], "s_per_generation": secs,
+                     "paper_runs": paper["runs"], "paper_generations": paper["max_generations"],
+                     "paper_max_steps": paper["max_steps"],
+                     "paper_core_hours_at_most": paper["runs"] * paper["max_generations"] * per_paper_gen / 3600})
+    return pd.DataFrame(rows)
+
+
 def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -> list[dict]:
-    """Verdict of the A1 outcome: radical beats conservative; the size of the best nets."""
+    """Verdict of the A1 outcome: radical beats conservative; the size of the best nets.
+
+    Below the generations the claim's effects need (``a1_generations_needed``) the runs cannot
+    show them: "not testable at this scale", with the test's outcome in the detail.
+    """
     cons, rad = trials["a1_conservative"], trials["a1_radical"]
     better = st.verdict_difference("a1_outcome", rad.fitness, cons.fitness, "greater")
     bigger = st.verdict_difference("a1_outcome", rad.hidden, cons.hidden, "greater")
@@ -140,6 +196,13 @@ def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -
               f"(max hidden {int(rad.hidden.max())}, max connections {int(rad.connections.max())}; "
               f"{int(logs.generation.max()) + 1} generations at scale {scale}); "
               f"extinctions conservative {int(cons.extinctions.sum())}, radical {int(rad.extinctions.sum())}")
+    need, why = a1_generations_needed()
+    ran = int(logs.generation.max()) + 1
+    if ran < need:
+        detail = (f"runs of {ran} generations cannot show it: {why}; measured seconds per generation and "
+                  f"the paper scale's core-hours in tables/a1_cost. At this scale the test gave: {verdict}; "
+                  + detail)
+        verdict = "not testable at this scale"
     return [{"claim_id": "a1_outcome", "original": "conservative fails; radical improves slowly; >30 hidden, ~200-254 connections",
              "replicated": f"best fitness median {rad.fitness.median():.3g} (radical) vs {cons.fitness.median():.3g} "
                            f"(conservative); hidden median {rad.hidden.median():.3g} vs {cons.hidden.median():.3g}",
@@ -213,6 +276,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     figures.save(figures.curves(a1_logs, "generation", "best_connections", "condition",
                                 title="A1: size of the generation's best network",
                                 ylabel="enabled connections"), out / "figures" / "a1_winner_size")
+    write_table(a1_cost_table(results_dir, scale), out / "tables" / "a1_cost")
     rows = cartpole_claims(plain, disc, w_plain, rng) + a1_claims(a1_trials, a1_logs, scale)
     rows.append({"claim_id": "setup", "original": "see quantity", "replicated": "as configured",
                  "ci_95": "", "n": "", "test": "configuration review", "p": float("nan"), "effect": None,

@@ -40,17 +40,53 @@ def _combine(claim_id: str, parts: list[tuple[str, st.Verdict]], test: str) -> s
     return st.Verdict(claim_id, verdict, test, math.nan, math.nan, None, f"{len(parts)} parts", detail)
 
 
-def _parts_from(claim_id: str, parts: list[tuple[str, st.Verdict, bool]]) -> st.Verdict:
-    """Holm over directional parts (p of each part's own one-sided test, direction from its
-    effect); parts without data ("not testable at this scale") leave the family and are named in the detail."""
-    kept = [(d, v, ok) for d, v, ok in parts if v.verdict != "not testable at this scale"]
-    dropped = [f"{d} ({v.detail.rstrip('.')})" for d, v, ok in parts if v.verdict == "not testable at this scale"]
-    if not kept:
-        return st._not_testable(claim_id, "Holm", "no part has data: " + "; ".join(dropped))
-    v = st.verdict_from_tests(claim_id, [(f"{d}: {t.test}, {t.n}", t.p, ok) for d, t, ok in kept])
+def _parts_from(claim_id: str, parts: list[tuple[str, st.Verdict, bool, dict]],
+                alpha: float = 0.05) -> st.Verdict:
+    """Holm over directional parts ``(description, verdict, direction ok, cells)``: the p of each
+    part's own one-sided test, its direction from its effect. A part that is significant after
+    Holm counts (a censored run counts at the cap, so the test was conservative); a part that
+    is not, from cells ``stats.underpowered`` names (too few runs, too many censored), could not
+    have shown the claim and is left out as "not testable", like a part without data. The
+    verdict is over the parts left: all significant -> replicated, some -> partly, none -> not
+    replicated; no part left -> not testable at this scale."""
+    kept = [(d, v, ok, c) for d, v, ok, c in parts if v.verdict != "not testable at this scale"]
+    dropped = [f"{d} ({v.detail.rstrip('.')})" for d, v, ok, c in parts if v.verdict == "not testable at this scale"]
+    adj = st.holm([v.p for _, v, _, _ in kept]) if kept else []
+    counted, shown = [], []
+    for (d, v, ok, cells), pa in zip(kept, adj):
+        sig = bool(pa < alpha and ok)
+        why = "" if sig else st.underpowered(cells)
+        if why:
+            dropped.append(f"{d} (p_holm={pa:.3g}, {why})")
+        else:
+            counted.append(sig)
+            shown.append(f"{d}: {v.test}, {v.n} (p_holm={pa:.3g}{'' if ok else ', wrong direction'})")
+    test = f"Holm over {len(kept)} parts"
+    if not counted:
+        return st._not_testable(claim_id, test, "no part could show the claim: " + "; ".join(dropped),
+                                f"{len(parts)} parts")
+    k = sum(counted)
+    verdict = "replicated" if k == len(counted) else "partly" if k else "not replicated"
+    detail = f"{k}/{len(counted)} parts significant: " + "; ".join(shown) + "."
     if dropped:
-        v = dataclasses.replace(v, detail=v.detail + " Not testable, left out: " + "; ".join(dropped) + ".")
-    return v
+        detail += " Not testable, left out: " + "; ".join(dropped) + "."
+    return st.Verdict(claim_id, verdict, test, float(k), float(np.nanmax(adj)), None,
+                      f"{len(parts)} parts", detail)
+
+
+def _cells_list(frames: list[pd.DataFrame]) -> list[tuple[int, int]]:
+    """(runs, censored runs) of each cell of a list."""
+    return [(len(f), int(f.censored.sum())) for f in frames]
+
+
+def _cells(**frames: pd.DataFrame) -> dict[str, tuple[int, int]]:
+    """(runs, censored runs) of each named cell, for ``stats.power_gate``."""
+    return {k.replace("_", " "): (len(f), int(f.censored.sum())) for k, f in frames.items()}
+
+
+def _n_only(**frames: pd.DataFrame) -> dict[str, tuple[int, int]]:
+    """(runs, 0) of each named cell: for measures that censoring does not cut (fitness, sizes)."""
+    return {k.replace("_", " "): (len(f), 0) for k, f in frames.items()}
 
 
 def _med(df: pd.DataFrame) -> str:
@@ -66,7 +102,7 @@ def random_slowdown(runs: pd.DataFrame) -> dict:
     for ic in IC_ORDER:
         cells = [cell(runs, "plain", 4, ic)] + [cell(runs, "random", n, ic) for n in INPUT_COUNTS[1:]]
         v = st.verdict_trend(cid, at_common_cap(*cells), INPUT_COUNTS, "increasing")
-        parts.append((ic, v, (v.effect or 0) > 0))
+        parts.append((ic, v, (v.effect or 0) > 0, {f"{n} inputs": c for n, c in zip(INPUT_COUNTS, _cells_list(cells))}))
         rep.append(f"{ic}: " + " / ".join(_med(c) for c in cells))
     v = _parts_from(cid, parts)
     return claim_row(v, "grows with inputs (Fig. 1)", "median generations at 4/50/100/500 inputs: " + "; ".join(rep))
@@ -79,16 +115,20 @@ def unconnected_fewest(runs: pd.DataFrame) -> dict:
     cid, parts, rep = "unconnected_fewest_random", [], []
     rnd = runs[runs.scheme == "random"]
     for n in (100, 500):
-        groups = [cell(rnd, "random", n, ic).extra_inputs_used for ic in IC_ORDER]
+        cells = [cell(rnd, "random", n, ic) for ic in IC_ORDER]
+        groups = [c.extra_inputs_used for c in cells]
         v = st.verdict_trend(cid, groups, [0, 1, 2], "increasing")
-        parts.append((f"random inputs used at {n} (unc < part < full)", v, (v.effect or 0) > 0))
+        parts.append((f"random inputs used at {n} (unc < part < full)", v, (v.effect or 0) > 0,
+                      dict(zip(IC_ORDER, _cells_list(cells)))))
         rep.append(f"{n} inputs: random inputs used " + " / ".join(
             f"{g.mean():.1f} (n={len(g)})" if len(g) else "-" for g in groups))
     win = rnd[rnd.solved & rnd.n_inputs.isin([50, 100, 500])]
     unc = win[win.initial_connection == "unconnected"].test_mean
     for other in ("partial 0.5", "full"):
-        v = st.verdict_difference(cid, unc, win[win.initial_connection == other].test_mean, "greater")
-        parts.append((f"test return of winners unconnected > {other}", v, (v.effect or 0.5) > 0.5))
+        oth = win[win.initial_connection == other].test_mean
+        v = st.verdict_difference(cid, unc, oth, "greater")
+        parts.append((f"test return of winners unconnected > {other}", v, (v.effect or 0.5) > 0.5,
+                      {"unconnected winners": (len(unc), 0), f"{other} winners": (len(oth), 0)}))
     rep.append("test return of winners (50/100/500 pooled) " + " / ".join(
         f"{win[win.initial_connection == ic].test_mean.mean():.1f} (n={int((win.initial_connection == ic).sum())})"
         for ic in IC_ORDER) + " (unc/part/full; 500 = perfect)")
@@ -110,6 +150,7 @@ def combined_recovers(runs: pd.DataFrame) -> dict:
             a, b = at_common_cap(comb, base)
             if len(a) and len(b):
                 v = st.verdict_equivalence(cid, a, b, margin=_margin(b))
+                v = st.power_gate(v, _cells(combined=comb, four_inputs=base), always=True)
             else:
                 v = st._not_testable(cid, "rank TOST", "a cell has no runs")
             parts.append((f"{ic} {n}", v))
@@ -126,6 +167,7 @@ def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
         c = cell(runs, "esn_combined", 500, ic)
         w = c[c.solved].connections
         v = st.verdict_number(cid, original, w, rng, statistic="mean")
+        v = st.power_gate(v, {f"{ic} winners": (len(w), 0)}, always=True)
         parts.append((f"{ic} (text {original})", v))
         lo, hi = st.bootstrap_ci(w, np.mean, rng=rng)
         rep.append(f"{ic} {w.mean():.1f} ({len(w)} winners of {len(c)})")
@@ -141,20 +183,24 @@ def esn_only_trend(runs: pd.DataFrame) -> dict:
     for ic in IC_ORDER:
         cells = [cell(runs, "esn_only", n, ic, 10.0) for n in INPUT_COUNTS]
         v = st.verdict_trend(cid, at_common_cap(*cells), INPUT_COUNTS, "decreasing")
-        parts.append((f"{ic} trend", v, (v.effect or 0) < 0))
+        parts.append((f"{ic} trend", v, (v.effect or 0) < 0,
+                      {f"r10 {n} inputs": c for n, c in zip(INPUT_COUNTS, _cells_list(cells))}))
         ns = reservoir_counts(runs, ic)
         pooled = {r: cell(runs, "esn_only", None, ic, r) for r in (2.0, 10.0, 20.0)}
         pooled = {r: p[p.n_inputs.isin(ns)] for r, p in pooled.items()}
         g2, g10, g20 = at_common_cap(pooled[2.0], pooled[10.0], pooled[20.0])
         v2 = st.verdict_difference(cid, g2, g10, "greater")
         v20 = st.verdict_difference(cid, g20, g10, "less")
-        parts.append((f"{ic} r2 > r10 (n={ns})", v2, (v2.effect or 0.5) > 0.5))
-        parts.append((f"{ic} r20 < r10 (n={ns})", v20, (v20.effect or 0.5) < 0.5))
+        parts.append((f"{ic} r2 > r10 (n={ns})", v2, (v2.effect or 0.5) > 0.5,
+                      _cells(r2=pooled[2.0], r10=pooled[10.0])))
+        parts.append((f"{ic} r20 < r10 (n={ns})", v20, (v20.effect or 0.5) < 0.5,
+                      _cells(r20=pooled[20.0], r10=pooled[10.0])))
         only = cell(runs, "esn_only", None, ic, 10.0)
         only, comb = only[only.n_inputs > 4], cell(runs, "esn_combined", None, ic)
         a, b = at_common_cap(only, comb)
         vc = st.verdict_difference(cid, a, b, "greater")
-        parts.append((f"{ic} ESN-only > combined (50/100/500)", vc, (vc.effect or 0.5) > 0.5))
+        parts.append((f"{ic} ESN-only > combined (50/100/500)", vc, (vc.effect or 0.5) > 0.5,
+                      _cells(ESN_only=only, combined=comb)))
         rep.append(f"{ic}: r10 at 4/50/100/500 " + " / ".join(_med(c) for c in cells)
                    + f"; r2/r10/r20 at {ns} " + " / ".join(_med(p) for p in pooled.values()))
     v = _parts_from(cid, parts)
@@ -169,20 +215,25 @@ def bipedal_order(runs: pd.DataFrame, scale: str) -> dict:
     f = {s: b[b.scheme == s] for s in ("random", "esn_only", "plain", "esn_combined")}
     top = pd.concat([f["plain"], f["esn_combined"]])
     order = st.verdict_trend(cid, [f["random"].fitness, f["esn_only"].fitness, top.fitness], [0, 1, 2])
+    order = st.power_gate(order, _n_only(**f))
     sd = float(f["plain"].fitness.std()) if len(f["plain"]) > 1 else math.nan
     if np.isfinite(sd) and sd > 0 and len(f["esn_combined"]):
         eq = st.verdict_equivalence(cid, f["esn_combined"].fitness, f["plain"].fitness, margin=0.5 * sd)
+        eq = st.power_gate(eq, _n_only(plain=f["plain"], combined=f["esn_combined"]), always=True)
     else:
         eq = st._not_testable(cid, "rank TOST", "fewer than 2 plain runs or no spread: no margin")
-    simpler = st.verdict_difference(cid, f["plain"].connections, f["esn_combined"].connections, "less")
+    simpler = st.power_gate(st.verdict_difference(cid, f["plain"].connections, f["esn_combined"].connections,
+                                                  "less"), _n_only(plain=f["plain"], combined=f["esn_combined"]))
     v = _combine(cid, [("order random < ESN-only < plain+combined (JT)", order),
                        ("plain ~ combined (TOST, margin 0.5 SD of plain)", eq),
                        ("plain nets smaller than combined", simpler)],
                  "Jonckheere-Terpstra; rank TOST; Mann-Whitney U (less)")
     steps, gens = int(b.max_steps.max()), int(b.cap.max())
-    proxy = (f"short-budget proxy at scale {scale}: {len(f['plain'])} runs per scheme, {gens} generations, "
-             f"episodes cut at {steps} steps (the text: 10 runs, 1600 steps); " if steps < 1600 or gens < 100 else "")
-    v = st.Verdict(v.claim_id, v.verdict, v.test, v.statistic, v.p, v.effect, v.n, proxy + v.detail)
+    if steps < 1600 or gens < 100:  # the claim is about walking: a cut episode cannot show it
+        v = dataclasses.replace(v, verdict="not testable at this scale", detail=(
+            f"short-budget proxy at scale {scale}: {len(f['plain'])} runs per scheme, {gens} generations, "
+            f"episodes cut at {steps} steps (the text: 10 runs, 100 generations here, 1600 steps), too short "
+            f"to walk; the proxy gave: {v.verdict}; " + v.detail))
     rep = "median best fitness " + ", ".join(f"{k} {g.fitness.median():.3g}" for k, g in f.items()) + \
           "; median connections " + ", ".join(f"{k} {g.connections.median():g}" for k, g in f.items())
     return claim_row(v, "random < esn_only < plain ~ combined", rep)
@@ -199,10 +250,14 @@ def reduction_fails(runs: pd.DataFrame) -> dict:
     k, n = int((red.generations > 100).sum()), len(red)
     bt = sps.binomtest(k, n, 0.5, alternative="greater")
     verdict = "replicated" if bt.pvalue < 0.05 else "partly" if 2 * k > n else "not replicated"
+    if verdict != "replicated" and n < st.MIN_RUNS:  # stats.power_gate's rule: too few runs to show it
+        verdict = "not testable at this scale"
     ctx = "; ".join(f"{ic}: {_med(cell(red, 'esn_reduction', None, ic))} vs random 100 "
                     f"{_med(cell(runs, 'random', 100, ic))}" for ic in IC_ORDER)
     detail = (f"{k} of {n} runs needed more than 100 generations (censored runs at cap {int(red.cap.min())} "
               f"count as > 100), p={bt.pvalue:.3g}; per start, median generations {ctx}.")
+    if verdict == "not testable at this scale":
+        detail = f"{n} runs, fewer than the {st.MIN_RUNS} a sign test needs to show it: " + detail
     v = st.Verdict(cid, verdict, test, float(k), float(bt.pvalue), k / n, f"n={n}", detail)
     return claim_row(v, "> 100 generations", f"{k}/{n} runs > 100 generations; median {_med(red)}")
 
