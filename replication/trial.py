@@ -84,12 +84,18 @@ def n_controller_inputs(cond: "Condition") -> int:
     return int(cond.inputs["n_inputs"]) if cond.inputs else get_task(cond.task).n_obs
 
 
-def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator:
-    """``evaluate(controller, rng, n_episodes) -> Evaluation`` for the condition's task and inputs."""
-    task = get_task(cond.task)
+def task_kwargs(cond: "Condition") -> dict:
+    """Keyword arguments of the task's evaluate: its parameters, ``max_steps`` if the budget sets it."""
     kwargs = dict(cond.task_params)
     if cond.max_steps is not None:
         kwargs["max_steps"] = cond.max_steps
+    return kwargs
+
+
+def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator:
+    """``evaluate(controller, rng, n_episodes) -> Evaluation`` for the condition's task and inputs."""
+    task = get_task(cond.task)
+    kwargs = task_kwargs(cond)
 
     def run(ctrl: BatchController, rng: np.random.Generator, n_episodes: int) -> Evaluation:
         return task.evaluate(ctrl, rng, n_episodes=n_episodes, **kwargs)
@@ -156,58 +162,99 @@ def _row(gen: int, totals: list[int], stats, extra_columns: tuple[str, ...],
             *counts)
 
 
+class Trial:
+    """One trial between generations: its method, RNG streams, log rows and files.
+
+    :func:`run_trial` drives one trial; ``replication.lockstep`` drives several in lockstep
+    (one batched evaluation per step). Both call :meth:`ask`, evaluate on :meth:`eval_rng`,
+    then :meth:`tell`, which does all of a generation's bookkeeping (log row, checkpoint,
+    message, fault injection), so a trial's files do not depend on who drives it.
+    """
+
+    def __init__(self, cond: "Condition", seed: int, out_dir: Path,
+                 log: Callable[[str], None] | None = None) -> None:
+        """Open the trial: ``summary`` is set if it finished already, else it is (re)started."""
+        self.cond, self.seed, self.paths = cond, seed, TrialPaths(Path(out_dir), seed)
+        self.log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+        self.tag = f"[{cond.study}/{cond.name} seed {seed}]"
+        self.summary: dict | None = None
+        fingerprint = cond.fingerprint
+        if self.paths.champion.is_file() and self.paths.log.is_file():
+            done = json.loads(self.paths.champion.read_text())
+            if done.get("fingerprint") == fingerprint:
+                self.summary = done
+                return
+            self.log(f"{self.tag} config or code changed since the last run: rerunning")
+        self.root = seed_sequence(cond.study, cond.name, seed)
+        self.method = get_method(cond.method)
+        self.evaluate = make_evaluator(cond, self.root)
+        self._key = (cond.study, cond.name, seed, fingerprint)
+        path = self.paths.checkpoint
+        ck = pickle.loads(path.read_bytes()) if path.is_file() else None
+        if ck is not None and (ck.get("version") != CHECKPOINT_VERSION or ck.get("trial") != self._key):
+            self.log(f"{self.tag} checkpoint of another config or code: starting afresh")
+            ck = None
+        if ck is not None:
+            self.algo = self.method.from_state(make_setup(cond), ck["algo"])
+            self.rows, self.timing, self.totals = ck["rows"], ck["timing"], ck["totals"]
+            self.solved = ck["solved"]
+            self.log(f"{self.tag} resuming at generation {self.algo.generation}")
+        else:
+            self.algo = self.method.create(make_setup(cond), stream(self.root, STREAM_METHOD))
+            self.rows, self.timing, self.totals, self.solved = [], [], [0, 0], False
+
+    @property
+    def running(self) -> bool:
+        """Not finished: unsolved, the method goes on, generations and evaluations are left."""
+        budget = self.cond.max_evaluations
+        return (self.summary is None and not self.solved and not self.algo.finished
+                and self.algo.generation < self.cond.max_generations
+                and (budget is None or self.totals[0] < budget))
+
+    def ask(self) -> BatchController:
+        """The population of the next generation (starts the generation's clock)."""
+        self._t0 = time.perf_counter()
+        self._controller = self.algo.ask()
+        return self._controller
+
+    def eval_rng(self) -> np.random.Generator:
+        """The episodes' stream of the current generation (a function of trial and generation)."""
+        return stream(self.root, STREAM_EVAL, self.algo.generation)
+
+    def tell(self, ev: Evaluation) -> None:
+        """Close the generation: method update, log row, checkpoint, message, fault injection."""
+        cond, gen, totals = self.cond, self.algo.generation, self.totals
+        stats = self.algo.tell(ev.fitness)
+        totals[0] += self._controller.n_individuals * cond.episodes
+        totals[1] += int(ev.steps)
+        counts = tuple(int(np.sum(ev.terms[c])) for c in get_task(cond.task).counters)
+        self.rows.append(_row(gen, totals, stats, self.method.extra_columns, counts))
+        self.timing.append((gen, time.perf_counter() - self._t0))
+        self.solved = bool(stats.solved)
+        ck = {"version": CHECKPOINT_VERSION, "trial": self._key, "algo": self.algo.state_dict(),
+              "rows": self.rows, "timing": self.timing, "totals": totals, "solved": self.solved}
+        atomic_write(self.paths.checkpoint, pickle.dumps(ck, protocol=5))
+        species = "" if stats.n_species is None else f" species {stats.n_species}"
+        self.log(f"{self.tag} gen {gen} evals {totals[0]} best {stats.best:.3f} "
+                 f"mean {stats.mean:.3f}{species} ({self.timing[-1][1]:.2f} s)")
+        if os.environ.get(KILL_ENV) == str(gen):  # fault injection: the tests' real SIGKILL
+            os.kill(os.getpid(), signal.SIGKILL)
+
+    def finish(self) -> dict:
+        """Write the trial's files (once) and return its summary."""
+        if self.summary is None:
+            self.summary = _finish(self.cond, self.seed, self.paths, self.algo, self.rows,
+                                   self.timing, self.solved, self.evaluate, self.root)
+        return self.summary
+
+
 def run_trial(cond: "Condition", seed: int, out_dir: Path, log: Callable[[str], None] | None = None
               ) -> dict:
     """Run (or resume, or skip if finished) one trial; returns the trial's summary."""
-    log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
-    tag = f"[{cond.study}/{cond.name} seed {seed}]"
-    paths = TrialPaths(Path(out_dir), seed)
-    fingerprint = cond.fingerprint
-    if paths.champion.is_file() and paths.log.is_file():
-        done = json.loads(paths.champion.read_text())
-        if done.get("fingerprint") == fingerprint:
-            return done
-        log(f"{tag} config or code changed since the last run: rerunning")
-    root = seed_sequence(cond.study, cond.name, seed)
-    method = get_method(cond.method)
-    setup = make_setup(cond)
-    evaluate = make_evaluator(cond, root)
-    ck = pickle.loads(paths.checkpoint.read_bytes()) if paths.checkpoint.is_file() else None
-    if ck is not None and (ck.get("version") != CHECKPOINT_VERSION
-                           or ck.get("trial") != (cond.study, cond.name, seed, fingerprint)):
-        log(f"{tag} checkpoint of another config or code: starting afresh")
-        ck = None
-    if ck is not None:
-        algo = method.from_state(setup, ck["algo"])
-        rows, timing, totals, solved = ck["rows"], ck["timing"], ck["totals"], ck["solved"]
-        log(f"{tag} resuming at generation {algo.generation}")
-    else:
-        algo = method.create(setup, stream(root, STREAM_METHOD))
-        rows, timing, totals, solved = [], [], [0, 0], False
-    budget_evals = cond.max_evaluations
-    while (not solved and not algo.finished and algo.generation < cond.max_generations
-           and (budget_evals is None or totals[0] < budget_evals)):
-        t0 = time.perf_counter()
-        gen = algo.generation
-        controller = algo.ask()
-        ev = evaluate(controller, stream(root, STREAM_EVAL, gen), cond.episodes)
-        stats = algo.tell(ev.fitness)
-        totals[0] += controller.n_individuals * cond.episodes
-        totals[1] += int(ev.steps)
-        counts = tuple(int(np.sum(ev.terms[c])) for c in get_task(cond.task).counters)
-        rows.append(_row(gen, totals, stats, method.extra_columns, counts))
-        timing.append((gen, time.perf_counter() - t0))
-        solved = bool(stats.solved)
-        ck = {"version": CHECKPOINT_VERSION, "trial": (cond.study, cond.name, seed, fingerprint),
-              "algo": algo.state_dict(), "rows": rows, "timing": timing, "totals": totals,
-              "solved": solved}
-        atomic_write(paths.checkpoint, pickle.dumps(ck, protocol=5))
-        species = "" if stats.n_species is None else f" species {stats.n_species}"
-        log(f"{tag} gen {gen} evals {totals[0]} best {stats.best:.3f} mean {stats.mean:.3f}"
-            f"{species} ({timing[-1][1]:.2f} s)")
-        if os.environ.get(KILL_ENV) == str(gen):  # fault injection: the tests' real SIGKILL
-            os.kill(os.getpid(), signal.SIGKILL)
-    return _finish(cond, seed, paths, algo, rows, timing, solved, evaluate, root)
+    trial = Trial(cond, seed, out_dir, log)
+    while trial.running:
+        trial.tell(trial.evaluate(trial.ask(), trial.eval_rng(), cond.episodes))
+    return trial.finish()
 
 
 def _finish(cond: "Condition", seed: int, paths: TrialPaths, algo: Algorithm, rows: list,

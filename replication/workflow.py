@@ -2,7 +2,8 @@
 
 A chunk file ``chunk_<k>.json`` is the job's declared output: it lists the summaries of its
 seeds and is written (atomically) only when every seed has finished, so a killed job leaves no
-chunk file and Snakemake reruns it; the rerun resumes each seed from its checkpoint.
+chunk file and Snakemake reruns it; the rerun resumes each seed from its checkpoint. A job's
+seeds run in lockstep where the task allows it (``replication.lockstep``), with the same bytes.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import pandas as pd
 
 from replication.config import Condition, condition, conditions
 from replication.atomic import atomic_write
-from replication.trial import run_trial
+from replication.lockstep import run_trials
 
 
 def chunk_path(results: Path, cond: Condition, chunk: int) -> Path:
@@ -28,7 +29,7 @@ def run_chunk(study: str, name: str, scale: str, chunk: int, out: Path) -> Path:
     cond = condition(study, name, scale)
     if not 0 <= chunk < len(cond.chunks):
         raise ValueError(f"--chunk {chunk} out of range: {name} has {len(cond.chunks)} chunks")
-    summaries = [run_trial(cond, seed, out) for seed in cond.chunks[chunk]]
+    summaries = run_trials(cond, cond.chunks[chunk], Path(out))
     path = Path(out) / f"chunk_{chunk}.json"
     atomic_write(path, json.dumps(summaries, indent=1, sort_keys=True) + "\n")
     return path

@@ -102,14 +102,51 @@ def _time_neat_cartpole(n_generations: int, seed: int = 0) -> dict:
             "batched_gen_per_s": n / (t_batch + t_repro), "serial_gen_per_s": n / (t_serial + t_repro)}
 
 
+def _time_lockstep(n_seeds: int, n_generations: int) -> dict:
+    """Seconds per (seed x generation) of ``n_seeds`` populations stepped in lockstep, as a
+    job's seeds run (``replication.lockstep``): each compiled, stacked, evaluated in one
+    ``evaluate_many`` call on episodes from its own stream, then reproduced by neat-python."""
+    from replication.algorithms.neat import NeatPopulation, load_config
+    from replication.nets.concat import concat_controllers
+    from replication.nets.neat_compile import compile_population
+    from replication.tasks import cartpole
+
+    config = load_config(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini")
+    config.no_fitness_termination = True  # keep every population evolving: a full lockstep
+    algos = [NeatPopulation(config, seed) for seed in range(n_seeds)]
+    rngs = [np.random.default_rng(seed) for seed in range(n_seeds)]
+    t_eval = t_repro = 0.0
+    for _ in range(n_generations):
+        t0 = time.perf_counter()
+        pops = [compile_population(a.ask(), config.genome_config) for a in algos]
+        evs = cartpole.evaluate_many(concat_controllers(pops), [p.n_individuals for p in pops], rngs)
+        t1 = time.perf_counter()
+        for a, ev in zip(algos, evs):
+            a.tell(ev.fitness)
+        t2 = time.perf_counter()
+        t_eval, t_repro = t_eval + t1 - t0, t_repro + t2 - t1
+    n = n_seeds * n_generations
+    return {"seeds": n_seeds, "eval_s": t_eval / n, "reproduction_s": t_repro / n,
+            "seed_gen_per_s": n / (t_eval + t_repro)}
+
+
 def run(quick: bool = False) -> dict:
-    """Batched vs serial NEAT CartPole generations per second; A1 env steps per second."""
+    """NEAT CartPole generations per second: a job's seeds in lockstep, one batched population,
+    neat-python + gymnasium's serial loop (all in this run); A1 env steps per second."""
+    from replication.config import condition
     from replication.tasks import a1
 
-    res = _time_neat_cartpole(5 if quick else 20)
-    res["speedup"] = res["batched_gen_per_s"] / res["serial_gen_per_s"]
+    n_gen = 5 if quick else 20
+    res = _time_neat_cartpole(n_gen)
+    # the configuration the project runs: the seeds of one quick-scale cartpole_plain job
+    k = condition("neat_a1", "cartpole_plain", "quick").seeds_per_job
+    lock = _time_lockstep(k, n_gen)
+    res.update({f"lockstep_{key}": v for key, v in lock.items()})
+    res["speedup"] = lock["seed_gen_per_s"] / res["serial_gen_per_s"]
+    res["single_speedup"] = res["batched_gen_per_s"] / res["serial_gen_per_s"]
     res["eval_speedup"] = res["serial_eval_s"] / res["batched_eval_s"]
-    # both pipelines share neat-python's reproduction: no evaluation can beat this ratio
+    res["lockstep_eval_speedup"] = res["serial_eval_s"] / lock["eval_s"]
+    # every pipeline shares neat-python's reproduction: no evaluation can beat this ratio
     res["speedup_ceiling"] = (res["serial_eval_s"] + res["reproduction_s"]) / res["reproduction_s"]
     a1_speed = a1.steps_per_second(n_robots=64 if quick else 256, n_steps=50 if quick else 200)
     res.update({f"a1_{k}": v for k, v in a1_speed.items()})

@@ -68,6 +68,11 @@ class TaskSpec:
     ``counters`` names entries of ``Evaluation.terms`` that count failures per individual
     (summed over its episodes: NaN states, objects through walls); the runner logs their
     totals per generation as extra log columns and in the trial summary.
+    ``evaluate_many(controller, sizes, rngs, n_episodes, **task_params[, max_steps=...])``
+    (optional) evaluates several populations stacked in one stateless controller (``sizes[i]``
+    rows each), population i on episodes from its own ``rngs[i]``, in one batched run, and
+    returns one :class:`Evaluation` per population, each exactly what ``evaluate`` gives it
+    alone; ``replication.lockstep`` uses it to step a job's seeds together.
     """
 
     name: str
@@ -78,3 +83,4 @@ class TaskSpec:
     env_id: str | None = None
     description: str = ""
     counters: tuple[str, ...] = ()
+    evaluate_many: Callable[..., list[Evaluation]] | None = None

@@ -15,6 +15,7 @@ Reward terms (both visible in ``Evaluation.terms``):
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
@@ -31,6 +32,7 @@ TAU = 0.02
 THETA_THRESHOLD = 12 * 2 * math.pi / 360
 X_THRESHOLD = 2.4
 MAX_STEPS = 500
+COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only)
 N_OBS = 4
 
 
@@ -70,16 +72,16 @@ def step(state: np.ndarray, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return np.moveaxis(s, 0, -1), _terminated(s)
 
 
-def rollout(
-    controller: BatchController,
-    initial_states: np.ndarray,
-    rng: np.random.Generator,
-    alpha: float = 0.0,
-    max_steps: int = MAX_STEPS,
-) -> Evaluation:
-    """Run episodes from ``initial_states`` (P, E, 4) with ``controller``; masked when done.
+def _simulate(controller: BatchController, initial_states: np.ndarray,
+              rng: np.random.Generator | None, alpha: float, max_steps: int
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Reward terms ``(balance, position)``, each (P, E), of episodes from ``initial_states``.
 
     A finished episode keeps being integrated (cheaper than freezing it) but earns nothing.
+    Every operation is elementwise per (individual, episode), so a row's terms do not depend
+    on the other rows of the batch (what :func:`evaluate_many` relies on). A controller with
+    ``take(rows)`` (a stack of populations, ``replication.nets.concat``) is compacted: every
+    ``COMPACT_EVERY`` steps, once at most half its rows have an episode left, only those go on.
     """
     n_pop, n_ep = initial_states.shape[:2]
     controller.reset(n_ep, rng)
@@ -87,25 +89,49 @@ def rollout(
     alive = np.ones((n_pop, n_ep), dtype=bool)
     balance = np.zeros((n_pop, n_ep))
     position = np.zeros((n_pop, n_ep))
-    steps = 0
-    for _ in range(max_steps):
+    full_balance, full_position, rows = balance, position, np.arange(n_pop)
+    compact = hasattr(controller, "take")
+    for t in range(max_steps):
         obs = np.moveaxis(s.astype(np.float32), 0, -1).astype(np.float64)
         force = np.where(controller(obs)[..., 0] > 0.0, FORCE_MAG, -FORCE_MAG)
         _advance(s, force)
-        steps += int(np.count_nonzero(alive))
         balance += alive  # reward 1.0 on every step taken, the terminating one included
         if alpha:
             position -= alive * (alpha * np.abs(s[0].astype(np.float32).astype(np.float64)))  # Eq. (2)
         alive &= ~_terminated(s)
         if not alive.any():
             break
+        if compact and t % COMPACT_EVERY == COMPACT_EVERY - 1:
+            keep = np.flatnonzero(alive.any(axis=1))
+            if 2 * len(keep) <= len(rows):  # the dropped rows' terms are final
+                full_balance[rows], full_position[rows] = balance, position
+                rows, s, alive = rows[keep], np.ascontiguousarray(s[:, keep]), alive[keep]
+                balance, position = balance[keep], position[keep]
+                controller = controller.take(keep)
+    full_balance[rows], full_position[rows] = balance, position
+    return full_balance, full_position
+
+
+def _evaluation(balance: np.ndarray, position: np.ndarray) -> Evaluation:
+    """The Evaluation of reward terms (P, E); steps simulated = steps balanced, summed (exact)."""
     returns = balance + position
     return Evaluation(
         fitness=returns.mean(axis=1),
         returns=returns,
-        steps=steps,
+        steps=int(balance.sum()),
         terms={"balance": balance.mean(axis=1), "position": position.mean(axis=1)},
     )
+
+
+def rollout(
+    controller: BatchController,
+    initial_states: np.ndarray,
+    rng: np.random.Generator,
+    alpha: float = 0.0,
+    max_steps: int = MAX_STEPS,
+) -> Evaluation:
+    """Run episodes from ``initial_states`` (P, E, 4) with ``controller``; masked when done."""
+    return _evaluation(*_simulate(controller, initial_states, rng, alpha, max_steps))
 
 
 def evaluate(
@@ -120,8 +146,27 @@ def evaluate(
     return rollout(controller, states, rng, alpha=alpha, max_steps=max_steps)
 
 
+def evaluate_many(
+    controller: BatchController,
+    sizes: Sequence[int],
+    rngs: Sequence[np.random.Generator],
+    n_episodes: int = 1,
+    alpha: float = 0.0,
+    max_steps: int = MAX_STEPS,
+) -> list[Evaluation]:
+    """Several populations stacked in ``controller`` (``sizes[i]`` rows each, in order), each
+    on episodes drawn from its own ``rngs[i]``, in one rollout: population i gets exactly what
+    ``evaluate`` gives it alone (same draws; rows are independent). ``controller`` must be
+    stateless (its ``reset`` draws nothing), as a concatenation of feed-forward nets is."""
+    states = np.concatenate([reset_states(rng, (n, n_episodes)) for n, rng in zip(sizes, rngs)])
+    balance, position = _simulate(controller, states, None, alpha, max_steps)
+    ends = np.cumsum(sizes)
+    return [_evaluation(balance[a:b], position[a:b]) for a, b in zip(ends - sizes, ends)]
+
+
 TASK = TaskSpec(
     name="cartpole", n_obs=N_OBS, n_out=1, evaluate=evaluate, env_id="CartPole-v1",
+    evaluate_many=evaluate_many,
     params_schema={"type": "object", "additionalProperties": False,
                    "properties": {"alpha": {"type": "number", "minimum": 0}}},
     description="CartPole-v1, batched; fitness = steps balanced - alpha * sum |x| (Ono 2023, Eq. 2)",

@@ -1,0 +1,93 @@
+"""Several batched controllers as one, stacked along the population axis (lockstep trials).
+
+``replication.lockstep`` evaluates the populations of several trials in one batched call; this
+module stacks their controllers. Only types whose forward pass is exactly row-separable are
+registered (each individual's outputs are the same bits alone and stacked), so a type that is
+not here makes the caller evaluate the populations one at a time.
+
+:class:`~replication.nets.neat_compile.CompiledPopulation`: the slot axis is padded to the
+widest population (zero weights, response 1, depth -1: slots ``forward`` never visits), which
+leaves each genome's slots and links, and the order of the sums ``bincount`` forms per node,
+as they were alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+from typing import Callable, Sequence
+
+import numpy as np
+
+from replication.nets.neat_compile import CompiledPopulation
+from replication.tasks.base import BatchController
+
+
+def concat_compiled(pops: Sequence[CompiledPopulation]) -> CompiledPopulation:
+    """The genomes of ``pops`` in order as one CompiledPopulation (same inputs and outputs)."""
+    if len({(p.n_inputs, p.n_outputs) for p in pops}) != 1:
+        raise ValueError("populations to concatenate need the same numbers of inputs and outputs")
+    n_slots = max(p.bias.shape[1] for p in pops)
+    n_pop = sum(p.n_individuals for p in pops)
+
+    def cat(name: str, slot_axes: int = 0, fill: float | int = 0) -> np.ndarray:
+        """Field ``name`` of every population, its first ``slot_axes`` axes after the genome
+        axis padded with ``fill`` to ``n_slots``."""
+        first = getattr(pops[0], name)
+        out = np.full((n_pop, *[n_slots] * slot_axes, *first.shape[1 + slot_axes:]), fill,
+                      dtype=first.dtype)
+        start = 0
+        for pop in pops:
+            arr = getattr(pop, name)
+            out[(slice(start, start + len(arr)), *map(slice, arr.shape[1:1 + slot_axes]))] = arr
+            start += len(arr)
+        return out
+
+    return CompiledPopulation(
+        n_inputs=pops[0].n_inputs, n_outputs=pops[0].n_outputs, w_in=cat("w_in", 1),
+        w_node=cat("w_node", 2), bias=cat("bias", 1), response=cat("response", 1, 1.0),
+        act=cat("act", 1), depth=cat("depth", 1, -1), out_slot=cat("out_slot"),
+        n_hidden=cat("n_hidden"), n_connections=cat("n_connections"),
+        input_used=cat("input_used"))
+
+
+def take_compiled(pop: CompiledPopulation, rows: np.ndarray) -> CompiledPopulation:
+    """The genomes ``rows`` of ``pop`` (every array field is indexed by genome first)."""
+    return replace(pop, **{f.name: getattr(pop, f.name)[rows] for f in fields(pop)
+                           if isinstance(getattr(pop, f.name), np.ndarray)})
+
+
+@dataclass(frozen=True)
+class StackedPopulation:
+    """Stacked populations as one controller that can drop rows (``take``), so a task may
+    stop simulating individuals whose episodes are over (``tasks/cartpole.py``)."""
+
+    net: CompiledPopulation
+
+    @property
+    def n_individuals(self) -> int:
+        """Genomes of all populations."""
+        return self.net.n_individuals
+
+    def reset(self, n_episodes: int, rng: np.random.Generator | None) -> None:
+        """Stateless (``BatchController`` protocol)."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Raw outputs (``BatchController`` protocol); row i's do not depend on the others."""
+        return self.net.forward(obs)
+
+    def take(self, rows: np.ndarray) -> "StackedPopulation":
+        """The rows ``rows`` only, their outputs unchanged."""
+        return StackedPopulation(take_compiled(self.net, rows))
+
+
+#: controller type -> how to stack several of it (exactly row-separable types only)
+CONCAT: dict[type, Callable[[Sequence], BatchController]] = {
+    CompiledPopulation: lambda pops: StackedPopulation(concat_compiled(pops))}
+
+
+def concat_controllers(controllers: Sequence[BatchController]) -> BatchController | None:
+    """The controllers stacked along the population axis, or ``None`` if they cannot be."""
+    kinds = {type(c) for c in controllers}
+    if len(kinds) != 1 or next(iter(kinds)) not in CONCAT:
+        return None
+    return CONCAT[next(iter(kinds))](controllers)
