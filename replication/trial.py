@@ -20,11 +20,16 @@ Outputs in ``out_dir`` (written atomically: a temporary file, then ``os.replace`
                           has no such quantity)
     seed_<s>.json         the trial's summary and its champion             (deterministic)
     seed_<s><suffix>      the method's artifacts, e.g. ``.genome.pkl``     (deterministic)
-    seed_<s>.timing.csv   wall seconds per generation (kept apart: wall time is not reproducible)
+    seed_<s>.timing.csv   wall seconds per generation (in lockstep: of the step shared with the
+                          job's other seeds; kept apart: wall time is not reproducible)
     seed_<s>.ckpt.pkl     checkpoint, each generation; removed when the trial ends
 
 A finished trial is reused only if its recorded fingerprint equals the condition's, which
 covers the budget, the parameters, the method's files and the code of the modules it runs.
+
+A generation's bookkeeping (log row, checkpoint, message, fault injection) lives in
+:class:`Trial`; :func:`run_trial` drives one, ``replication.lockstep`` drives a job's seeds
+together with one batched evaluation per step, writing the same bytes per seed.
 """
 
 from __future__ import annotations

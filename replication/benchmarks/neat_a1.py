@@ -4,6 +4,19 @@
 with an evaluation function that builds ``FeedForwardNetwork`` per genome and steps
 gymnasium's ``CartPole-v1`` in a Python loop. The batched pipeline must reproduce its
 distribution of generations to solve (``tests/test_batched_vs_serial.py``) and beat its speed.
+
+``run`` measures, in one process and on the same config (20 generations, ``--quick`` 5, with
+fitness termination off so every population keeps evolving):
+
+    speedup           generations per second of the configuration the project runs (the
+                      seeds of one quick-scale ``cartpole_plain`` job, ``seeds_per_job``,
+                      stepped in lockstep as ``replication.lockstep`` does: per seed x
+                      generation, compile + stacked evaluation + neat-python's reproduction)
+                      over the serial loop (per generation, serial evaluation + reproduction)
+    single_speedup    the same for one batched population alone (``run_trial``'s path)
+    speedup_ceiling   serial generation / reproduction: what an evaluation of zero cost
+                      would give, since every pipeline shares neat-python's reproduction
+    *_eval_speedup    evaluation only (compilation included) of each batched path vs serial
 """
 
 from __future__ import annotations

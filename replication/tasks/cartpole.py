@@ -32,7 +32,8 @@ TAU = 0.02
 THETA_THRESHOLD = 12 * 2 * math.pi / 360
 X_THRESHOLD = 2.4
 MAX_STEPS = 500
-COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only)
+COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only) ...
+COMPACT_BELOW = 0.75  # ... dropped once at most this fraction of the rows has an episode left
 N_OBS = 4
 
 
@@ -81,7 +82,8 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
     Every operation is elementwise per (individual, episode), so a row's terms do not depend
     on the other rows of the batch (what :func:`evaluate_many` relies on). A controller with
     ``take(rows)`` (a stack of populations, ``replication.nets.concat``) is compacted: every
-    ``COMPACT_EVERY`` steps, once at most half its rows have an episode left, only those go on.
+    ``COMPACT_EVERY`` steps, once at most ``COMPACT_BELOW`` of its rows have an episode left,
+    only those go on (a stack is many populations: most of its rows die long before the last).
     """
     n_pop, n_ep = initial_states.shape[:2]
     controller.reset(n_ep, rng)
@@ -103,7 +105,7 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
             break
         if compact and t % COMPACT_EVERY == COMPACT_EVERY - 1:
             keep = np.flatnonzero(alive.any(axis=1))
-            if 2 * len(keep) <= len(rows):  # the dropped rows' terms are final
+            if len(keep) <= 0.5 * len(rows):  # the dropped rows' terms are final
                 full_balance[rows], full_position[rows] = balance, position
                 rows, s, alive = rows[keep], np.ascontiguousarray(s[:, keep]), alive[keep]
                 balance, position = balance[keep], position[keep]
