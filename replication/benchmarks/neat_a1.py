@@ -17,6 +17,9 @@ fitness termination off so every population keeps evolving):
     speedup_ceiling   serial generation / reproduction: what an evaluation of zero cost
                       would give, since every pipeline shares neat-python's reproduction
     *_eval_speedup    evaluation only (compilation included) of each batched path vs serial
+
+``lockstep_*_s`` are seconds per seed x generation (``lockstep_compile_s``: compiling and
+stacking the populations, a part of ``lockstep_eval_s``).
 """
 
 from __future__ import annotations
@@ -128,19 +131,21 @@ def _time_lockstep(n_seeds: int, n_generations: int) -> dict:
     config.no_fitness_termination = True  # keep every population evolving: a full lockstep
     algos = [NeatPopulation(config, seed) for seed in range(n_seeds)]
     rngs = [np.random.default_rng(seed) for seed in range(n_seeds)]
-    t_eval = t_repro = 0.0
+    t_compile = t_eval = t_repro = 0.0
     for _ in range(n_generations):
         t0 = time.perf_counter()
         pops = [compile_population(a.ask(), config.genome_config) for a in algos]
-        evs = cartpole.evaluate_many(concat_controllers(pops), [p.n_individuals for p in pops], rngs)
+        stacked = concat_controllers(pops)
+        tc = time.perf_counter()
+        evs = cartpole.evaluate_many(stacked, [p.n_individuals for p in pops], rngs)
         t1 = time.perf_counter()
         for a, ev in zip(algos, evs):
             a.tell(ev.fitness)
         t2 = time.perf_counter()
-        t_eval, t_repro = t_eval + t1 - t0, t_repro + t2 - t1
+        t_compile, t_eval, t_repro = t_compile + tc - t0, t_eval + t1 - t0, t_repro + t2 - t1
     n = n_seeds * n_generations
-    return {"seeds": n_seeds, "eval_s": t_eval / n, "reproduction_s": t_repro / n,
-            "seed_gen_per_s": n / (t_eval + t_repro)}
+    return {"seeds": n_seeds, "eval_s": t_eval / n, "compile_s": t_compile / n,
+            "reproduction_s": t_repro / n, "seed_gen_per_s": n / (t_eval + t_repro)}
 
 
 def run(quick: bool = False) -> dict:
