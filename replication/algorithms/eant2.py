@@ -184,7 +184,10 @@ class Eant2(Algorithm):
             X = np.array(run["es"].ask())
             W = np.tile(w, (len(X), 1))
             W[:, free] = X
-            groups.append((prog, W))
+            if groups and groups[-1][0] is prog:  # the runs of one individual: one group
+                groups[-1] = (prog, np.concatenate([groups[-1][1], W]))
+            else:
+                groups.append((prog, W))
             asked.append((r, X))
         self._asked = asked
         return GenomeBatch(groups)
@@ -204,8 +207,8 @@ class Eant2(Algorithm):
                 run["best_f"], run["best_x"] = float(f[k]), X[k].copy()
             if best_i is None or f[k] > best_f:
                 best_i, best_f, best_w = run["owner"], float(f[k]), X[k]
-            if run["es"].stop():
-                run["done"] = True
+            if run["es"].stop():  # a finished run keeps its best point only (lighter checkpoints)
+                run["done"], run["es"] = True, None
         self._update_champion(best_i, best_f, best_w)
         g = Genome.from_dict(self.s["pending"][best_i])
         stats = GenerationStats(

@@ -208,27 +208,42 @@ class GenomeBatch:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         if len(self._prev) != len(self.groups):
             self.reset(obs.shape[1], None)
-        outs, row = [], 0
+        n_out = len(self.groups[0][0].outputs) if self.groups else 0
+        out = np.empty((obs.shape[0], obs.shape[1], n_out))
+        # one task set seen by all (a broadcast batch): its inputs, slot-major, once for all groups
+        shared = np.ascontiguousarray(np.moveaxis(obs[0], -1, 0)) if obs.strides[0] == 0 else None
+        row = 0
         for gi, (prog, w) in enumerate(self.groups):
             n = w.shape[0]
-            outs.append(self._run(gi, prog, w, obs[row:row + n]))
+            self._run(gi, prog, w, obs[row:row + n], shared, out[row:row + n])
             row += n
-        return np.concatenate(outs, axis=0)
+        return out
 
-    def _run(self, gi: int, prog: Program, w: np.ndarray, obs: np.ndarray) -> np.ndarray:
+    def _run(self, gi: int, prog: Program, w: np.ndarray, obs: np.ndarray,
+             shared: np.ndarray | None, out: np.ndarray) -> None:
+        """Evaluate one group into ``out`` (L, E, n_out). A neuron's input sum is accumulated
+        source by source from 0, in source order (the bits of ``einsum("sle,ls->le")``)."""
         L, E = obs.shape[:2]
-        v = np.zeros((prog.n_slots, L, E))
-        v[:prog.n_inputs] = np.moveaxis(obs, -1, 0)
-        v[prog.n_inputs] = 1.0
+        v: list = [None] * prog.n_slots
+        inputs = np.moveaxis(obs, -1, 0) if shared is None else shared[:, None, :]
+        for s in range(prog.n_inputs):
+            v[s] = inputs[s]
+        v[prog.n_inputs] = np.ones((1, E))
         prev = self._prev[gi]
+        for rs, _ in prog.rec:
+            v[rs] = np.zeros((L, E))
         if prev is not None:
             for (rs, _), val in zip(prog.rec, prev):
                 v[rs] = val
+        tmp = np.empty((L, E))
         for nslot, srcs, wpos, is_out in prog.steps:
-            z = np.einsum("sle,ls->le", v[list(srcs)], w[:, list(wpos)])
-            v[nslot] = z if is_out else np.tanh(z)
-        self._prev[gi] = [v[ns].copy() for _, ns in prog.rec]
-        return np.moveaxis(v[list(prog.outputs)], 0, -1)
+            z = np.zeros((L, E))
+            for s, p in zip(srcs, wpos):
+                z += np.multiply(v[s], w[:, p, None], out=tmp)
+            v[nslot] = z if is_out else np.tanh(z, out=z)
+        self._prev[gi] = [np.array(np.broadcast_to(v[ns], (L, E))) for _, ns in prog.rec]
+        for k, ns in enumerate(prog.outputs):
+            out[:, :, k] = v[ns]
 
 
 def evaluate_plain(g: Genome, x: np.ndarray, prev: dict[int, float] | None = None) -> np.ndarray:

@@ -38,6 +38,7 @@ N_OBS = 10
 N_OUT = 3
 PENALTY_MM = 0.5
 MOVE_SCALE_MM = 100.0
+ROWS_PER_BLOCK = 32  # individuals scored together: the temporaries stay in cache
 
 
 @lru_cache(maxsize=4)
@@ -61,20 +62,28 @@ def task_errors(tasks: TaskSet, moves: np.ndarray, sensor: tuple[float, float] =
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Remaining RMS error (..., E), markers off the sensor (..., E), touched (..., E).
 
-    ``moves`` (..., E, 3) in mm, camera frame. Translation-only closed form (module docstring).
+    ``moves`` (..., E, 3) in mm, camera frame. Translation-only closed form (module docstring);
+    in-place steps, the same operations in the same order as the plain formula.
     """
     tx = tasks.start[:, 0] + moves[..., 0]
     ty = tasks.start[:, 1] + moves[..., 1]
     z = tasks.start[:, 2] - moves[..., 2]
     touched = z < MIN_DEPTH_MM
-    z = np.maximum(z, MIN_DEPTH_MM)
-    a = FOCAL_MM / z
-    cu, cv = -tx * a, -ty * a
+    a = np.divide(FOCAL_MM, np.maximum(z, MIN_DEPTH_MM, out=z), out=z)  # a = f / Z
+    cu = np.multiply(np.negative(tx, out=tx), a, out=tx)  # -tx * a
+    cv = np.multiply(np.negative(ty, out=ty), a, out=ty)
     g = tasks.goal
     ag = FOCAL_MM / g[:, 2]
-    ms = (cu + g[:, 0] * ag) ** 2 + (cv + g[:, 1] * ag) ** 2 + (ag - a) ** 2 * (SIDE_MM ** 2 / 2)
-    rms = np.sqrt(ms)
-    h = a * (SIDE_MM / 2)
+    ms = cu + g[:, 0] * ag
+    ms *= ms  # (cu + g_u ag)^2 + (cv + g_v ag)^2 + (ag - a)^2 s^2 / 2
+    t = cv + g[:, 1] * ag
+    ms += np.multiply(t, t, out=t)
+    np.subtract(ag, a, out=t)
+    t *= t
+    t *= SIDE_MM ** 2 / 2
+    ms += t
+    rms = np.sqrt(ms, out=ms)
+    h = np.multiply(a, SIDE_MM / 2, out=t)
     wu, wv = sensor[0] / 2, sensor[1] / 2
     u_lo, u_hi = np.abs(cu - h) > wu, np.abs(cu + h) > wu
     v_lo, v_hi = np.abs(cv - h) > wv, np.abs(cv + h) > wv
@@ -108,14 +117,18 @@ def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: 
     if out.shape != (controller.n_individuals, n_tasks, N_OUT):
         raise ValueError(f"controller returned shape {out.shape}, need "
                          f"{(controller.n_individuals, n_tasks, N_OUT)}")
-    if not np.isfinite(out).all():  # a diverging network: a huge move, never NaN
-        out = np.nan_to_num(out, nan=0.0, posinf=1e6, neginf=-1e6)
-    rms, badness = task_fitness(tasks, move_scale * out, penalty, sensor)
-    per_task = -(rms + badness)
-    fitness = per_task.mean(axis=1)
+    fitness, rms_mean, bad_mean = (np.empty(len(out)) for _ in range(3))
+    for i in range(0, len(out), ROWS_PER_BLOCK):  # rows are independent: blocks change no bits
+        block = out[i:i + ROWS_PER_BLOCK]
+        if not np.isfinite(block).all():  # a diverging network: a huge move, never NaN
+            block = np.nan_to_num(block, nan=0.0, posinf=1e6, neginf=-1e6)
+        rms, badness = task_fitness(tasks, move_scale * block, penalty, sensor)
+        k = slice(i, i + len(block))
+        fitness[k] = (-(rms + badness)).mean(axis=1)
+        rms_mean[k], bad_mean[k] = -rms.mean(axis=1), -badness.mean(axis=1)
     returns = np.repeat(fitness[:, None], n_episodes, axis=1)
     return Evaluation(fitness=fitness, returns=returns, steps=n_tasks * n_episodes * len(fitness),
-                      terms={"rms": -rms.mean(axis=1), "badness": -badness.mean(axis=1)})
+                      terms={"rms": rms_mean, "badness": bad_mean})
 
 
 class ServoingEnv(gymnasium.Env):
