@@ -17,7 +17,9 @@ CONDS = {"eant2": -0.15, "eant2_long": -0.14, "neat_sparse_30": -0.30, "neat_spa
          "neat_dense_150": -0.6, "cmaes_linear": -0.17}
 
 
-def _results(runs: int, tmp_path):
+def _results(runs: int, tmp_path, long_only: bool = False):
+    """Synthetic results; ``long_only``: the ``eant2`` runs stay in generation 0 (the quick
+    scale) and only the long run completes generations and has a populations file."""
     from replication.settings import write_settings
 
     write_settings("eant2_servoing", tmp_path / "settings")  # the rule `settings` does this
@@ -33,7 +35,7 @@ def _results(runs: int, tmp_path):
                                 "best_nodes": 3, "best_connections": 15 + np.arange(n) // 10,
                                 "n_species": None if cond.startswith("eant2") else 2})
             if cond.startswith("eant2"):
-                log["eant_generation"] = np.arange(n) // 5
+                log["eant_generation"] = 0 if long_only and cond == "eant2" else np.arange(n) // 5
                 log["active_runs"] = 4
             log.insert(0, "seed", seed)
             log.insert(0, "condition", cond)
@@ -44,9 +46,11 @@ def _results(runs: int, tmp_path):
     g = minimal_genome(10, 3, np.random.default_rng(1))
     pop = [[{"eant_generation": k, "fitness": -0.8 + 0.01 * k, "size": size(g), "genome": g.to_dict()}]
            for k in range(8)]
-    (tmp_path / "eant2").mkdir()
-    (tmp_path / "eant2" / "seed_0.networks.json").write_text(json.dumps(pop))
-    write_test_scores(tmp_path / "eant2")
+    for cond in ("eant2", "eant2_long"):
+        (tmp_path / cond).mkdir()
+        has = (cond == "eant2_long") if long_only else (cond == "eant2")
+        (tmp_path / cond / "seed_0.networks.json").write_text(json.dumps(pop if has else []))
+        write_test_scores(tmp_path / cond)
     return results
 
 
@@ -85,3 +89,28 @@ def test_on_grid_takes_the_last_row_before_each_point():
                          "size": [3, 4, 5]})
     grid = study.on_grid(prog, points=3)
     assert grid.best_so_far.tolist() == pytest.approx([-1.0, -0.5, -0.2])
+
+
+def test_generation_claims_fall_back_to_the_long_run(tmp_path):
+    """No ``eant2`` run left generation 0 (quick scale): the generation-5 values and Fig 8 come
+    from the long run, and say so; generation 15 stays not testable."""
+    paper = tmp_path / "paper"
+    study.analyse(_results(5, tmp_path, long_only=True), "quick", paper, tmp_path)
+    out = paper / "eant2_servoing"
+    claims = pd.read_csv(out / "claims.csv").set_index("claim_id")
+    for cid in ("eant2_fitness_gen5", "eant2_size_gen5", "long_run_size_gen7", "train_test_mean_dev"):
+        assert claims.loc[cid, "verdict"] != "not testable at this scale", cid
+    assert "eant2_long" in claims.loc["eant2_fitness_gen5", "detail"]
+    assert claims.loc["eant2_fitness_gen15", "verdict"] == "not testable at this scale"
+    assert "finished its structural generation 0" in claims.loc["eant2_better_than_neat", "detail"]
+    fig8 = pd.read_csv(out / "tables" / "fig8_train_test.csv")
+    assert len(fig8) == 8 and set(fig8.condition) == {"eant2_long"}
+    assert (out / "figures" / "fig8_train_test.png").is_file()
+
+
+def test_last_generation_of_a_finished_run_is_complete():
+    log = pd.DataFrame({"condition": "eant2", "seed": 0, "evaluations": [10, 20, 30],
+                        "best": [-0.5, -0.4, -0.3], "best_connections": 12,
+                        "eant_generation": [0, 1, 1]})
+    assert study.eant_generations(log).complete.tolist() == [True, False]
+    assert study.eant_generations(log, {("eant2", 0): 2}).complete.tolist() == [True, True]

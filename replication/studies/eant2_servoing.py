@@ -52,20 +52,33 @@ def on_grid(prog: pd.DataFrame, points: int = 60) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["condition", "seed", "evaluations", "best_so_far", "size"])
 
 
-def eant_generations(logs: pd.DataFrame) -> pd.DataFrame:
-    """EANT2 per run and structural generation g: best fitness so far at the end of g."""
+def eant_generations(logs: pd.DataFrame, finished: dict | None = None) -> pd.DataFrame:
+    """EANT2 per run and structural generation g: best fitness so far at the end of g.
+
+    ``complete``: a later generation started, or the run ended by its own rule after g
+    (``finished[(condition, seed)]`` = generations it completed, the summary's ``eant_generations``).
+    """
     rows = []
     for (cond, seed), run in logs.groupby(["condition", "seed"], sort=False):
         best = run["best"].cummax().to_numpy()
         gens = run["eant_generation"].to_numpy()
+        done = (finished or {}).get((cond, int(seed)), 0)
         for g in np.unique(gens):
             last = int(np.flatnonzero(gens == g)[-1])
             rows.append({"condition": cond, "seed": int(seed), "eant_generation": int(g),
                          "evaluations": int(run.evaluations.iloc[last]), "best": float(best[last]),
                          "size": int(run.best_connections.iloc[last]),
-                         "complete": bool(gens.max() > g)})
+                         "complete": bool(gens.max() > g or g < done)})
     return pd.DataFrame(rows, columns=["condition", "seed", "eant_generation", "evaluations",
                                        "best", "size", "complete"])
+
+
+def finished_generations(trials: pd.DataFrame) -> dict:
+    """(condition, seed) -> EANT2 generations a trial completed (its summary), for ``complete``."""
+    if "eant_generations" not in trials:
+        return {}
+    d = trials.dropna(subset=["eant_generations"])
+    return {(c, int(s)): int(g) for c, s, g in zip(d.condition, d.seed, d.eant_generations)}
 
 
 def read_networks(results_dir: Path | None, cond: str, seeds) -> pd.DataFrame:
@@ -85,14 +98,18 @@ def read_networks(results_dir: Path | None, cond: str, seeds) -> pd.DataFrame:
                                        "size", "genome"])
 
 
-def read_test_scores(results_dir: Path | None, cond: str, seeds) -> pd.DataFrame:
-    """Fig 8's data of the first EANT2 run that has it: train and test fitness per network."""
-    for seed in sorted(seeds):
-        path = None if results_dir is None else Path(results_dir) / cond / f"seed_{seed}.test_scores.csv"
-        if path is not None and path.is_file():
-            return pd.read_csv(path).assign(seed=int(seed))
+def read_test_scores(results_dir: Path | None, runs: dict) -> pd.DataFrame:
+    """Fig 8's data of one EANT2 run: the first run (``runs`` = {condition: seeds}, in order)
+    whose scores file has networks; train and test fitness per network."""
+    for cond, seeds in runs.items():
+        for seed in sorted(seeds):
+            path = None if results_dir is None else Path(results_dir) / cond / f"seed_{seed}.test_scores.csv"
+            if path is not None and path.is_file():
+                d = pd.read_csv(path)
+                if len(d):
+                    return d.assign(seed=int(seed), condition=cond)
     return pd.DataFrame(columns=["eant_generation", "rank", "train", "size", "test",
-                                 "train_check", "seed"])
+                                 "train_check", "seed", "condition"])
 
 
 def baselines(results_dir: Path | None) -> pd.DataFrame:
@@ -123,7 +140,8 @@ def fig8(scored: pd.DataFrame) -> plt.Figure:
         ax.plot(d.index, d.test, label="test tasks", color=figures.COLORS[1], ls="--")
         ax.set_xlabel("network (sorted by training fitness)")
         ax.set_ylabel("fitness F (mm)")
-        ax.set_title("Fig 8: training vs test fitness, every network of one EANT2 run")
+        run = f" ({d.condition.iloc[0]} seed {d.seed.iloc[0]})" if "condition" in d and len(d) else ""
+        ax.set_title(f"Fig 8: training vs test fitness, every network of one EANT2 run{run}")
         ax.legend(loc="best")
     return fig
 
@@ -160,10 +178,11 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     prog = progress(logs)
     grid = on_grid(prog[prog.condition.isin(main)])
     base = baselines(results_dir)
-    gens = pd.concat([eant_generations(results[c][1]) for c in (EANT2, LONG) if c in results],
+    done = finished_generations(trials)
+    gens = pd.concat([eant_generations(results[c][1], done) for c in (EANT2, LONG) if c in results],
                      ignore_index=True)
     nets = {c: read_networks(results_dir, c, results[c][0].seed) for c in (EANT2, LONG) if c in results}
-    scored = read_test_scores(results_dir, EANT2, results[EANT2][0].seed)
+    scored = read_test_scores(results_dir, {c: results[c][0].seed for c in (EANT2, LONG) if c in results})
     final = trials[["condition", "seed", "fitness", "nodes", "connections", "evaluations",
                     "generations"]].copy()
     write_table(base, tdir / "baselines")

@@ -136,6 +136,19 @@ def _best_sizes(nets: pd.DataFrame, g: int) -> np.ndarray:
     return nets[(nets.eant_generation == g) & (nets["rank"] == 0)]["size"].to_numpy(float)
 
 
+def _eant2_at(gens: pd.DataFrame, nets: dict, g: int) -> tuple[np.ndarray, np.ndarray, str]:
+    """Best fitness and best size at EANT2 generation ``g``: the ``eant2`` runs that completed
+    it; if none did, the long run (the same method and settings up to its generation cap)."""
+    for cond in (EANT2, LONG):
+        fit = _gen_best(gens, cond, g)
+        if len(fit):
+            note = "" if cond == EANT2 else (
+                f"No {EANT2} run completed generation {g} at this scale: the value is the long "
+                f"run's ({LONG}, the same EANT2 settings), n={len(fit)}.")
+            return fit, _best_sizes(nets.get(cond), g), note
+    return np.array([]), np.array([]), ""
+
+
 def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets: dict,
                scored: pd.DataFrame, base: pd.DataFrame, scale: str) -> tuple[list[dict], str]:
     rng = np.random.default_rng(2007)
@@ -155,7 +168,8 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
              number("neat_fitness_worse_runs", -0.38, neat[:half] if half else [], rng,
                     "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000).")]
     for cid, g, orig in (("eant2_fitness_gen5", 5, -0.25), ("eant2_fitness_gen15", 15, -0.23)):
-        rows.append(number(cid, orig, _gen_best(gens, EANT2, g), rng, _why_gen(gens, EANT2, g)))
+        fit, _, note = _eant2_at(gens, nets, g)
+        rows.append(number(cid, orig, fit, rng, _why_gen(gens, EANT2, g), note=note))
     done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
     completed = int(done.eant_generation.max()) if len(done) else -1
     rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
@@ -166,9 +180,9 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     rows += [in_range("neat_dense_size", 80, 140, dense.connections, rng, "no dense NEAT run", "80-140"),
              in_range("neat_dense_fitness", -0.68, -0.66, dense.fitness, rng, "no dense NEAT run",
                       "-0.66 to -0.68")]
-    en = nets.get(EANT2)
     for cid, g, orig in (("eant2_size_gen5", 5, 41), ("eant2_size_gen15", 15, 59)):
-        rows.append(number(cid, orig, _best_sizes(en, g), rng, _why_gen(gens, EANT2, g)))
+        _, sizes, note = _eant2_at(gens, nets, g)
+        rows.append(number(cid, orig, sizes, rng, _why_gen(gens, EANT2, g), note=note))
     n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
     rows.append(number("size17_fitness_neat", -0.346, n17.groupby("seed")["best"].max(), rng,
                        "no NEAT round whose best network has 17 connections"))
@@ -188,8 +202,10 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     rows.append(claim_row(v, "-0.2288 / -0.2256", " / ".join(f"{p.statistic:.4g}" for p in parts)))
     dev = (100 * (scored.test - scored.train).abs() / scored.train.abs()).to_numpy(float) if len(scored) else np.array([])
     why = "no EANT2 population file (seed_<s>.networks.json) with a finished generation"
+    run = (f" of {scored.condition.iloc[0]} seed {scored.seed.iloc[0]}"
+           if dev.size and "condition" in scored else "")
     rows += [number("train_test_max_dev", 2.738, [dev.max()] if dev.size else [], rng, why,
-                    note=f"Over {dev.size} networks (source: 115)."),
+                    note=f"Over {dev.size} networks{run} (source: 115)."),
              number("train_test_mean_dev", 0.5527, dev, rng, why)]
     rows.append(claim_row(st.Verdict("setup", "partly", "configuration review", math.nan, math.nan,
                                      None, "", "tasks, inputs, outputs, sensor, EANT2 and NEAT settings "
