@@ -1,0 +1,30 @@
+"""The eant2_servoing budgets: equal evaluations in the comparison, the long run is EANT2."""
+
+from __future__ import annotations
+
+from replication.config import SCALES, condition, load_study
+
+STUDY = "eant2_servoing"
+MAIN = ("eant2", "neat_sparse_30", "neat_sparse_150", "cmaes_linear")
+
+
+def test_compared_conditions_get_equal_evaluations_at_every_scale():
+    for scale in SCALES:
+        conds = [condition(STUDY, c, scale) for c in MAIN]
+        assert len({(c.max_evaluations, c.runs, c.episodes) for c in conds}) == 1, scale
+
+
+def test_long_run_is_eant2_with_another_generation_cap():
+    """Its generation-g values stand for EANT2's where no ``eant2`` run got that far."""
+    raw = load_study(STUDY)["conditions"]
+    main, long = dict(raw["eant2"]["method_params"]), dict(raw["eant2_long"]["method_params"])
+    assert main.pop("max_eant_generations") < long.pop("max_eant_generations")
+    assert main == long and raw["eant2"]["task_params"] == raw["eant2_long"]["task_params"]
+
+
+def test_quick_long_run_gets_more_than_the_comparison():
+    """At quick scale the comparison stays inside EANT2's generation 0; the long run's budget
+    is what exercises the structural loop (README: measured generation boundaries)."""
+    main, long = condition(STUDY, "eant2", "quick"), condition(STUDY, "eant2_long", "quick")
+    assert long.max_evaluations >= 20 * main.max_evaluations
+    assert long.max_generations >= long.max_evaluations // 100
