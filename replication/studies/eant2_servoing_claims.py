@@ -5,6 +5,8 @@ replicated if the mean lies in the range, partly if its CI overlaps it. Comparis
 Mann-Whitney (EANT2 > NEAT, each NEAT population size) and exact sign tests against the Jacobian's
 F, Holm-corrected; "not testable at this scale" when the runs are too few for any outcome to
 reach p < 0.05 after the correction, or when no run reached the generation a claim is about.
+Generation-g values come from the ``eant2`` runs that completed g, else from the long run (the
+same EANT2 settings, another generation cap), which the row then names.
 """
 
 from __future__ import annotations
@@ -138,7 +140,8 @@ def _best_sizes(nets: pd.DataFrame, g: int) -> np.ndarray:
 
 def _eant2_at(gens: pd.DataFrame, nets: dict, g: int) -> tuple[np.ndarray, np.ndarray, str]:
     """Best fitness and best size at EANT2 generation ``g``: the ``eant2`` runs that completed
-    it; if none did, the long run (the same method and settings up to its generation cap)."""
+    it; if none did, the long run (the same method and settings up to its generation cap).
+    The third item is the row's note (which run), or why nothing is there."""
     for cond in (EANT2, LONG):
         fit = _gen_best(gens, cond, g)
         if len(fit):
@@ -146,7 +149,7 @@ def _eant2_at(gens: pd.DataFrame, nets: dict, g: int) -> tuple[np.ndarray, np.nd
                 f"No {EANT2} run completed generation {g} at this scale: the value is the long "
                 f"run's ({LONG}, the same EANT2 settings), n={len(fit)}.")
             return fit, _best_sizes(nets.get(cond), g), note
-    return np.array([]), np.array([]), ""
+    return np.array([]), np.array([]), _why_gen(gens, EANT2, g) + "; " + _why_gen(gens, LONG, g)
 
 
 def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets: dict,
@@ -169,7 +172,7 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
                     "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000).")]
     for cid, g, orig in (("eant2_fitness_gen5", 5, -0.25), ("eant2_fitness_gen15", 15, -0.23)):
         fit, _, note = _eant2_at(gens, nets, g)
-        rows.append(number(cid, orig, fit, rng, _why_gen(gens, EANT2, g), note=note))
+        rows.append(number(cid, orig, fit, rng, note, note=note if len(fit) else ""))
     done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
     completed = int(done.eant_generation.max()) if len(done) else -1
     rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
@@ -182,7 +185,7 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
                       "-0.66 to -0.68")]
     for cid, g, orig in (("eant2_size_gen5", 5, 41), ("eant2_size_gen15", 15, 59)):
         _, sizes, note = _eant2_at(gens, nets, g)
-        rows.append(number(cid, orig, sizes, rng, _why_gen(gens, EANT2, g), note=note))
+        rows.append(number(cid, orig, sizes, rng, note, note=note if len(sizes) else ""))
     n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
     rows.append(number("size17_fitness_neat", -0.346, n17.groupby("seed")["best"].max(), rng,
                        "no NEAT round whose best network has 17 connections"))
