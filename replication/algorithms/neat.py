@@ -21,6 +21,7 @@ Three things neat-python 2.0 does that this driver works around (see the study R
 from __future__ import annotations
 
 import contextlib
+import gc
 import random
 import re
 from dataclasses import dataclass, field
@@ -43,6 +44,19 @@ __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "gen
 def _peek(counter: count) -> int:
     """Next value of an ``itertools.count`` without advancing it."""
     return int(re.fullmatch(r"count\((-?\d+)\)", repr(counter)).group(1))
+
+
+@contextlib.contextmanager
+def _no_gc() -> Iterator[None]:
+    """The cyclic garbage collector paused: a generation allocates ~10^5 gene objects (500
+    inputs), which would trigger collections that traverse every live gene; nothing changes."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 @dataclass
@@ -104,7 +118,7 @@ class NeatPopulation:
 
     def _reproduce(self) -> None:
         cfg = self.config
-        with self._rng():
+        with self._rng(), _no_gc():
             self.population = self.reproduction.reproduce(cfg, self.species, cfg.pop_size,
                                                           self.generation)
             if not self.species.species:

@@ -108,7 +108,12 @@ def _neat_section_types(parser: configparser.ConfigParser) -> list[str]:
 
 
 def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | None = None) -> neat.Config:
-    """Validate and load a neat-python config; its reproduction is :class:`SpawnFixReproduction`.
+    """Validate and load a neat-python config with the spawn fix and the exact shortcuts.
+
+    Reproduction is :class:`~replication.algorithms.neat_fast.FastReproduction` (the
+    :class:`SpawnFixReproduction` with exact shortcuts) and speciation
+    :class:`~replication.algorithms.neat_fast_species.FastSpeciesSet`: neat-python's genomes
+    and species, bit for bit (``tests/test_neat_fast.py``), in less time.
 
     ``overrides`` ({section: {key: value}}) replace values of keys the INI already has (a
     study varies e.g. ``num_inputs`` and ``initial_connection`` over one INI); neat-python still
@@ -137,7 +142,11 @@ def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | N
     finally:
         if tmp:
             os.unlink(tmp)
-    config.reproduction_type = SpawnFixReproduction
+    from replication.algorithms.neat_fast import FastReproduction
+    from replication.algorithms.neat_fast_species import FastSpeciesSet
+
+    config.reproduction_type = FastReproduction  # SpawnFixReproduction, faster, same genomes
+    config.species_set_type = FastSpeciesSet
     return config
 
 

@@ -1,0 +1,109 @@
+"""The exact shortcuts (neat_fast, neat_fast_species) give neat-python's own populations, bit for bit.
+
+Each test runs two drivers from one seed side by side: one with neat-python's classes
+(``DefaultReproduction.reproduce`` with the spawn fix, i.e. ``SpawnFixReproduction``, and
+``DefaultSpeciesSet``), one with the shortcuts ``load_config`` installs, and compares after
+every generation every genome gene by gene (keys, attribute values and their order), the
+species, the indexers, the innovation tracker and the random state.
+"""
+
+import pickle
+
+import neat
+import numpy as np
+import pytest
+
+from replication.algorithms.neat import NeatPopulation, load_config
+from replication.algorithms.neat_config import SpawnFixReproduction
+from replication.algorithms.neat_fast import FastReproduction
+from replication.algorithms.neat_fast_species import FastSpeciesSet
+
+from conftest import EXPERIMENTS
+
+SCALING_INI = EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini"
+
+
+def _pair(ini, overrides, seed):
+    configs = [load_config(ini, overrides) for _ in range(2)]
+    for c in configs:
+        c.no_fitness_termination = True
+    plain, fast = configs
+    assert (fast.reproduction_type, fast.species_set_type) == (FastReproduction, FastSpeciesSet)
+    plain.reproduction_type, plain.species_set_type = SpawnFixReproduction, neat.DefaultSpeciesSet
+    return NeatPopulation(plain, seed), NeatPopulation(fast, seed)
+
+
+def _genes(gene_dict):
+    return [(k, type(g).__name__, list(vars(g).items())) for k, g in gene_dict.items()]
+
+
+def _assert_same(a: NeatPopulation, b: NeatPopulation, where: str) -> None:
+    assert list(a.population) == list(b.population), where
+    for gid, ga in a.population.items():
+        gb = b.population[gid]
+        assert type(ga) is type(gb) is neat.DefaultGenome, where
+        assert (ga.key, ga.fitness) == (gb.key, gb.fitness), f"{where}: genome {gid}"
+        assert _genes(ga.nodes) == _genes(gb.nodes), f"{where}: nodes of genome {gid}"
+        assert _genes(ga.connections) == _genes(gb.connections), f"{where}: connections of {gid}"
+    assert list(a.species.species) == list(b.species.species), where
+    for sid, sa in a.species.species.items():
+        sb = b.species.species[sid]
+        assert (sa.created, sa.last_improved, sa.representative.key, list(sa.members),
+                sa.fitness, sa.adjusted_fitness, sa.fitness_history) == \
+            (sb.created, sb.last_improved, sb.representative.key, list(sb.members),
+             sb.fitness, sb.adjusted_fitness, sb.fitness_history), f"{where}: species {sid}"
+    assert a.species.genome_to_species == b.species.genome_to_species, where
+    assert a._rstate == b._rstate, f"{where}: random state"
+    sa, sb = a.state_dict(), b.state_dict()
+    assert pickle.dumps(sa) == pickle.dumps(sb), f"{where}: checkpoint bytes"
+
+
+def _run_both(plain, fast, generations, fitness):
+    _assert_same(plain, fast, "initial population")
+    for gen in range(generations):
+        for algo in (plain, fast):
+            genomes = algo.ask()
+            algo.tell(fitness(gen, genomes))
+        _assert_same(plain, fast, f"generation {gen + 1}")
+    return plain, fast
+
+
+def _uniform(gen, genomes):
+    return np.random.default_rng(gen).uniform(0.0, 500.0, len(genomes))
+
+
+def _ties(gen, genomes):  # many equal fitness values: the key tie-breaks must agree too
+    return np.floor(np.random.default_rng(1000 + gen).uniform(0.0, 8.0, len(genomes)))
+
+
+def test_500_inputs_full_start_identical_to_neat_python():
+    """The neat_esn_scaling INI at 500 inputs, full_direct start (population 50 to keep it short)."""
+    plain, fast = _pair(SCALING_INI, {"NEAT": {"pop_size": 50},
+                                      "DefaultGenome": {"num_inputs": 500,
+                                                        "initial_connection": "full_direct"}}, 3)
+    _run_both(plain, fast, 20, _uniform)
+    assert max(len(g.nodes) for g in fast.ask()) > 1  # hidden nodes: the cycle check mattered
+
+
+def test_500_inputs_many_species_and_hidden_nodes_identical():
+    """Harder: a low threshold (several species, representatives moving), more structure."""
+    plain, fast = _pair(SCALING_INI, {"NEAT": {"pop_size": 60},
+                                      "DefaultReproduction": {"elitism": 2},
+                                      "DefaultGenome": {"num_inputs": 500,
+                                                        "initial_connection": "partial_direct 0.5",
+                                                        "node_add_prob": 0.6, "conn_add_prob": 0.6},
+                                      "DefaultSpeciesSet": {"compatibility_threshold": 1.9}}, 9)
+    _run_both(plain, fast, 10, _ties)
+    assert len(fast.species.species) > 1
+
+
+@pytest.mark.parametrize("ini,generations", [
+    (EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 150),
+    (SCALING_INI, 60),
+    (EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini", 6),
+])
+def test_study_inis_identical_over_many_generations(ini, generations):
+    """The studies' INIs unchanged (4 inputs; the A1's 37, few generations: neat-python is slow)."""
+    plain, fast = _pair(ini, None, 5)
+    _run_both(plain, fast, generations, _ties)
+    assert max(len(g.nodes) for g in fast.ask()) > fast.config.genome_config.num_outputs
