@@ -35,7 +35,7 @@ import numpy as np
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
 from replication.algorithms.neat_config import (ConfigError, SpawnFixReproduction, load_config,
                                                 validate_ini)
-from replication.nets.neat_compile import CompiledPopulation, compile_population
+from replication.nets.neat_compile import CompileCache, CompiledPopulation, compile_population
 
 __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "genome_from_dict",
            "genome_to_dict", "load_config", "validate_ini"]
@@ -230,6 +230,7 @@ class Neat(Algorithm):
     def __init__(self, setup: Setup, population: NeatPopulation) -> None:
         self.setup, self.population = setup, population
         self._net: CompiledPopulation | None = None
+        self._compiled = CompileCache()  # elites survive as the same, unchanged objects
 
     # -- configuration ----------------------------------------------------------------------
     @staticmethod
@@ -286,7 +287,8 @@ class Neat(Algorithm):
 
     def ask(self) -> CompiledPopulation:
         """The population, compiled (genomes in ascending key order)."""
-        self._net = compile_population(self.population.ask(), self.config.genome_config)
+        self._net = compile_population(self.population.ask(), self.config.genome_config,
+                                       self._compiled)
         return self._net
 
     def tell(self, fitness: np.ndarray) -> GenerationStats:

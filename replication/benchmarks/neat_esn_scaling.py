@@ -18,10 +18,17 @@ def run(quick: bool = False) -> dict:
 
     Timed directly: ``compile_population``; the input scheme's ``__call__`` (random extras;
     an ESN with reservoir 10); the batched forward pass; ``cartpole._advance``; and one
-    ``Neat.tell`` (neat-python's reproduction and speciation). Per-step costs are timed over
-    ``steps`` steps and scaled to 500 (every individual alive all episode: an upper bound).
+    ``Neat.tell`` (neat-python's reproduction and speciation, with the exact shortcuts
+    ``load_config`` installs). The same ``tell`` with neat-python's own classes
+    (``SpawnFixReproduction``, ``DefaultSpeciesSet``) on a twin population from the same seed
+    gives ``*_reproduction_neat_python_s`` and ``*_total_random_neat_python_s`` (the twin's
+    genomes are checked equal to the fast ones). Per-step costs are timed over ``steps`` steps
+    and scaled to 500 (every individual alive all episode: an upper bound).
     """
+    import neat
+
     from replication.algorithms.neat import NeatPopulation, load_config
+    from replication.algorithms.neat_config import SpawnFixReproduction
     from replication.nets.neat_compile import compile_population
     from replication.tasks import cartpole
     from replication.tasks.inputs import make_input_scheme
@@ -34,6 +41,11 @@ def run(quick: bool = False) -> dict:
             config = load_config(ini, {"DefaultGenome": {"num_inputs": n, "initial_connection": ic}})
             config.no_fitness_termination = True
             algo = NeatPopulation(config, 0)
+            plain_config = load_config(ini, {"DefaultGenome": {"num_inputs": n, "initial_connection": ic}})
+            plain_config.no_fitness_termination = True
+            plain_config.reproduction_type = SpawnFixReproduction
+            plain_config.species_set_type = neat.DefaultSpeciesSet
+            plain = NeatPopulation(plain_config, 0)
             rng = np.random.default_rng(0)
             t0 = time.perf_counter()
             net = compile_population(algo.ask(), config.genome_config)
@@ -58,20 +70,28 @@ def run(quick: bool = False) -> dict:
                 e = time.perf_counter()
                 for k, v in zip(t, (b - a, c - b, d - c, e - d)):
                     t[k] += v
-            t_tell = 0.0
+            t_tell = t_plain = 0.0
             for _ in range(reps):  # reproduction of random fitness values: the cost, not the search
                 fitness = rng.uniform(0, 500, len(algo.ask()))
                 a = time.perf_counter()
                 algo.tell(fitness)
-                t_tell += (time.perf_counter() - a) / reps
+                b = time.perf_counter()
+                plain.tell(fitness)
+                t_tell += (b - a) / reps
+                t_plain += (time.perf_counter() - b) / reps
+                if [(g.key, [(k, c.weight) for k, c in g.connections.items()]) for g in algo.ask()] != \
+                        [(g.key, [(k, c.weight) for k, c in g.connections.items()]) for g in plain.ask()]:
+                    raise AssertionError("the shortcuts' population differs from neat-python's")
             key = f"{n}in_{IC_LABEL[ic].split()[0]}"
             scaled = {k: v * 500 / steps for k, v in t.items()}
             for k, v in scaled.items():
                 res[f"{key}_{k}_s"] = v
             res[f"{key}_compile_s"] = t_compile
             res[f"{key}_reproduction_s"] = t_tell
-            res[f"{key}_total_random_s"] = (t_compile + t_tell + scaled["random_inputs"] + scaled["forward"]
-                                            + scaled["environment"])
+            res[f"{key}_reproduction_neat_python_s"] = t_plain
+            rest = t_compile + scaled["random_inputs"] + scaled["forward"] + scaled["environment"]
+            res[f"{key}_total_random_s"] = rest + t_tell
+            res[f"{key}_total_random_neat_python_s"] = rest + t_plain
     for ic in ("unconnected", "full"):
         res[f"ratio_500_to_4_{ic}"] = res[f"500in_{ic}_total_random_s"] / res[f"4in_{ic}_total_random_s"]
     return res

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
-from neat.graphs import feed_forward_layers
 
 
 def _tanh(z: np.ndarray) -> np.ndarray:
@@ -159,55 +158,184 @@ class CompiledPopulation:
         return plan
 
 
-def compile_population(genomes: Sequence, genome_config) -> CompiledPopulation:
-    """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation."""
+def _layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], set]:
+    """``neat.graphs.feed_forward_layers(inputs, outputs, connections)``, the same sets.
+
+    neat-python rescans every connection per step (and per candidate node); here the same
+    steps run on successor/predecessor lists. ``required_for_output``: the step's new nodes
+    ``t`` are the predecessors of the previous step's new nodes outside ``s`` (the older nodes'
+    predecessors are in ``s`` already), stopping where neat-python stops. The layers: the
+    candidates ``c`` (heads of connections leaving the ready set) are kept up to date as layers
+    are added; a candidate joins the next layer when it is required and all of its required
+    predecessors are ready, as there.
+    """
+    pred: dict = {}
+    succ: dict = {}
+    for a, b in connections:
+        pred.setdefault(b, []).append(a)
+        succ.setdefault(a, []).append(b)
+    required, s, new = set(outputs), set(outputs), set(outputs)
+    while True:
+        t = {a for b in new for a in pred.get(b, ()) if a not in s}
+        if not t:
+            break
+        layer_nodes = {x for x in t if x not in inputs}
+        if not layer_nodes:
+            break
+        required |= layer_nodes
+        s |= t
+        new = t
+    bias_neurons = required - pred.keys()
+    layers = [bias_neurons.copy()] if bias_neurons else []
+    ready = inputs | bias_neurons
+    cand = {b for a, bs in succ.items() if a in ready for b in bs if b not in ready}
+    while True:
+        next_layer = {n for n in cand if n in required
+                      and all(a in ready for a in pred[n] if a in required)}
+        if not next_layer:
+            break
+        layers.append(next_layer)
+        ready |= next_layer
+        cand = (cand - next_layer) | {b for a in next_layer for b in succ.get(a, ()) if b not in ready}
+    return layers, required
+
+
+@dataclass(frozen=True)
+class _GenomePlan:
+    """One genome's part of a compiled population (the genome held: cached by identity)."""
+
+    genome: object
+    order: list  # node keys in slot order
+    bias: list
+    response: list
+    act: list
+    depth: list
+    in_slot: list  # per enabled, required input connection: slot, input index, weight
+    in_pin: list
+    in_w: list
+    node_slot: list  # per enabled connection between required nodes: slot, source slot, weight
+    node_src: list
+    node_w: list
+    out_slot: list
+    n_hidden: int
+    n_connections: int
+
+
+def _plan_genome(genome, input_set: set, in_index: dict, output_keys: list) -> _GenomePlan:
+    """The slots, layers and weights of one genome, as :func:`compile_population` lays them out."""
+    connections = [cg.key for cg in genome.connections.values() if cg.enabled]
+    layers, required = _layers(input_set, output_keys, connections)
+    order = [n for layer in layers for n in sorted(layer)]
+    depth = {n: d for d, layer in enumerate(layers) for n in layer}
+    slot = {n: m for m, n in enumerate(order)}
+    bias, response, act = [], [], []
+    for n in order:
+        ng = genome.nodes[n]
+        if ng.aggregation != "sum":
+            raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
+        if ng.activation not in ACTIVATIONS:
+            raise ValueError(f"activation {ng.activation!r} is not supported")
+        bias.append(ng.bias)
+        response.append(ng.response)
+        act.append(_ACT_NAMES.index(ng.activation))
+    in_slot, in_pin, in_w, node_slot, node_src, node_w = [], [], [], [], [], []
+    n_conn = 0
+    for cg in genome.connections.values():
+        if not cg.enabled:
+            continue
+        n_conn += 1
+        i, o = cg.key
+        m = slot.get(o)
+        if m is None:
+            continue
+        k = in_index.get(i)
+        if k is not None:
+            in_slot.append(m)
+            in_pin.append(k)
+            in_w.append(cg.weight)
+        elif i in required:
+            node_slot.append(m)
+            node_src.append(slot[i])
+            node_w.append(cg.weight)
+    return _GenomePlan(genome, order, bias, response, act, [depth[n] for n in order], in_slot,
+                       in_pin, in_w, node_slot, node_src, node_w, [slot[k] for k in output_keys],
+                       len(genome.nodes) - len(output_keys), n_conn)
+
+
+class CompileCache:
+    """Genome plans kept between compilations, for genomes that have not changed.
+
+    A plan is reused for the same genome object; the owner promises that genomes are not
+    changed after they are first compiled (neat-python never changes a genome once
+    reproduction has made it; elites are carried over as the same objects). ``keep`` drops
+    the plans of genomes not compiled in the last call.
+    """
+
+    def __init__(self) -> None:
+        self.plans: dict[int, _GenomePlan] = {}
+
+    def get(self, genome, make) -> _GenomePlan:
+        plan = self.plans.get(id(genome))
+        if plan is None or plan.genome is not genome:
+            plan = self.plans[id(genome)] = make(genome)
+        return plan
+
+    def keep(self, genomes: Sequence) -> None:
+        ids = {id(g) for g in genomes}
+        self.plans = {k: v for k, v in self.plans.items() if k in ids}
+
+
+def compile_population(genomes: Sequence, genome_config,
+                       cache: CompileCache | None = None) -> CompiledPopulation:
+    """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation.
+
+    ``cache`` reuses the plans of genomes compiled before (see :class:`CompileCache`); the
+    arrays are the same either way.
+    """
     if not genome_config.feed_forward:
         raise ValueError("compile_population supports feed_forward = True genomes only")
     input_keys = list(genome_config.input_keys)
     output_keys = list(genome_config.output_keys)
     in_index = {k: i for i, k in enumerate(input_keys)}
-    plans = []
-    for genome in genomes:
-        connections = [cg.key for cg in genome.connections.values() if cg.enabled]
-        layers, required = feed_forward_layers(input_keys, output_keys, connections)
-        order = [n for layer in layers for n in sorted(layer)]
-        depth = {n: d for d, layer in enumerate(layers) for n in layer}
-        plans.append((genome, order, depth, required))
+    input_set = set(input_keys)
+
+    def make(genome) -> _GenomePlan:
+        return _plan_genome(genome, input_set, in_index, output_keys)
+
+    plans = [make(g) if cache is None else cache.get(g, make) for g in genomes]
+    if cache is not None:
+        cache.keep(genomes)
     n_pop = len(plans)
-    n_slots = max([len(order) for _, order, _, _ in plans] + [len(output_keys)])
+    n_slots = max([len(pl.order) for pl in plans] + [len(output_keys)])
     w_in = np.zeros((n_pop, n_slots, len(input_keys)))
     w_node = np.zeros((n_pop, n_slots, n_slots))
     bias = np.zeros((n_pop, n_slots))
     response = np.ones((n_pop, n_slots))
     act = np.zeros((n_pop, n_slots), dtype=np.int64)
     depth_arr = np.full((n_pop, n_slots), -1, dtype=np.int64)
-    out_slot = np.zeros((n_pop, len(output_keys)), dtype=np.int64)
-    n_hidden = np.zeros(n_pop, dtype=np.int64)
-    n_conn = np.zeros(n_pop, dtype=np.int64)
     input_used = np.zeros((n_pop, len(input_keys)), dtype=bool)
-    for p, (genome, order, depth, required) in enumerate(plans):
-        slot = {n: m for m, n in enumerate(order)}
-        for n, m in slot.items():
-            ng = genome.nodes[n]
-            if ng.aggregation != "sum":
-                raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
-            if ng.activation not in ACTIVATIONS:
-                raise ValueError(f"activation {ng.activation!r} is not supported")
-            bias[p, m], response[p, m] = ng.bias, ng.response
-            act[p, m] = _ACT_NAMES.index(ng.activation)
-            depth_arr[p, m] = depth[n]
-        for cg in genome.connections.values():
-            i, o = cg.key
-            if not cg.enabled or o not in slot:
-                continue
-            if i in in_index:
-                w_in[p, slot[o], in_index[i]] += cg.weight
-                input_used[p, in_index[i]] = True
-            elif i in required:
-                w_node[p, slot[o], slot[i]] += cg.weight
-        out_slot[p] = [slot[k] for k in output_keys]
-        n_hidden[p] = len(genome.nodes) - len(output_keys)
-        n_conn[p] = sum(1 for cg in genome.connections.values() if cg.enabled)
+
+    def rows(lengths: list[int]) -> np.ndarray:
+        return np.repeat(np.arange(n_pop), lengths)
+
+    n_nodes = [len(pl.order) for pl in plans]
+    p, m = rows(n_nodes), np.concatenate([np.arange(k) for k in n_nodes] + [np.zeros(0, int)])
+    bias[p, m] = [v for pl in plans for v in pl.bias]
+    response[p, m] = [v for pl in plans for v in pl.response]
+    act[p, m] = [v for pl in plans for v in pl.act]
+    depth_arr[p, m] = [v for pl in plans for v in pl.depth]
+    p = rows([len(pl.in_w) for pl in plans])
+    m = np.array([v for pl in plans for v in pl.in_slot], dtype=np.int64)
+    i = np.array([v for pl in plans for v in pl.in_pin], dtype=np.int64)
+    w_in[p, m, i] = np.array([v for pl in plans for v in pl.in_w], dtype=np.float64) + 0.0
+    input_used[p, i] = True
+    p = rows([len(pl.node_w) for pl in plans])
+    m = np.array([v for pl in plans for v in pl.node_slot], dtype=np.int64)
+    k = np.array([v for pl in plans for v in pl.node_src], dtype=np.int64)
+    np.add.at(w_node, (p, m, k), np.array([v for pl in plans for v in pl.node_w], dtype=np.float64))
+    out_slot = np.array([pl.out_slot for pl in plans], dtype=np.int64).reshape(n_pop, len(output_keys))
+    n_hidden = np.array([pl.n_hidden for pl in plans], dtype=np.int64)
+    n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
     return CompiledPopulation(
         n_inputs=len(input_keys), n_outputs=len(output_keys), w_in=w_in, w_node=w_node,
         bias=bias, response=response, act=act, depth=depth_arr, out_slot=out_slot,
