@@ -107,3 +107,51 @@ def test_study_inis_identical_over_many_generations(ini, generations):
     plain, fast = _pair(ini, None, 5)
     _run_both(plain, fast, generations, _ties)
     assert max(len(g.nodes) for g in fast.ask()) > fast.config.genome_config.num_outputs
+
+
+def _structured_genomes(ini, n_genomes, seed, overrides=None):
+    import random
+
+    config = load_config(ini, overrides)
+    gc = config.genome_config
+    gc.innovation_tracker = neat.innovation.InnovationTracker()
+    gc.node_add_prob, gc.conn_add_prob, gc.conn_delete_prob = 0.6, 0.9, 0.3
+    random.seed(seed)
+    genomes = []
+    for key in range(n_genomes):
+        g = neat.DefaultGenome(key)
+        g.configure_new(gc)
+        for _ in range(random.randint(0, 40)):
+            g.mutate(gc)
+        genomes.append(g)
+    return gc, genomes
+
+
+@pytest.mark.parametrize("ini,overrides", [
+    (EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", None),
+    (SCALING_INI, {"DefaultGenome": {"num_inputs": 60, "initial_connection": "partial_direct 0.3"}}),
+])
+def test_layers_equal_neat_pythons_feed_forward_layers(ini, overrides):
+    from replication.nets.neat_plan import layers
+
+    gc, genomes = _structured_genomes(ini, 60, 4, overrides)
+    deep = 0
+    for g in genomes:
+        for conns in ([cg.key for cg in g.connections.values() if cg.enabled], list(g.connections)):
+            ref = neat.graphs.feed_forward_layers(gc.input_keys, gc.output_keys, conns)
+            assert layers(set(gc.input_keys), gc.output_keys, conns) == ref
+            deep = max(deep, len(ref[0]))
+    assert deep >= 3
+
+
+def test_compile_cache_gives_the_same_arrays():
+    from replication.nets.neat_compile import CompileCache, compile_population
+
+    gc, genomes = _structured_genomes(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 30, 8)
+    cache = CompileCache()
+    compile_population(genomes[:20], gc, cache)
+    cached, fresh = compile_population(genomes[10:], gc, cache), compile_population(genomes[10:], gc)
+    assert set(cache.plans) == {id(g) for g in genomes[10:]}
+    for name in ("w_in", "w_node", "bias", "response", "act", "depth", "out_slot", "n_hidden",
+                 "n_connections", "input_used"):
+        assert np.array_equal(getattr(cached, name), getattr(fresh, name)), name

@@ -20,6 +20,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome
+
 
 def _tanh(z: np.ndarray) -> np.ndarray:
     return np.tanh(2.5 * z)  # neat-python clamps 2.5 z to [-60, 60]: tanh is +-1.0 there anyway
@@ -158,133 +160,6 @@ class CompiledPopulation:
         return plan
 
 
-def _layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], set]:
-    """``neat.graphs.feed_forward_layers(inputs, outputs, connections)``, the same sets.
-
-    neat-python rescans every connection per step (and per candidate node); here the same
-    steps run on successor/predecessor lists. ``required_for_output``: the step's new nodes
-    ``t`` are the predecessors of the previous step's new nodes outside ``s`` (the older nodes'
-    predecessors are in ``s`` already), stopping where neat-python stops. The layers: the
-    candidates ``c`` (heads of connections leaving the ready set) are kept up to date as layers
-    are added; a candidate joins the next layer when it is required and all of its required
-    predecessors are ready, as there.
-    """
-    pred: dict = {}
-    succ: dict = {}
-    for a, b in connections:
-        pred.setdefault(b, []).append(a)
-        succ.setdefault(a, []).append(b)
-    required, s, new = set(outputs), set(outputs), set(outputs)
-    while True:
-        t = {a for b in new for a in pred.get(b, ()) if a not in s}
-        if not t:
-            break
-        layer_nodes = {x for x in t if x not in inputs}
-        if not layer_nodes:
-            break
-        required |= layer_nodes
-        s |= t
-        new = t
-    bias_neurons = required - pred.keys()
-    layers = [bias_neurons.copy()] if bias_neurons else []
-    ready = inputs | bias_neurons
-    cand = {b for a, bs in succ.items() if a in ready for b in bs if b not in ready}
-    while True:
-        next_layer = {n for n in cand if n in required
-                      and all(a in ready for a in pred[n] if a in required)}
-        if not next_layer:
-            break
-        layers.append(next_layer)
-        ready |= next_layer
-        cand = (cand - next_layer) | {b for a in next_layer for b in succ.get(a, ()) if b not in ready}
-    return layers, required
-
-
-@dataclass(frozen=True)
-class _GenomePlan:
-    """One genome's part of a compiled population (the genome held: cached by identity)."""
-
-    genome: object
-    order: list  # node keys in slot order
-    bias: list
-    response: list
-    act: list
-    depth: list
-    in_slot: list  # per enabled, required input connection: slot, input index, weight
-    in_pin: list
-    in_w: list
-    node_slot: list  # per enabled connection between required nodes: slot, source slot, weight
-    node_src: list
-    node_w: list
-    out_slot: list
-    n_hidden: int
-    n_connections: int
-
-
-def _plan_genome(genome, input_set: set, in_index: dict, output_keys: list) -> _GenomePlan:
-    """The slots, layers and weights of one genome, as :func:`compile_population` lays them out."""
-    connections = [cg.key for cg in genome.connections.values() if cg.enabled]
-    layers, required = _layers(input_set, output_keys, connections)
-    order = [n for layer in layers for n in sorted(layer)]
-    depth = {n: d for d, layer in enumerate(layers) for n in layer}
-    slot = {n: m for m, n in enumerate(order)}
-    bias, response, act = [], [], []
-    for n in order:
-        ng = genome.nodes[n]
-        if ng.aggregation != "sum":
-            raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
-        if ng.activation not in ACTIVATIONS:
-            raise ValueError(f"activation {ng.activation!r} is not supported")
-        bias.append(ng.bias)
-        response.append(ng.response)
-        act.append(_ACT_NAMES.index(ng.activation))
-    in_slot, in_pin, in_w, node_slot, node_src, node_w = [], [], [], [], [], []
-    n_conn = 0
-    for cg in genome.connections.values():
-        if not cg.enabled:
-            continue
-        n_conn += 1
-        i, o = cg.key
-        m = slot.get(o)
-        if m is None:
-            continue
-        k = in_index.get(i)
-        if k is not None:
-            in_slot.append(m)
-            in_pin.append(k)
-            in_w.append(cg.weight)
-        elif i in required:
-            node_slot.append(m)
-            node_src.append(slot[i])
-            node_w.append(cg.weight)
-    return _GenomePlan(genome, order, bias, response, act, [depth[n] for n in order], in_slot,
-                       in_pin, in_w, node_slot, node_src, node_w, [slot[k] for k in output_keys],
-                       len(genome.nodes) - len(output_keys), n_conn)
-
-
-class CompileCache:
-    """Genome plans kept between compilations, for genomes that have not changed.
-
-    A plan is reused for the same genome object; the owner promises that genomes are not
-    changed after they are first compiled (neat-python never changes a genome once
-    reproduction has made it; elites are carried over as the same objects). ``keep`` drops
-    the plans of genomes not compiled in the last call.
-    """
-
-    def __init__(self) -> None:
-        self.plans: dict[int, _GenomePlan] = {}
-
-    def get(self, genome, make) -> _GenomePlan:
-        plan = self.plans.get(id(genome))
-        if plan is None or plan.genome is not genome:
-            plan = self.plans[id(genome)] = make(genome)
-        return plan
-
-    def keep(self, genomes: Sequence) -> None:
-        ids = {id(g) for g in genomes}
-        self.plans = {k: v for k, v in self.plans.items() if k in ids}
-
-
 def compile_population(genomes: Sequence, genome_config,
                        cache: CompileCache | None = None) -> CompiledPopulation:
     """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation.
@@ -299,8 +174,10 @@ def compile_population(genomes: Sequence, genome_config,
     in_index = {k: i for i, k in enumerate(input_keys)}
     input_set = set(input_keys)
 
-    def make(genome) -> _GenomePlan:
-        return _plan_genome(genome, input_set, in_index, output_keys)
+    act_index = {name: k for k, name in enumerate(_ACT_NAMES)}
+
+    def make(genome) -> GenomePlan:
+        return plan_genome(genome, input_set, in_index, output_keys, act_index)
 
     plans = [make(g) if cache is None else cache.get(g, make) for g in genomes]
     if cache is not None:
