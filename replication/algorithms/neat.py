@@ -16,6 +16,11 @@ Three things neat-python 2.0 does that this driver works around (see the study R
   raises ``RuntimeError: Internal error adjusting spawn counts`` although further passes would
   succeed. :class:`SpawnFixReproduction` keeps passing until a pass removes nothing and counts
   how often the fix changed the outcome (``spawn_fixes``).
+
+Reproduction and speciation run neat-python's algorithms through exact shortcuts
+(``neat_fast.FastReproduction``, ``neat_fast_species.FastSpeciesSet``, installed by
+``load_config``): the same genomes, species and ``random`` draws, several times faster at 500
+inputs (``tests/test_neat_fast.py`` compares them with neat-python's own classes).
 """
 
 from __future__ import annotations

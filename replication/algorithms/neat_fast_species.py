@@ -25,6 +25,8 @@ import numpy as np
 from neat.math_util import mean, stdev
 from neat.species import Species
 
+from replication.algorithms.neat_fast import supports
+
 
 _NONE = np.iinfo(np.int64).min  # no gene id: ids are counters (connections) or node keys >= 0
 
@@ -121,7 +123,8 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
     """``DefaultSpeciesSet`` whose ``speciate`` gets its distances from :class:`_Population`.
 
     Gene arrays are cached per genome object between generations (elites and representatives
-    recur); neat-python never changes a genome once reproduction has made it.
+    recur); neat-python never changes a genome once reproduction has made it. Genome classes
+    other than neat-python's own (see ``neat_fast.supports``) get neat-python's ``speciate``.
     """
 
     def __init__(self, config, reporters) -> None:
@@ -138,6 +141,8 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
 
     def speciate(self, config, population, generation):
         """``DefaultSpeciesSet.speciate`` of neat-python 2.0 with batched distances."""
+        if not supports(config.genome_type, config.genome_config):
+            return super().speciate(config, population, generation)
         assert isinstance(population, dict)
         compatibility_threshold = self.species_set_config.compatibility_threshold
         unspeciated = list(sorted(population.keys()))
