@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from replication.algorithms.neat import NeatPopulation, load_config
+from replication.algorithms import neat_fast_species
 from replication.algorithms.neat_config import SpawnFixReproduction
 from replication.algorithms.neat_fast import FastReproduction
 from replication.algorithms.neat_fast_species import FastSpeciesSet
@@ -102,8 +103,12 @@ def test_500_inputs_many_species_and_hidden_nodes_identical():
     (SCALING_INI, 60),
     (EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini", 6),
 ])
-def test_study_inis_identical_over_many_generations(ini, generations):
-    """The studies' INIs unchanged (4 inputs; the A1's 37, few generations: neat-python is slow)."""
+def test_study_inis_identical_over_many_generations(ini, generations, monkeypatch):
+    """The studies' INIs unchanged (4 inputs; the A1's 37, few generations: neat-python is slow).
+
+    Small genomes would take neat-python's own ``speciate``; the array path is forced here.
+    """
+    monkeypatch.setattr(neat_fast_species, "_MIN_GENES", 0)
     plain, fast = _pair(ini, None, 5)
     _run_both(plain, fast, generations, _ties)
     assert max(len(g.nodes) for g in fast.ask()) > fast.config.genome_config.num_outputs

@@ -28,6 +28,7 @@ from neat.species import Species
 from replication.algorithms.neat_fast import supports
 
 
+_MIN_GENES = 40  # mean connection genes per genome below which neat-python's loop is faster
 _NONE = np.iinfo(np.int64).min  # no gene id: ids are counters (connections) or node keys >= 0
 
 
@@ -124,7 +125,9 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
 
     Gene arrays are cached per genome object between generations (elites and representatives
     recur); neat-python never changes a genome once reproduction has made it. Genome classes
-    other than neat-python's own (see ``neat_fast.supports``) get neat-python's ``speciate``.
+    other than neat-python's own (see ``neat_fast.supports``), and populations of small genomes
+    (fewer than ``_MIN_GENES`` connection genes on average, where the array set-up costs more
+    than it saves), get neat-python's ``speciate``: the same result either way.
     """
 
     def __init__(self, config, reporters) -> None:
@@ -141,8 +144,9 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
 
     def speciate(self, config, population, generation):
         """``DefaultSpeciesSet.speciate`` of neat-python 2.0 with batched distances."""
-        if not supports(config.genome_type, config.genome_config):
-            return super().speciate(config, population, generation)
+        if (not supports(config.genome_type, config.genome_config)
+                or sum(len(g.connections) for g in population.values()) < _MIN_GENES * len(population)):
+            return super().speciate(config, population, generation)  # small genomes: numpy costs more
         assert isinstance(population, dict)
         compatibility_threshold = self.species_set_config.compatibility_threshold
         unspeciated = list(sorted(population.keys()))
