@@ -16,11 +16,17 @@ Three things neat-python 2.0 does that this driver works around (see the study R
   raises ``RuntimeError: Internal error adjusting spawn counts`` although further passes would
   succeed. :class:`SpawnFixReproduction` keeps passing until a pass removes nothing and counts
   how often the fix changed the outcome (``spawn_fixes``).
+
+Reproduction and speciation run neat-python's algorithms through exact shortcuts
+(``neat_fast.FastReproduction``, ``neat_fast_species.FastSpeciesSet``, installed by
+``load_config``): the same genomes, species and ``random`` draws, several times faster at 500
+inputs (``tests/test_neat_fast.py`` compares them with neat-python's own classes).
 """
 
 from __future__ import annotations
 
 import contextlib
+import gc
 import random
 import re
 from dataclasses import dataclass, field
@@ -34,7 +40,7 @@ import numpy as np
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
 from replication.algorithms.neat_config import (ConfigError, SpawnFixReproduction, load_config,
                                                 validate_ini)
-from replication.nets.neat_compile import CompiledPopulation, compile_population
+from replication.nets.neat_compile import CompileCache, CompiledPopulation, compile_population
 
 __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "genome_from_dict",
            "genome_to_dict", "load_config", "validate_ini"]
@@ -43,6 +49,19 @@ __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "gen
 def _peek(counter: count) -> int:
     """Next value of an ``itertools.count`` without advancing it."""
     return int(re.fullmatch(r"count\((-?\d+)\)", repr(counter)).group(1))
+
+
+@contextlib.contextmanager
+def _no_gc() -> Iterator[None]:
+    """The cyclic garbage collector paused: a generation allocates ~10^5 gene objects (500
+    inputs), which would trigger collections that traverse every live gene; nothing changes."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 @dataclass
@@ -104,7 +123,7 @@ class NeatPopulation:
 
     def _reproduce(self) -> None:
         cfg = self.config
-        with self._rng():
+        with self._rng(), _no_gc():
             self.population = self.reproduction.reproduce(cfg, self.species, cfg.pop_size,
                                                           self.generation)
             if not self.species.species:
@@ -216,6 +235,7 @@ class Neat(Algorithm):
     def __init__(self, setup: Setup, population: NeatPopulation) -> None:
         self.setup, self.population = setup, population
         self._net: CompiledPopulation | None = None
+        self._compiled = CompileCache()  # elites survive as the same, unchanged objects
 
     # -- configuration ----------------------------------------------------------------------
     @staticmethod
@@ -272,7 +292,8 @@ class Neat(Algorithm):
 
     def ask(self) -> CompiledPopulation:
         """The population, compiled (genomes in ascending key order)."""
-        self._net = compile_population(self.population.ask(), self.config.genome_config)
+        self._net = compile_population(self.population.ask(), self.config.genome_config,
+                                       self._compiled)
         return self._net
 
     def tell(self, fitness: np.ndarray) -> GenerationStats:

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
-from neat.graphs import feed_forward_layers
+
+from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome
 
 
 def _tanh(z: np.ndarray) -> np.ndarray:
@@ -159,55 +160,59 @@ class CompiledPopulation:
         return plan
 
 
-def compile_population(genomes: Sequence, genome_config) -> CompiledPopulation:
-    """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation."""
+def compile_population(genomes: Sequence, genome_config,
+                       cache: CompileCache | None = None) -> CompiledPopulation:
+    """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation.
+
+    ``cache`` reuses the plans of genomes compiled before (see :class:`CompileCache`); the
+    arrays are the same either way.
+    """
     if not genome_config.feed_forward:
         raise ValueError("compile_population supports feed_forward = True genomes only")
     input_keys = list(genome_config.input_keys)
     output_keys = list(genome_config.output_keys)
     in_index = {k: i for i, k in enumerate(input_keys)}
-    plans = []
-    for genome in genomes:
-        connections = [cg.key for cg in genome.connections.values() if cg.enabled]
-        layers, required = feed_forward_layers(input_keys, output_keys, connections)
-        order = [n for layer in layers for n in sorted(layer)]
-        depth = {n: d for d, layer in enumerate(layers) for n in layer}
-        plans.append((genome, order, depth, required))
+    input_set = set(input_keys)
+
+    act_index = {name: k for k, name in enumerate(_ACT_NAMES)}
+
+    def make(genome) -> GenomePlan:
+        return plan_genome(genome, input_set, in_index, output_keys, act_index)
+
+    plans = [make(g) if cache is None else cache.get(g, make) for g in genomes]
+    if cache is not None:
+        cache.keep(genomes)
     n_pop = len(plans)
-    n_slots = max([len(order) for _, order, _, _ in plans] + [len(output_keys)])
+    n_slots = max([len(pl.order) for pl in plans] + [len(output_keys)])
     w_in = np.zeros((n_pop, n_slots, len(input_keys)))
     w_node = np.zeros((n_pop, n_slots, n_slots))
     bias = np.zeros((n_pop, n_slots))
     response = np.ones((n_pop, n_slots))
     act = np.zeros((n_pop, n_slots), dtype=np.int64)
     depth_arr = np.full((n_pop, n_slots), -1, dtype=np.int64)
-    out_slot = np.zeros((n_pop, len(output_keys)), dtype=np.int64)
-    n_hidden = np.zeros(n_pop, dtype=np.int64)
-    n_conn = np.zeros(n_pop, dtype=np.int64)
     input_used = np.zeros((n_pop, len(input_keys)), dtype=bool)
-    for p, (genome, order, depth, required) in enumerate(plans):
-        slot = {n: m for m, n in enumerate(order)}
-        for n, m in slot.items():
-            ng = genome.nodes[n]
-            if ng.aggregation != "sum":
-                raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
-            if ng.activation not in ACTIVATIONS:
-                raise ValueError(f"activation {ng.activation!r} is not supported")
-            bias[p, m], response[p, m] = ng.bias, ng.response
-            act[p, m] = _ACT_NAMES.index(ng.activation)
-            depth_arr[p, m] = depth[n]
-        for cg in genome.connections.values():
-            i, o = cg.key
-            if not cg.enabled or o not in slot:
-                continue
-            if i in in_index:
-                w_in[p, slot[o], in_index[i]] += cg.weight
-                input_used[p, in_index[i]] = True
-            elif i in required:
-                w_node[p, slot[o], slot[i]] += cg.weight
-        out_slot[p] = [slot[k] for k in output_keys]
-        n_hidden[p] = len(genome.nodes) - len(output_keys)
-        n_conn[p] = sum(1 for cg in genome.connections.values() if cg.enabled)
+
+    def rows(lengths: list[int]) -> np.ndarray:
+        return np.repeat(np.arange(n_pop), lengths)
+
+    n_nodes = [len(pl.order) for pl in plans]
+    p, m = rows(n_nodes), np.concatenate([np.arange(k) for k in n_nodes] + [np.zeros(0, int)])
+    bias[p, m] = [v for pl in plans for v in pl.bias]
+    response[p, m] = [v for pl in plans for v in pl.response]
+    act[p, m] = [v for pl in plans for v in pl.act]
+    depth_arr[p, m] = [v for pl in plans for v in pl.depth]
+    p = rows([len(pl.in_w) for pl in plans])
+    m = np.array([v for pl in plans for v in pl.in_slot], dtype=np.int64)
+    i = np.array([v for pl in plans for v in pl.in_pin], dtype=np.int64)
+    w_in[p, m, i] = np.array([v for pl in plans for v in pl.in_w], dtype=np.float64) + 0.0
+    input_used[p, i] = True
+    p = rows([len(pl.node_w) for pl in plans])
+    m = np.array([v for pl in plans for v in pl.node_slot], dtype=np.int64)
+    k = np.array([v for pl in plans for v in pl.node_src], dtype=np.int64)
+    np.add.at(w_node, (p, m, k), np.array([v for pl in plans for v in pl.node_w], dtype=np.float64))
+    out_slot = np.array([pl.out_slot for pl in plans], dtype=np.int64).reshape(n_pop, len(output_keys))
+    n_hidden = np.array([pl.n_hidden for pl in plans], dtype=np.int64)
+    n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
     return CompiledPopulation(
         n_inputs=len(input_keys), n_outputs=len(output_keys), w_in=w_in, w_node=w_node,
         bias=bias, response=response, act=act, depth=depth_arr, out_slot=out_slot,
