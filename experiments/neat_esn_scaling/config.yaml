@@ -473,16 +473,16 @@ budgets:
     reduction: {runs: 1, max_generations: 3, seeds_per_job: 1, test_episodes: 5}
     bipedal: {runs: 1, max_generations: 1, max_steps: 10, seeds_per_job: 1, test_episodes: 0}
   quick:
-    baseline: {runs: 20, max_generations: 20, seeds_per_job: 20, test_episodes: 100}
-    random: {runs: 6, max_generations: 20, seeds_per_job: 6, test_episodes: 100}
-    random_heavy: {runs: 1, max_generations: 10, seeds_per_job: 1, test_episodes: 100}
-    combined: {runs: 8, max_generations: 20, seeds_per_job: 8, test_episodes: 100}
-    combined_heavy: {runs: 4, max_generations: 10, seeds_per_job: 2, test_episodes: 100}
-    esn_only: {runs: 6, max_generations: 20, seeds_per_job: 6, test_episodes: 100}
-    esn_only_heavy: {runs: 2, max_generations: 10, seeds_per_job: 1, test_episodes: 100}
-    reservoir: {runs: 6, max_generations: 20, seeds_per_job: 6, test_episodes: 100}
+    baseline: {runs: 20, max_generations: 100, seeds_per_job: 20, test_episodes: 100}
+    random: {runs: 10, max_generations: 200, seeds_per_job: 5, test_episodes: 100}
+    random_heavy: {runs: 10, max_generations: 100, seeds_per_job: 2, test_episodes: 100}
+    combined: {runs: 10, max_generations: 100, seeds_per_job: 5, test_episodes: 100}
+    combined_heavy: {runs: 10, max_generations: 50, seeds_per_job: 2, test_episodes: 100}
+    esn_only: {runs: 10, max_generations: 100, seeds_per_job: 5, test_episodes: 100}
+    esn_only_heavy: {runs: 10, max_generations: 30, seeds_per_job: 2, test_episodes: 100}
+    reservoir: {runs: 10, max_generations: 100, seeds_per_job: 5, test_episodes: 100}
     reservoir_side: {runs: 1, max_generations: 5, seeds_per_job: 1, test_episodes: 100}
-    reduction: {runs: 2, max_generations: 101, seeds_per_job: 2, test_episodes: 100}
+    reduction: {runs: 4, max_generations: 101, seeds_per_job: 2, test_episodes: 100}
     bipedal: {runs: 2, max_generations: 3, max_steps: 25, seeds_per_job: 2, test_episodes: 0}
   paper:
     baseline: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
