@@ -189,9 +189,8 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
     rows.append(number("size17_fitness_neat", -0.346, n17.groupby("seed")["best"].max(), rng,
                        "no NEAT round whose best network has 17 connections"))
-    g0 = gens[(gens.condition == EANT2) & (gens.eant_generation == 0)]
-    rows.append(number("size17_fitness_eant2", -0.312, g0.best, rng, "no EANT2 run",
-                       note="" if g0.complete.all() else "Generation 0 not completed within the budget."))
+    fit0, _, note0 = _eant2_at(gens, nets, 0)  # the source's size-17 networks are generation 0's
+    rows.append(number("size17_fitness_eant2", -0.312, fit0, rng, note0, note=note0 if len(fit0) else ""))
     ln = nets.get(LONG)
     rows.append(number("long_run_size_gen7", 63, _best_sizes(ln, 7), rng, _why_gen(gens, LONG, 7)))
     parts = [st.verdict_number("long_run_fitness", o, x, rng) for o, x in
