@@ -33,7 +33,7 @@ THETA_THRESHOLD = 12 * 2 * math.pi / 360
 X_THRESHOLD = 2.4
 MAX_STEPS = 500
 COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only) ...
-COMPACT_BELOW = 0.75  # ... dropped once at most this fraction of the rows has an episode left
+COMPACT_BELOW = 0.5  # ... dropped once at most this fraction of the rows has an episode left
 N_OBS = 4
 
 
@@ -105,7 +105,7 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
             break
         if compact and t % COMPACT_EVERY == COMPACT_EVERY - 1:
             keep = np.flatnonzero(alive.any(axis=1))
-            if len(keep) <= 0.5 * len(rows):  # the dropped rows' terms are final
+            if len(keep) <= COMPACT_BELOW * len(rows):  # the dropped rows' terms are final
                 full_balance[rows], full_position[rows] = balance, position
                 rows, s, alive = rows[keep], np.ascontiguousarray(s[:, keep]), alive[keep]
                 balance, position = balance[keep], position[keep]
