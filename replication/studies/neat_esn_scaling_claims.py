@@ -81,7 +81,7 @@ def _cells_list(frames: list[pd.DataFrame]) -> list[tuple[int, int]]:
 
 def _cells(**frames: pd.DataFrame) -> dict[str, tuple[int, int]]:
     """(runs, censored runs) of each named cell, for ``stats.power_gate``."""
-    return {k.replace("_", " "): (len(f), int(f.censored.sum())) for k, f in frames.items()}
+    return {k.replace("_", " "): c for k, c in zip(frames, _cells_list(list(frames.values())))}
 
 
 def _n_only(**frames: pd.DataFrame) -> dict[str, tuple[int, int]]:
