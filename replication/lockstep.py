@@ -18,6 +18,7 @@ exactly, each population of the step is evaluated on its own.
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
 
@@ -37,15 +38,23 @@ def lockstep_capable(cond: "Condition") -> bool:
 def _step(cond: "Condition", trials: Sequence[Trial]) -> None:
     """One generation of each trial, their populations evaluated in one batched call."""
     controllers = [t.ask() for t in trials]
+    t0 = time.perf_counter()
     batch = concat_controllers(controllers) if len(trials) > 1 else None
     if batch is None:
-        evs = [t.evaluate(c, t.eval_rng(), cond.episodes) for t, c in zip(trials, controllers)]
+        evs, seconds = [], []
+        for t, c in zip(trials, controllers):
+            t0 = time.perf_counter()
+            evs.append(t.evaluate(c, t.eval_rng(), cond.episodes))
+            seconds.append(time.perf_counter() - t0)
     else:
+        sizes = [c.n_individuals for c in controllers]
         evs = get_task(cond.task).evaluate_many(
-            batch, [c.n_individuals for c in controllers], [t.eval_rng() for t in trials],
-            n_episodes=cond.episodes, **task_kwargs(cond))
-    for t, ev in zip(trials, evs):
-        t.tell(ev)
+            batch, sizes, [t.eval_rng() for t in trials], n_episodes=cond.episodes,
+            **task_kwargs(cond))
+        shared = time.perf_counter() - t0  # stacking included: split by rows
+        seconds = [shared * n / sum(sizes) for n in sizes]
+    for t, ev, sec in zip(trials, evs, seconds):
+        t.tell(ev, sec)
 
 
 def run_trials_lockstep(cond: "Condition", seeds: Sequence[int], out_dir: Path,

@@ -20,8 +20,9 @@ Outputs in ``out_dir`` (written atomically: a temporary file, then ``os.replace`
                           has no such quantity)
     seed_<s>.json         the trial's summary and its champion             (deterministic)
     seed_<s><suffix>      the method's artifacts, e.g. ``.genome.pkl``     (deterministic)
-    seed_<s>.timing.csv   wall seconds per generation (in lockstep: of the step shared with the
-                          job's other seeds; kept apart: wall time is not reproducible)
+    seed_<s>.timing.csv   wall seconds per generation: its ask, evaluation and tell (in
+                          lockstep, the trial's share of the shared evaluation, by rows);
+                          kept apart: wall time is not reproducible
     seed_<s>.ckpt.pkl     checkpoint, each generation; removed when the trial ends
 
 A finished trial is reused only if its recorded fingerprint equals the condition's, which
@@ -217,24 +218,30 @@ class Trial:
                 and (budget is None or self.totals[0] < budget))
 
     def ask(self) -> BatchController:
-        """The population of the next generation (starts the generation's clock)."""
-        self._t0 = time.perf_counter()
+        """The population of the next generation (its time is counted to the generation)."""
+        t0 = time.perf_counter()
         self._controller = self.algo.ask()
+        self._spent = time.perf_counter() - t0
         return self._controller
 
     def eval_rng(self) -> np.random.Generator:
         """The episodes' stream of the current generation (a function of trial and generation)."""
         return stream(self.root, STREAM_EVAL, self.algo.generation)
 
-    def tell(self, ev: Evaluation) -> None:
-        """Close the generation: method update, log row, checkpoint, message, fault injection."""
+    def tell(self, ev: Evaluation, eval_seconds: float) -> None:
+        """Close the generation: method update, log row, checkpoint, message, fault injection.
+
+        ``eval_seconds``: the wall time of this trial's evaluation (in lockstep, its share of
+        the shared one); the generation's time is that plus its own ``ask`` and ``tell``.
+        """
+        t0 = time.perf_counter()
         cond, gen, totals = self.cond, self.algo.generation, self.totals
         stats = self.algo.tell(ev.fitness)
         totals[0] += self._controller.n_individuals * cond.episodes
         totals[1] += int(ev.steps)
         counts = tuple(int(np.sum(ev.terms[c])) for c in get_task(cond.task).counters)
         self.rows.append(_row(gen, totals, stats, self.method.extra_columns, counts))
-        self.timing.append((gen, time.perf_counter() - self._t0))
+        self.timing.append((gen, self._spent + eval_seconds + time.perf_counter() - t0))
         self.solved = bool(stats.solved)
         ck = {"version": CHECKPOINT_VERSION, "trial": self._key, "algo": self.algo.state_dict(),
               "rows": self.rows, "timing": self.timing, "totals": totals, "solved": self.solved}
@@ -258,7 +265,10 @@ def run_trial(cond: "Condition", seed: int, out_dir: Path, log: Callable[[str], 
     """Run (or resume, or skip if finished) one trial; returns the trial's summary."""
     trial = Trial(cond, seed, out_dir, log)
     while trial.running:
-        trial.tell(trial.evaluate(trial.ask(), trial.eval_rng(), cond.episodes))
+        controller = trial.ask()
+        t0 = time.perf_counter()
+        ev = trial.evaluate(controller, trial.eval_rng(), cond.episodes)
+        trial.tell(ev, time.perf_counter() - t0)
     return trial.finish()
 
 
