@@ -23,7 +23,9 @@ Outputs in ``out_dir`` (written atomically: a temporary file, then ``os.replace`
     seed_<s>.timing.csv   wall seconds per generation: its ask, evaluation and tell (in
                           lockstep, the trial's share of the shared evaluation, by rows);
                           kept apart: wall time is not reproducible
-    seed_<s>.ckpt.pkl     checkpoint, each generation; removed when the trial ends
+    seed_<s>.ckpt.pkl     checkpoint, at most every ``CHECKPOINT_SECONDS`` of wall time (env
+                          ``REPLICATION_CHECKPOINT_SECONDS``; 0: each generation); removed
+                          when the trial ends
 
 A finished trial is reused only if its recorded fingerprint equals the condition's, which
 covers the budget, the parameters, the method's files and the code of the modules it runs.
@@ -68,7 +70,26 @@ INPUTS_MODULE = "replication.tasks.inputs"
 #: set to a generation number, the trial kills itself (SIGKILL) right after that generation's
 #: checkpoint: how the tests kill a real process at a known point
 KILL_ENV = "REPLICATION_KILL_AFTER_GENERATION"
+#: seconds of wall time between a trial's checkpoints (default ``CHECKPOINT_SECONDS``; 0: every
+#: generation, as the tests run). Pickling a population costs as much as a generation's
+#: reproduction at 500 inputs; a killed trial redoes at most this much, to the same bytes.
+CHECKPOINT_ENV = "REPLICATION_CHECKPOINT_SECONDS"
+CHECKPOINT_SECONDS = 10.0
 Evaluator = Callable[[BatchController, np.random.Generator, int], Evaluation]
+
+
+def checkpoint_seconds() -> float:
+    """Seconds between checkpoints: ``$REPLICATION_CHECKPOINT_SECONDS``, else the default."""
+    text = os.environ.get(CHECKPOINT_ENV)
+    if text is None:
+        return CHECKPOINT_SECONDS
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not value >= 0.0:
+        raise ValueError(f"{CHECKPOINT_ENV} must be a number of seconds >= 0, got {text!r}")
+    return value
 
 
 def seed_sequence(study: str, condition: str, seed: int) -> np.random.SeedSequence:
@@ -114,7 +135,7 @@ def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator
     spec = dict(cond.inputs)
     scheme = inputs.make_input_scheme(spec.pop("scheme"), task.n_obs, spec.pop("n_inputs"),
                                       stream(root, STREAM_INPUTS), **spec)
-    return lambda ctrl, rng, n_episodes: run(inputs.InputPipeline(scheme, ctrl), rng, n_episodes)
+    return lambda ctrl, rng, n_episodes: run(inputs.pipeline(scheme, ctrl), rng, n_episodes)
 
 
 def make_setup(cond: "Condition") -> Setup:
@@ -195,6 +216,8 @@ class Trial:
         self.method = get_method(cond.method)
         self.evaluate = make_evaluator(cond, self.root)
         self._key = (cond.study, cond.name, seed, fingerprint)
+        self._checkpointed = time.perf_counter()
+        self._every = checkpoint_seconds()
         path = self.paths.checkpoint
         ck = pickle.loads(path.read_bytes()) if path.is_file() else None
         if ck is not None and (ck.get("version") != CHECKPOINT_VERSION or ck.get("trial") != self._key):
@@ -243,13 +266,17 @@ class Trial:
         self.rows.append(_row(gen, totals, stats, self.method.extra_columns, counts))
         self.timing.append((gen, self._spent + eval_seconds + time.perf_counter() - t0))
         self.solved = bool(stats.solved)
-        ck = {"version": CHECKPOINT_VERSION, "trial": self._key, "algo": self.algo.state_dict(),
-              "rows": self.rows, "timing": self.timing, "totals": totals, "solved": self.solved}
-        atomic_write(self.paths.checkpoint, pickle.dumps(ck, protocol=5))
+        kill = os.environ.get(KILL_ENV) == str(gen)
+        if kill or time.perf_counter() - self._checkpointed >= self._every:
+            ck = {"version": CHECKPOINT_VERSION, "trial": self._key,
+                  "algo": self.algo.state_dict(), "rows": self.rows, "timing": self.timing,
+                  "totals": totals, "solved": self.solved}
+            atomic_write(self.paths.checkpoint, pickle.dumps(ck, protocol=5))
+            self._checkpointed = time.perf_counter()
         species = "" if stats.n_species is None else f" species {stats.n_species}"
         self.log(f"{self.tag} gen {gen} evals {totals[0]} best {stats.best:.3f} "
                  f"mean {stats.mean:.3f}{species} ({self.timing[-1][1]:.2f} s)")
-        if os.environ.get(KILL_ENV) == str(gen):  # fault injection: the tests' real SIGKILL
+        if kill:  # fault injection: the tests' real SIGKILL
             os.kill(os.getpid(), signal.SIGKILL)
 
     def finish(self) -> dict:

@@ -1,9 +1,14 @@
 """Shared fixtures: paths of the study configs, a seeded generator."""
 
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+# every generation checkpointed, so the tests can stop a trial right after a known one (the
+# default interval is tested on its own in test_trial.py); subprocesses inherit it
+os.environ.setdefault("REPLICATION_CHECKPOINT_SECONDS", "0")
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "experiments"

@@ -163,3 +163,56 @@ def test_pipeline_is_a_batch_controller() -> None:
     pipe.reset(E, np.random.default_rng(3))
     pipe(obs)
     assert np.array_equal(net.seen[0], net.seen[1])
+
+
+def _neat_population(n_inputs: int, start: str, generations: int = 3):
+    """Compiled NEAT populations of a few generations (study INI), with random fitness."""
+    from replication.algorithms.neat import NeatPopulation, load_config
+    from replication.nets.neat_compile import compile_population
+
+    from conftest import EXPERIMENTS
+
+    config = load_config(EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini",
+                         {"DefaultGenome": {"num_inputs": n_inputs, "initial_connection": start}})
+    config.no_fitness_termination = True
+    algo, rng = NeatPopulation(config, 7), np.random.default_rng(7)
+    for _ in range(generations):
+        algo.tell(rng.uniform(0, 100, len(algo.ask())))
+    return compile_population(algo.ask(), config.genome_config)
+
+
+@pytest.mark.parametrize("name,n_inputs,start", [
+    ("plain", 4, "full_direct"), ("esn_only", 50, "partial_direct 0.5"),
+    ("esn_combined", 500, "full_direct"), ("esn_combined", 100, "partial_direct 0.5")])
+def test_dropping_finished_individuals_changes_no_episode_of_a_deterministic_scheme(
+        name: str, n_inputs: int, start: str) -> None:
+    """CartPole drops individuals whose episodes are over (``take``); a scheme without random
+    draws gives every episode the same bits as without dropping."""
+    from replication.tasks import cartpole
+    from replication.tasks.inputs import RowInputPipeline, pipeline
+
+    net = _neat_population(n_inputs, start)
+    scheme = make_input_scheme(name, N_OBS, n_inputs, np.random.default_rng(1))
+    assert isinstance(pipeline(scheme, net), RowInputPipeline)
+    kept = cartpole.evaluate(pipeline(scheme, net), np.random.default_rng(2), n_episodes=2)
+    full = cartpole.evaluate(InputPipeline(scheme, net), np.random.default_rng(2), n_episodes=2)
+    assert np.array_equal(kept.returns, full.returns)
+    assert len(np.unique(kept.returns)) > 2, "episodes of different lengths: some rows dropped"
+
+
+def test_random_extras_are_drawn_for_the_kept_individuals_only() -> None:
+    scheme = make_input_scheme("random", N_OBS, 50, np.random.default_rng(0))
+    net = _SumNet(P, 1)
+    from replication.tasks.inputs import RowInputPipeline
+
+    pipe = RowInputPipeline(scheme, net)
+    pipe.reset(E, np.random.default_rng(3))
+    obs = _obs_sequence()[0]
+    pipe(obs)
+    rows = np.array([0, 2])
+    part = RowInputPipeline(pipe.scheme.take(rows), net)  # _SumNet has no take: the scheme's
+    after = part.scheme(obs[rows])
+    ref = np.random.default_rng(3)
+    ref.uniform(-1.0, 1.0, size=(P, E, 46))  # the first step: every row
+    assert after.shape == (2, E, 50)
+    assert np.array_equal(after[..., N_OBS:], ref.uniform(-1.0, 1.0, size=(2, E, 46)))

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from replication.config import condition
-from replication.trial import TrialPaths, run_trial, seed_sequence, stream
+from replication.trial import (CHECKPOINT_ENV, TrialPaths, checkpoint_seconds, run_trial,
+                              seed_sequence, stream)
 
 from conftest import ROOT
 
@@ -61,6 +62,34 @@ def test_interrupted_trial_resumes_to_identical_bytes(tmp_path):
     run_trial(cond, 1, tmp_path / "killed", log=msgs.append)
     assert msgs[0].endswith("resuming at generation 3")
     assert _bytes(tmp_path / "killed", 1) == _bytes(tmp_path / "clean", 1)
+
+
+def test_checkpoints_every_interval_and_a_kill_between_them_redoes_to_the_same_bytes(
+        tmp_path, monkeypatch):
+    """With the default interval a trial of a few seconds writes no checkpoint before it ends:
+    killed mid-run it starts afresh, and ends with the bytes of a trial never killed."""
+    cond = condition("neat_a1", "cartpole_discount", "smoke")
+    run_trial(cond, 1, tmp_path / "clean", log=lambda m: None)
+    monkeypatch.setenv(CHECKPOINT_ENV, "3600")
+    assert checkpoint_seconds() == 3600.0
+    seen = []
+
+    def die_after_three(msg: str) -> None:
+        seen.append(msg)
+        if len(seen) == 3:
+            raise _Kill
+
+    with pytest.raises(_Kill):
+        run_trial(cond, 1, tmp_path / "killed", log=die_after_three)
+    assert not TrialPaths(tmp_path / "killed", 1).checkpoint.exists()
+    msgs = []
+    run_trial(cond, 1, tmp_path / "killed", log=msgs.append)
+    assert not any("resuming" in m for m in msgs)
+    assert _bytes(tmp_path / "killed", 1) == _bytes(tmp_path / "clean", 1)
+    for bad in ("-1", "soon", "nan"):
+        monkeypatch.setenv(CHECKPOINT_ENV, bad)
+        with pytest.raises(ValueError, match=CHECKPOINT_ENV):
+            checkpoint_seconds()
 
 
 def test_sigkilled_subprocess_resumes_to_identical_bytes(tmp_path):

@@ -23,7 +23,9 @@ def run(quick: bool = False) -> dict:
     (``SpawnFixReproduction``, ``DefaultSpeciesSet``) on a twin population from the same seed
     gives ``*_reproduction_neat_python_s`` and ``*_total_random_neat_python_s`` (the twin's
     genomes are checked equal to the fast ones). Per-step costs are timed over ``steps`` steps
-    and scaled to 500 (every individual alive all episode: an upper bound).
+    and scaled to 500 (every individual alive all episode: an upper bound). Then real trials
+    of the study's 500-input full-start conditions (:func:`trial_generations`): what a
+    generation costs as the study runs it.
     """
     import neat
 
@@ -94,4 +96,42 @@ def run(quick: bool = False) -> dict:
             res[f"{key}_total_random_neat_python_s"] = rest + t_plain
     for ic in ("unconnected", "full"):
         res[f"ratio_500_to_4_{ic}"] = res[f"500in_{ic}_total_random_s"] / res[f"4in_{ic}_total_random_s"]
+    for name in TRIAL_CONDITIONS:
+        res.update(trial_generations(name, 3 if quick else 10))
     return res
+
+
+#: the study's 500-input full-start conditions whose real generations ``run`` times
+TRIAL_CONDITIONS = ("random_500_full", "combined_500_full")
+
+
+def trial_generations(name: str, generations: int, seeds: tuple[int, ...] = (0, 1)) -> dict:
+    """Wall seconds per generation of real trials of condition ``name`` (quick scale) over their
+    first ``generations`` generations: ``run_trial``'s compile, rollout (episodes end when the
+    pole falls; finished individuals are dropped) and reproduction, as the study runs them.
+
+    ``<name>_generation_s`` is the mean over the seeds' generations (from ``seed_<s>.timing.csv``);
+    ``<name>_steps_per_individual`` the mean episode length simulated.
+    """
+    import dataclasses
+    import tempfile
+    from pathlib import Path
+
+    import pandas as pd
+
+    from replication.config import condition
+    from replication.trial import run_trial
+
+    cond = dataclasses.replace(condition(STUDY, name, "quick"), max_generations=generations,
+                               test_episodes=0)
+    secs, steps = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in seeds:
+            run_trial(cond, seed, Path(tmp), log=lambda m: None)
+            secs += pd.read_csv(Path(tmp) / f"seed_{seed}.timing.csv").wall_seconds.tolist()
+            log = pd.read_csv(Path(tmp) / f"seed_{seed}.csv")
+            steps += (log.steps.diff().fillna(log.steps) / log.evaluations.diff().fillna(
+                log.evaluations)).tolist()
+    return {f"{name}_generations_timed": len(secs),
+            f"{name}_generation_s": float(np.mean(secs)),
+            f"{name}_steps_per_individual": float(np.mean(steps))}

@@ -20,6 +20,7 @@ own reservoir state but the same weights.
 
 from __future__ import annotations
 
+import copy
 import numbers
 
 import numpy as np
@@ -116,6 +117,12 @@ class EchoStateNetwork:
             self.state = np.zeros(full)
         else:
             self.state = np.array(np.broadcast_to(np.asarray(initial_state, float), full))
+
+    def take(self, rows: np.ndarray) -> "EchoStateNetwork":
+        """The same reservoir with the states of batch rows ``rows`` (axis 0) only (a copy)."""
+        new = copy.copy(self)
+        new.state = None if self.state is None else self.state[rows]
+        return new
 
     def step(self, u: np.ndarray) -> np.ndarray:
         """Advance the state with input u(t) of shape (*batch, n_inputs); return y(t) (*batch, M).

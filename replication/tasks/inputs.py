@@ -24,6 +24,7 @@ Choices the text leaves open, made here:
 
 from __future__ import annotations
 
+import copy
 import numbers
 from typing import Any, Protocol
 
@@ -76,6 +77,10 @@ class InputScheme:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self._check(obs)
 
+    def take(self, rows: np.ndarray) -> "InputScheme":
+        """This scheme for the individuals ``rows`` only (a copy; the episode stream shared)."""
+        return copy.copy(self)
+
 
 class PlainInputs(InputScheme):
     """The observations unchanged."""
@@ -102,6 +107,11 @@ class EsnInputs(InputScheme):
         super().reset(batch_shape, rng)
         self.esn.reset(tuple(batch_shape))  # x(0) = 0 at every episode start
 
+    def take(self, rows: np.ndarray) -> "EsnInputs":
+        new = copy.copy(self)
+        new.esn = self.esn.take(rows)
+        return new
+
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = self._check(obs)
         y = self.esn.step(obs)  # Eq. x(t) = tanh(W_in u(t) + W_res x(t-1)), y(t) = W_out x(t)
@@ -118,6 +128,11 @@ class EsnReductionInputs(InputScheme):
     def reset(self, batch_shape: tuple[int, ...], rng: np.random.Generator) -> None:
         super().reset(batch_shape, rng)
         self.esn.reset(tuple(batch_shape))
+
+    def take(self, rows: np.ndarray) -> "EsnReductionInputs":
+        new = copy.copy(self)
+        new.esn = self.esn.take(rows)
+        return new
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = self._check(obs)
@@ -217,3 +232,26 @@ class InputPipeline:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.network.forward(self.scheme(obs))
+
+
+class RowInputPipeline(InputPipeline):
+    """An :class:`InputPipeline` that can drop individuals (``take``) mid-episode, so a task
+    stops simulating (and drawing random extras for) individuals whose episodes are over."""
+
+    def take(self, rows: np.ndarray) -> "RowInputPipeline":
+        """The individuals ``rows`` only: the scheme's state and the networks of those rows."""
+        from replication.nets.concat import take_compiled
+
+        net = self.network
+        net = net.take(rows) if hasattr(net, "take") else take_compiled(net, rows)
+        return RowInputPipeline(self.scheme.take(rows), net)
+
+
+def pipeline(scheme: InputScheme, network: Network) -> InputPipeline:
+    """The pipeline of ``scheme`` and ``network``; one that can drop rows for a compiled NEAT
+    population (or any network with ``take``)."""
+    from replication.nets.neat_compile import CompiledPopulation
+
+    if hasattr(network, "take") or isinstance(network, CompiledPopulation):
+        return RowInputPipeline(scheme, network)
+    return InputPipeline(scheme, network)
