@@ -213,7 +213,7 @@ class Trial:
                 return
             self.log(f"{self.tag} config or code changed since the last run: rerunning")
         self.root = seed_sequence(cond.study, cond.name, seed)
-        self.method = get_method(cond.method)
+        self.method, self.counters = get_method(cond.method), get_task(cond.task).counters
         self.evaluate = make_evaluator(cond, self.root)
         self._key = (cond.study, cond.name, seed, fingerprint)
         self._checkpointed = time.perf_counter()
@@ -262,7 +262,7 @@ class Trial:
         stats = self.algo.tell(ev.fitness)
         totals[0] += self._controller.n_individuals * cond.episodes
         totals[1] += int(ev.steps)
-        counts = tuple(int(np.sum(ev.terms[c])) for c in get_task(cond.task).counters)
+        counts = tuple(int(np.sum(ev.terms[c])) for c in self.counters)
         self.rows.append(_row(gen, totals, stats, self.method.extra_columns, counts))
         self.timing.append((gen, self._spent + eval_seconds + time.perf_counter() - t0))
         self.solved = bool(stats.solved)
