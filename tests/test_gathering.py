@@ -180,3 +180,35 @@ def test_numpy_drive_matches_pymunk_point_forces():
             ws.read()
     assert np.allclose(fast.rpos, ref.rpos, atol=1e-9) and np.allclose(fast.rang, ref.rang, atol=1e-9)
     assert np.allclose(fast.rvel, ref.rvel, atol=1e-9)
+
+
+def test_batch_read_and_write_reach_the_right_body_fields():
+    """``Worlds.read`` and ``Worlds.drive`` go through ``pymunk.batch`` records: each column is
+    the body field it is meant to be (pymunk 7.4 changed the record layout: ``batch_columns``)."""
+    from replication.tasks import gathering_world as gw
+
+    rng = np.random.default_rng(5)
+    lay = gathering.random_layout(rng, ARENA, 3, ((2, 0), (1, 0), (0, 0)))
+    ws = Worlds([lay], ARENA, 30)
+    for _ in range(5):
+        advance(ws, rng.uniform(0, 1, (1, 3, 2)))
+    world = ws.worlds[0]
+    for pos, ang, vel, om, bodies in ((ws.rpos, ws.rang, ws.rvel, ws.rom, world.robots),
+                                      (ws.bpos, ws.bang, ws.bvel, ws.bom, world.boxes)):
+        for i, body in enumerate(bodies):
+            assert tuple(pos[0, i]) == tuple(body.position) and ang[0, i] == body.angle
+            assert tuple(vel[0, i]) == tuple(body.velocity) and om[0, i] == body.angular_velocity
+    ws.rvel[:], ws.rom[0] = 0.0, [0.1, 0.2, 0.3]  # at rest: full wheel force, no lateral impulse
+    ws.bvel[0], ws.bom[0] = [[0.4, 0.5], [0.6, 0.7], [0.8, 0.9]], [1.1, 1.2, 1.3]
+    wheels = np.array([[[0.5, -0.25], [1.0, 1.0], [-1.0, 0.75]]])
+    ws.drive(wheels)
+    f = wheels[0] * gw.WHEEL_FMAX
+    for r, body in enumerate(world.robots):
+        head = np.array([math.cos(ws.rang[0, r]), math.sin(ws.rang[0, r])])
+        assert tuple(body.velocity) == (0.0, 0.0)
+        assert math.isclose(body.angular_velocity, ws.rom[0, r] * (1 - gw.ANGULAR_GAIN))
+        assert np.allclose(tuple(body.force), (f[r, 0] + f[r, 1]) * head, rtol=0, atol=1e-12)
+        assert math.isclose(body.torque, gw.WHEEL_OFFSET * (f[r, 1] - f[r, 0]))
+    for b, body in enumerate(world.boxes):
+        assert tuple(body.velocity) == tuple(ws.bvel[0, b]) and body.angular_velocity == ws.bom[0, b]
+        assert tuple(body.force) == (0.0, 0.0) and body.torque == 0.0

@@ -57,6 +57,38 @@ PLACE_PAD = 0.03
 F = pymunk.batch.BodyFields
 READ_FIELDS = F.POSITION | F.ANGLE | F.VELOCITY | F.ANGULAR_VELOCITY
 WRITE_FIELDS = F.VELOCITY | F.ANGULAR_VELOCITY | F.FORCE | F.TORQUE
+#: (field, floats) in the order pymunk < 7.4 packs a body's float record (flag-value order)
+_PACKING_BEFORE_7_4 = ((F.POSITION, 2), (F.ANGLE, 1), (F.VELOCITY, 2), (F.ANGULAR_VELOCITY, 1),
+                       (F.FORCE, 2), (F.TORQUE, 1))
+
+
+def batch_columns(fields: pymunk.batch.BodyFields, order: tuple) -> np.ndarray:
+    """Float-record columns of ``pymunk.batch`` holding ``order``'s fields, in ``order``'s order.
+
+    pymunk 7.4 changed the packing (ANGLE before POSITION) and added ``get_body_layout`` to
+    report it; earlier versions pack in flag-value order, POSITION first. Reading through these
+    columns gives the same numbers on both.
+    """
+    get_layout = getattr(pymunk.batch, "get_body_layout", None)
+    if get_layout is not None:
+        layout = get_layout(fields)
+        where = {f: layout[f] for f in order}
+    else:
+        where, at = {}, 0
+        for f, size in _PACKING_BEFORE_7_4:
+            if f in fields:
+                where[f], at = (at, size), at + size
+    cols: list[int] = []
+    for f in order:
+        offset, size = where[f]
+        cols += range(offset, offset + size)
+    return np.array(cols)
+
+
+#: columns of position (2), angle, velocity (2), angular velocity in a READ_FIELDS record
+READ_COLUMNS = batch_columns(READ_FIELDS, (F.POSITION, F.ANGLE, F.VELOCITY, F.ANGULAR_VELOCITY))
+#: columns of velocity (2), angular velocity, force (2), torque in a WRITE_FIELDS record
+WRITE_COLUMNS = batch_columns(WRITE_FIELDS, (F.VELOCITY, F.ANGULAR_VELOCITY, F.FORCE, F.TORQUE))
 #: Table 1: (resource, trash) counts of small, medium, large objects per environment
 ENVIRONMENTS = {1: ((8, 2), (4, 1), (0, 0)), 2: ((4, 1), (4, 1), (4, 1)), 3: ((0, 0), (4, 1), (8, 2))}
 
@@ -250,7 +282,8 @@ class Worlds:
         for w in np.flatnonzero(self.active):
             self._buf.clear()
             pymunk.batch.get_space_bodies(self.worlds[w].space, READ_FIELDS, self._buf)
-            a = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)[self._rows[w][:-1]]
+            a = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)
+            a = a[self._rows[w][:-1][:, None], READ_COLUMNS]
             self.rpos[w], self.rang[w], self.rvel[w], self.rom[w] = a[:n_r, 0:2], a[:n_r, 2], a[:n_r, 3:5], a[:n_r, 5]
             self.bpos[w], self.bang[w], self.bvel[w], self.bom[w] = a[n_r:, 0:2], a[n_r:, 2], a[n_r:, 3:5], a[n_r:, 5]
 
@@ -361,7 +394,7 @@ class Worlds:
         for w in np.flatnonzero(self.active):
             order = self._rows[w]
             full = np.zeros((order[-1], 6))  # the static body's row stays zero
-            full[order[:-1]] = rows[w]
+            full[order[:-1][:, None], WRITE_COLUMNS] = rows[w]
             buf = pymunk.batch.Buffer()
             buf.set_float_buf(full.ravel())
             pymunk.batch.set_space_bodies(self.worlds[w].space, WRITE_FIELDS, buf)
