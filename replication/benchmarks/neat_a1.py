@@ -16,6 +16,11 @@ fitness termination off so every population keeps evolving):
     single_speedup    the same for one batched population alone (``run_trial``'s path)
     speedup_ceiling   serial generation / reproduction: what an evaluation of zero cost
                       would give, since every pipeline shares neat-python's reproduction
+    job_speedup       a real job (``_time_job``: the seeds of one quick ``cartpole_plain`` job
+                      run to their end by ``run_trials``, trial bookkeeping included), seed x
+                      generations per second over the serial loop's generations per second
+                      (its populations are younger on average: an indication, not a like for
+                      like comparison)
     *_eval_speedup    evaluation only (compilation included) of each batched path vs serial
 
 ``lockstep_*_s`` are seconds per seed x generation (``lockstep_compile_s``: compiling and
@@ -148,6 +153,25 @@ def _time_lockstep(n_seeds: int, n_generations: int) -> dict:
             "reproduction_s": t_repro / n, "seed_gen_per_s": n / (t_eval + t_repro)}
 
 
+def _time_job(n_seeds: int) -> dict:
+    """A real quick-scale ``cartpole_plain`` job of ``n_seeds`` seeds (``run_trials``, in
+    lockstep, with its trials' bookkeeping, logs and checkpoints) in a temporary folder:
+    wall seconds per seed x generation, each trial running until it is solved."""
+    import tempfile
+
+    from replication.config import condition
+    from replication.lockstep import run_trials
+
+    cond = condition("neat_a1", "cartpole_plain", "quick")
+    cond.fingerprint  # imports the condition's modules and digests their code: not the job's
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        done = run_trials(cond, list(range(n_seeds)), Path(tmp), log=lambda m: None)
+        wall = time.perf_counter() - t0
+    n = sum(s["generations"] for s in done)
+    return {"seeds": n_seeds, "seed_generations": n, "wall_s": wall, "seed_gen_per_s": n / wall}
+
+
 def run(quick: bool = False) -> dict:
     """NEAT CartPole generations per second: a job's seeds in lockstep, one batched population,
     neat-python + gymnasium's serial loop (all in this run); A1 env steps per second."""
@@ -161,6 +185,9 @@ def run(quick: bool = False) -> dict:
     lock = _time_lockstep(k, n_gen)
     res.update({f"lockstep_{key}": v for key, v in lock.items()})
     res["speedup"] = lock["seed_gen_per_s"] / res["serial_gen_per_s"]
+    job = _time_job(10 if quick else k)
+    res.update({f"job_{key}": v for key, v in job.items()})
+    res["job_speedup"] = job["seed_gen_per_s"] / res["serial_gen_per_s"]
     res["single_speedup"] = res["batched_gen_per_s"] / res["serial_gen_per_s"]
     res["eval_speedup"] = res["serial_eval_s"] / res["batched_eval_s"]
     res["lockstep_eval_speedup"] = res["serial_eval_s"] / lock["eval_s"]
