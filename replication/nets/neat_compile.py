@@ -16,11 +16,12 @@ node value ``act(bias + response * sum(w * x))`` with neat-python's own activati
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import chain
 from typing import Callable, Sequence
 
 import numpy as np
 
-from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome
+from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome, shapes_for
 
 
 def _tanh(z: np.ndarray) -> np.ndarray:
@@ -175,46 +176,52 @@ def compile_population(genomes: Sequence, genome_config,
     input_set = set(input_keys)
 
     act_index = {name: k for k, name in enumerate(_ACT_NAMES)}
+    shapes = shapes_for(input_keys, output_keys)  # genomes sharing a topology share these
 
     def make(genome) -> GenomePlan:
-        return plan_genome(genome, input_set, in_index, output_keys, act_index)
+        return plan_genome(genome, input_set, in_index, output_keys, act_index, shapes)
 
     plans = [make(g) if cache is None else cache.get(g, make) for g in genomes]
     if cache is not None:
         cache.keep(genomes)
-    n_pop = len(plans)
-    n_slots = max([len(pl.order) for pl in plans] + [len(output_keys)])
-    w_in = np.zeros((n_pop, n_slots, len(input_keys)))
+    n_pop, n_in, n_out = len(plans), len(input_keys), len(output_keys)
+    n_nodes = [len(pl.shape.order) for pl in plans]
+    n_slots = max(n_nodes + [n_out])
+    w_in = np.zeros((n_pop, n_slots, n_in))
     w_node = np.zeros((n_pop, n_slots, n_slots))
     bias = np.zeros((n_pop, n_slots))
     response = np.ones((n_pop, n_slots))
     act = np.zeros((n_pop, n_slots), dtype=np.int64)
     depth_arr = np.full((n_pop, n_slots), -1, dtype=np.int64)
-    input_used = np.zeros((n_pop, len(input_keys)), dtype=bool)
+    input_used = np.zeros((n_pop, n_in), dtype=bool)
+    genome_rows = np.arange(n_pop)
 
-    def rows(lengths: list[int]) -> np.ndarray:
-        return np.repeat(np.arange(n_pop), lengths)
+    def flat(lists, dtype) -> np.ndarray:
+        """The lists one after another, as one array."""
+        return np.fromiter(chain.from_iterable(lists), dtype)
 
-    n_nodes = [len(pl.order) for pl in plans]
-    p, m = rows(n_nodes), np.concatenate([np.arange(k) for k in n_nodes] + [np.zeros(0, int)])
-    bias[p, m] = [v for pl in plans for v in pl.bias]
-    response[p, m] = [v for pl in plans for v in pl.response]
-    act[p, m] = [v for pl in plans for v in pl.act]
-    depth_arr[p, m] = [v for pl in plans for v in pl.depth]
-    p = rows([len(pl.in_w) for pl in plans])
-    m = np.array([v for pl in plans for v in pl.in_slot], dtype=np.int64)
-    i = np.array([v for pl in plans for v in pl.in_pin], dtype=np.int64)
-    w_in[p, m, i] = np.array([v for pl in plans for v in pl.in_w], dtype=np.float64) + 0.0
-    input_used[p, i] = True
-    p = rows([len(pl.node_w) for pl in plans])
-    m = np.array([v for pl in plans for v in pl.node_slot], dtype=np.int64)
-    k = np.array([v for pl in plans for v in pl.node_src], dtype=np.int64)
-    np.add.at(w_node, (p, m, k), np.array([v for pl in plans for v in pl.node_w], dtype=np.float64))
-    out_slot = np.array([pl.out_slot for pl in plans], dtype=np.int64).reshape(n_pop, len(output_keys))
+    counts = np.array(n_nodes, dtype=np.int64)
+    ends = np.cumsum(counts)
+    at = np.repeat(genome_rows * n_slots - (ends - counts), counts) + np.arange(ends[-1] if n_pop else 0)
+    bias.reshape(-1)[at] = flat([pl.bias for pl in plans], np.float64)
+    response.reshape(-1)[at] = flat([pl.response for pl in plans], np.float64)
+    act.reshape(-1)[at] = flat([pl.act for pl in plans], np.int64)
+    depth_arr.reshape(-1)[at] = flat([pl.shape.depth for pl in plans], np.int64)
+    p = np.repeat(genome_rows, [len(pl.in_w) for pl in plans])
+    m = flat([pl.shape.in_slot for pl in plans], np.int64)
+    i = flat([pl.shape.in_pin for pl in plans], np.int64)
+    w_in.reshape(-1)[(p * n_slots + m) * n_in + i] = flat([pl.in_w for pl in plans], np.float64) + 0.0
+    input_used.reshape(-1)[p * n_in + i] = True
+    p = np.repeat(genome_rows, [len(pl.node_w) for pl in plans])
+    m = flat([pl.shape.node_slot for pl in plans], np.int64)
+    k = flat([pl.shape.node_src for pl in plans], np.int64)
+    # keys are unique, so (p, m, k) are: 0.0 + w, as np.add.at onto zeros did (-0.0 -> 0.0)
+    w_node.reshape(-1)[(p * n_slots + m) * n_slots + k] = flat([pl.node_w for pl in plans], np.float64) + 0.0
+    out_slot = flat([pl.shape.out_slot for pl in plans], np.int64).reshape(n_pop, n_out)
     n_hidden = np.array([pl.n_hidden for pl in plans], dtype=np.int64)
     n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
     return CompiledPopulation(
-        n_inputs=len(input_keys), n_outputs=len(output_keys), w_in=w_in, w_node=w_node,
+        n_inputs=n_in, n_outputs=n_out, w_in=w_in, w_node=w_node,
         bias=bias, response=response, act=act, depth=depth_arr, out_slot=out_slot,
         n_hidden=n_hidden, n_connections=n_conn, input_used=input_used,
     )

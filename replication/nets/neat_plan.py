@@ -10,7 +10,8 @@ rescans per layer and per candidate node (at 500 inputs most of the former compi
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from itertools import islice
+from typing import Callable, NamedTuple, Sequence
 
 
 def layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], set]:
@@ -56,71 +57,111 @@ def layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], se
 
 
 @dataclass(frozen=True)
-class GenomePlan:
-    """One genome's part of a compiled population (the genome held: cached by identity)."""
+class Shape:
+    """What a genome's plan takes from its enabled connection keys alone (in genome order).
 
-    genome: object
-    order: list  # node keys in slot order
-    bias: list
-    response: list
-    act: list
-    depth: list
-    in_slot: list  # per enabled, required input connection: slot, input index, weight
-    in_pin: list
-    in_w: list
-    node_slot: list  # per enabled connection between required nodes: slot, source slot, weight
-    node_src: list
-    node_w: list
-    out_slot: list
-    n_hidden: int
-    n_connections: int
-
-
-def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
-                act_index: dict[str, int]) -> GenomePlan:
-    """The slots, layers and weights of one genome, as ``compile_population`` lays them out.
-
-    The same steps as the loop of the former ``compile_population`` (which called
-    ``feed_forward_layers`` itself); ``act_index`` maps the supported activation names to
-    their index.
+    Genomes of a population mostly share a topology and differ in weights, so this part of
+    :func:`plan_genome` (the layers, the slots, where each connection goes) is computed once
+    per distinct key tuple. ``in_sel`` / ``node_sel`` pick, from the enabled connections in
+    genome order, those from an input pin / from a required node into a slot.
     """
-    connections = [cg.key for cg in genome.connections.values() if cg.enabled]
-    steps, required = layers(input_set, output_keys, connections)
+
+    order: list  # node keys in slot order
+    depth: list
+    out_slot: list
+    in_sel: list
+    in_slot: list
+    in_pin: list
+    node_sel: list
+    node_slot: list
+    node_src: list
+
+
+def make_shape(keys: tuple, input_set: set, in_index: dict, output_keys: list) -> Shape:
+    """The :class:`Shape` of enabled connection keys ``keys`` (the former ``plan_genome`` steps)."""
+    steps, required = layers(input_set, output_keys, list(keys))
     order = [n for layer in steps for n in sorted(layer)]
     depth = {n: d for d, layer in enumerate(steps) for n in layer}
     slot = {n: m for m, n in enumerate(order)}
-    bias, response, act = [], [], []
-    for n in order:
-        ng = genome.nodes[n]
-        if ng.aggregation != "sum":
-            raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
-        if ng.activation not in act_index:
-            raise ValueError(f"activation {ng.activation!r} is not supported")
-        bias.append(ng.bias)
-        response.append(ng.response)
-        act.append(act_index[ng.activation])
-    in_slot, in_pin, in_w, node_slot, node_src, node_w = [], [], [], [], [], []
-    n_conn = 0
-    for cg in genome.connections.values():
-        if not cg.enabled:
-            continue
-        n_conn += 1
-        i, o = cg.key
+    in_sel, in_slot, in_pin, node_sel, node_slot, node_src = [], [], [], [], [], []
+    for j, (i, o) in enumerate(keys):
         m = slot.get(o)
         if m is None:
             continue
         k = in_index.get(i)
         if k is not None:
+            in_sel.append(j)
             in_slot.append(m)
             in_pin.append(k)
-            in_w.append(cg.weight)
         elif i in required:
+            node_sel.append(j)
             node_slot.append(m)
             node_src.append(slot[i])
-            node_w.append(cg.weight)
-    return GenomePlan(genome, order, bias, response, act, [depth[n] for n in order], in_slot,
-                       in_pin, in_w, node_slot, node_src, node_w, [slot[k] for k in output_keys],
-                       len(genome.nodes) - len(output_keys), n_conn)
+    return Shape(order, [depth[n] for n in order], [slot[k] for k in output_keys],
+                 in_sel, in_slot, in_pin, node_sel, node_slot, node_src)
+
+
+class GenomePlan(NamedTuple):
+    """One genome's part of a compiled population (the genome held: cached by identity).
+
+    A named tuple, not a frozen dataclass: one is made per genome per generation, and a
+    frozen dataclass's ``__init__`` costs more than the rest of a tiny genome's plan."""
+
+    genome: object
+    shape: Shape
+    bias: list
+    response: list
+    act: list
+    in_w: list  # weights of ``shape.in_sel``'s connections
+    node_w: list  # weights of ``shape.node_sel``'s connections
+    n_hidden: int
+    n_connections: int
+
+
+#: (input keys, output keys) -> enabled connection keys -> Shape; shared by every compilation
+#: (a Shape is a pure function of its keys), bounded by ``SHAPES_MAX`` per (inputs, outputs)
+_SHAPES: dict[tuple, dict[tuple, Shape]] = {}
+SHAPES_MAX = 20000
+
+
+def shapes_for(input_keys: Sequence, output_keys: Sequence) -> dict[tuple, Shape]:
+    """The shared shape cache of genomes with these input and output keys (oldest half
+    dropped once it holds ``SHAPES_MAX``)."""
+    shapes = _SHAPES.setdefault((tuple(input_keys), tuple(output_keys)), {})
+    if len(shapes) >= SHAPES_MAX:
+        for key in list(islice(shapes, len(shapes) // 2)):
+            del shapes[key]
+    return shapes
+
+
+def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
+                act_index: dict[str, int], shapes: dict | None = None) -> GenomePlan:
+    """The slots, layers and weights of one genome, as ``compile_population`` lays them out.
+
+    The same steps as the loop of the former ``compile_population`` (which called
+    ``feed_forward_layers`` itself); ``act_index`` maps the supported activation names to
+    their index; ``shapes`` (enabled connection keys -> :class:`Shape`) is filled and reused.
+    """
+    enabled = [cg for cg in genome.connections.values() if cg.enabled]
+    keys = tuple([cg.key for cg in enabled])
+    shape = None if shapes is None else shapes.get(keys)
+    if shape is None:
+        shape = make_shape(keys, input_set, in_index, output_keys)
+        if shapes is not None:
+            shapes[keys] = shape
+    nodes = genome.nodes
+    ngs = [nodes[n] for n in shape.order]
+    for ng in ngs:
+        if ng.aggregation != "sum":
+            raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
+    try:
+        act = [act_index[ng.activation] for ng in ngs]
+    except KeyError as exc:
+        raise ValueError(f"activation {exc.args[0]!r} is not supported") from None
+    return GenomePlan(genome, shape, [ng.bias for ng in ngs], [ng.response for ng in ngs], act,
+                      [enabled[j].weight for j in shape.in_sel],
+                      [enabled[j].weight for j in shape.node_sel],
+                      len(nodes) - len(output_keys), len(enabled))
 
 
 class CompileCache:
@@ -128,8 +169,9 @@ class CompileCache:
 
     A plan is reused for the same genome object; the owner promises that genomes are not
     changed after they are first compiled (neat-python never changes a genome once
-    reproduction has made it; elites are carried over as the same objects). ``keep`` drops
-    the plans of genomes not compiled in the last call.
+    reproduction has made it; elites are carried over as the same objects). ``keep``
+    drops the plans of genomes not compiled in the last call. (Shapes are shared by all
+    compilations, see :func:`shapes_for`.)
     """
 
     def __init__(self) -> None:
