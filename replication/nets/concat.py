@@ -8,7 +8,9 @@ not here makes the caller evaluate the populations one at a time.
 :class:`~replication.nets.neat_compile.CompiledPopulation`: the slot axis is padded to the
 widest population (zero weights, response 1, depth -1: slots ``forward`` never visits), which
 leaves each genome's slots and links, and the order of the sums ``bincount`` forms per node,
-as they were alone.
+as they were alone. Dropping rows (``StackedPopulation.take``, the CartPole simulator's
+compaction) derives the kept rows' flat plan from the stack's (``FlatPlan.take``), each row's
+terms in the same order.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from replication.nets.neat_compile import CompiledPopulation
+from replication.nets.neat_forward import FlatPlan
 from replication.tasks.base import BatchController
 
 
@@ -75,9 +78,43 @@ class StackedPopulation:
         """Raw outputs (``BatchController`` protocol); row i's do not depend on the others."""
         return self.net.forward(obs)
 
-    def take(self, rows: np.ndarray) -> "StackedPopulation":
-        """The rows ``rows`` only, their outputs unchanged."""
-        return StackedPopulation(take_compiled(self.net, rows))
+    def take(self, rows: np.ndarray) -> "StackedRows":
+        """The rows ``rows`` only (ascending), their outputs unchanged."""
+        rows = np.asarray(rows)
+        return StackedRows(self.net, rows, {e: plan.take(rows) for e, plan
+                                            in self.net.__dict__.get("_plans", {}).items()})
+
+
+@dataclass(frozen=True)
+class StackedRows:
+    """Rows ``rows`` of a stacked population, evaluated through flat plans derived from the
+    stack's (``FlatPlan.take``: no dense arrays indexed, no plan rebuilt), so that a task can
+    drop finished rows often. ``plans``: episodes -> plan of these rows."""
+
+    net: CompiledPopulation
+    rows: np.ndarray
+    plans: dict[int, FlatPlan]
+
+    @property
+    def n_individuals(self) -> int:
+        """Genomes kept."""
+        return len(self.rows)
+
+    def reset(self, n_episodes: int, rng: np.random.Generator | None) -> None:
+        """Stateless (``BatchController`` protocol)."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Raw outputs of the kept rows, the bits the whole stack gives them."""
+        n_ep = np.shape(obs)[1]
+        if n_ep not in self.plans:
+            self.plans[n_ep] = take_compiled(self.net, self.rows)._plan(n_ep)
+        return self.plans[n_ep].forward(obs)
+
+    def take(self, rows: np.ndarray) -> "StackedRows":
+        """The rows ``rows`` (ascending) of these."""
+        rows = np.asarray(rows)
+        return StackedRows(self.net, self.rows[rows],
+                           {e: plan.take(rows) for e, plan in self.plans.items()})
 
 
 #: controller type -> how to stack several of it (exactly row-separable types only)

@@ -6,6 +6,9 @@ forward pass per call: node ``m`` of genome ``p`` is a slot, its inputs are the 
 ``w_in[p, m]`` (from the input pins) and ``w_node[p, m]`` (from other slots), and slots are
 evaluated in topological depth steps (the layers of ``neat.graphs.feed_forward_layers``), so a
 pass costs ``depth`` batched matrix products instead of ``nodes x links`` Python operations.
+The pass runs on a flat plan of the population (``replication.nets.neat_forward``); the
+genomes' slots and links come from ``replication.nets.neat_plan``, whose topology part is
+cached by enabled connection keys (most genomes of a population share theirs).
 
 The semantics are neat-python 2.0's, checked against ``FeedForwardNetwork.activate`` in
 ``tests/test_neat_compile.py``: only enabled connections, only nodes required for an output,
@@ -21,6 +24,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from replication.nets.neat_forward import FlatPlan
 from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome, shapes_for
 
 
@@ -97,67 +101,25 @@ class CompiledPopulation:
     def forward(self, x: np.ndarray) -> np.ndarray:
         """Outputs ``(P, E, n_outputs)`` of every genome for inputs ``x`` of shape (P, E, n_in).
 
-        The population is one flat graph: a gather, a multiply and a ``bincount`` sum the
-        incoming links of every node at once; depth steps then fill the nodes layer by layer.
-        The cost grows with the number of links, not with P x slots x slots.
+        The population is one flat graph (``replication.nets.neat_forward``): a gather, a
+        multiply and a ``bincount`` sum the incoming links of every node at once; depth steps
+        then fill the nodes layer by layer. The cost grows with the number of links, not with
+        P x slots x slots. ``x`` may be a transposed view of an (n_in, P, E) array (what the
+        CartPole simulator passes): it is read in place.
         """
         x = np.asarray(x, dtype=np.float64)
         if x.ndim != 3 or x.shape[0] != self.n_individuals or x.shape[2] != self.n_inputs:
             raise ValueError(
                 f"inputs must have shape (P={self.n_individuals}, E, {self.n_inputs}), got {x.shape}"
             )
-        plan = self._plan(x.shape[1])
-        xf = np.ascontiguousarray(x).reshape(-1)
-        from_inputs = np.bincount(plan["in_dst"], weights=plan["in_w"] * xf[plan["in_src"]],
-                                  minlength=plan["size"])
-        values = np.zeros(plan["size"])
-        for rows, src, dst, w, bias, resp, groups in plan["depths"]:
-            s = from_inputs[rows]
-            if len(w):
-                s = s + np.bincount(dst, weights=w * values[src], minlength=len(rows))
-            z = bias + resp * s
-            if len(groups) == 1:
-                values[rows] = ACTIVATIONS[groups[0][0]](z)
-            else:
-                for name, sel in groups:
-                    values[rows[sel]] = ACTIVATIONS[name](z[sel])
-        return values[plan["out"]]
+        return self._plan(x.shape[1]).forward(x)
 
-    def _plan(self, n_episodes: int) -> dict:
-        """Index arrays of the flat graph for ``n_episodes`` episodes (built once, cached)."""
+    def _plan(self, n_episodes: int) -> FlatPlan:
+        """The flat graph for ``n_episodes`` episodes (built once, cached)."""
         cache = self.__dict__.setdefault("_plans", {})
-        if n_episodes in cache:
-            return cache[n_episodes]
-        n_pop, n_slots = self.bias.shape
-        ep = np.arange(n_episodes)
-
-        def flat(p, m, width):  # index of (genome p, episode e, slot/input m), all episodes
-            return (((p[:, None] * n_episodes + ep) * width) + m[:, None]).reshape(-1)
-
-        p, m, i = np.nonzero(self.w_in)
-        plan = {"size": n_pop * n_episodes * n_slots, "in_src": flat(p, i, self.n_inputs),
-                "in_dst": flat(p, m, n_slots), "in_w": np.repeat(self.w_in[p, m, i], n_episodes)}
-        pn, mn, kn = np.nonzero(self.w_node)
-        depths = []
-        for d in range(int(self.depth.max()) + 1):
-            dp, dm = np.nonzero(self.depth == d)
-            rows = flat(dp, dm, n_slots)
-            order = np.argsort(rows)
-            rows = rows[order]
-            into = self.depth[pn, mn] == d
-            dst = np.searchsorted(rows, flat(pn[into], mn[into], n_slots))
-            src = flat(pn[into], kn[into], n_slots)
-            w = np.repeat(self.w_node[pn[into], mn[into], kn[into]], n_episodes)
-            bias = np.repeat(self.bias[dp, dm], n_episodes)[order]
-            resp = np.repeat(self.response[dp, dm], n_episodes)[order]
-            acts = np.repeat(self.act[dp, dm], n_episodes)[order]
-            groups = [(_ACT_NAMES[a], np.flatnonzero(acts == a)) for a in np.unique(acts)]
-            depths.append((rows, src, dst, w, bias, resp, groups))
-        plan["depths"] = depths
-        po = np.repeat(np.arange(n_pop), self.n_outputs)
-        plan["out"] = flat(po, self.out_slot.reshape(-1), n_slots).reshape(
-            n_pop, self.n_outputs, n_episodes).transpose(0, 2, 1)
-        cache[n_episodes] = plan
+        plan = cache.get(n_episodes)
+        if plan is None:
+            plan = cache[n_episodes] = FlatPlan(self, n_episodes, ACTIVATIONS, _ACT_NAMES)
         return plan
 
 

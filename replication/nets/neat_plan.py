@@ -5,6 +5,10 @@ sorted), and lists its node values and enabled, required connections; ``compile_
 (``replication.nets.neat_compile``) stacks the plans into arrays. :func:`layers` gives the
 same sets as ``feed_forward_layers`` in time linear in the connections, which neat-python
 rescans per layer and per candidate node (at 500 inputs most of the former compile time).
+Everything that depends on the enabled connection keys alone (layers, slot order, where each
+connection goes: a :class:`Shape`) is computed once per distinct key tuple and shared by all
+compilations (:func:`shapes_for`): a population's genomes mostly share a topology, so a
+genome's plan is usually a cache lookup plus reading its node and connection values.
 """
 
 from __future__ import annotations

@@ -33,7 +33,7 @@ THETA_THRESHOLD = 12 * 2 * math.pi / 360
 X_THRESHOLD = 2.4
 MAX_STEPS = 500
 COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only) ...
-COMPACT_BELOW = 0.5  # ... dropped once at most this fraction of the rows has an episode left
+COMPACT_BELOW = 0.85  # ... dropped once at most this fraction of the rows has an episode left
 N_OBS = 4
 
 
@@ -42,24 +42,46 @@ def reset_states(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray
     return rng.uniform(low=-0.05, high=0.05, size=(*shape, 4))
 
 
-def _advance(s: np.ndarray, force: np.ndarray) -> None:
+def _advance(s: np.ndarray, force: np.ndarray, work: np.ndarray | None = None) -> None:
     """One Euler step of states ``s`` = (x, x_dot, theta, theta_dot) stacked first, in place.
 
-    The same operations in the same order as gymnasium's ``CartPoleEnv.step``, so the results
-    are bit-identical; in place on one (4, ...) array to keep the per-step overhead low.
+    The same operations in the same order as gymnasium's ``CartPoleEnv.step`` (only ``+`` and
+    ``*`` operands swapped, which IEEE arithmetic gives bit for bit), so the results are
+    bit-identical; in place, in the scratch rows ``work`` (5, ...) if given, and the position
+    and velocity updates of the two axes one call each, to keep the per-step overhead low.
     """
-    x, x_dot, theta, theta_dot = s
-    costheta = np.cos(theta)
-    sintheta = np.sin(theta)
-    temp = (force + POLEMASS_LENGTH * np.square(theta_dot) * sintheta) / TOTAL_MASS
-    thetaacc = (GRAVITY * sintheta - costheta * temp) / (
-        LENGTH * (4.0 / 3.0 - MASSPOLE * np.square(costheta) / TOTAL_MASS)
-    )
-    xacc = temp - POLEMASS_LENGTH * thetaacc * costheta / TOTAL_MASS
-    x += TAU * x_dot
-    x_dot += TAU * xacc
-    theta += TAU * theta_dot
-    theta_dot += TAU * thetaacc
+    w = np.empty((5, *s.shape[1:])) if work is None else work
+    cos, sin, temp = w[0], w[1], w[2]
+    acc = w[3:5]  # (xacc, thetaacc)
+    theta, theta_dot = s[2], s[3]
+    np.cos(theta, out=cos)
+    np.sin(theta, out=sin)
+    np.square(theta_dot, out=temp)  # temp = (force + PML * theta_dot**2 * sin) / M
+    temp *= POLEMASS_LENGTH
+    temp *= sin
+    temp += force
+    temp /= TOTAL_MASS
+    thetaacc = acc[1]  # (G * sin - cos * temp) / (L * (4/3 - m * cos**2 / M))
+    np.multiply(sin, GRAVITY, out=thetaacc)
+    np.multiply(cos, temp, out=sin)
+    thetaacc -= sin
+    np.square(cos, out=sin)
+    sin *= MASSPOLE
+    sin /= TOTAL_MASS
+    np.subtract(4.0 / 3.0, sin, out=sin)
+    sin *= LENGTH
+    thetaacc /= sin
+    np.multiply(thetaacc, POLEMASS_LENGTH, out=sin)  # xacc = temp - PML * thetaacc * cos / M
+    sin *= cos
+    sin /= TOTAL_MASS
+    np.subtract(temp, sin, out=acc[0])
+    np.multiply(s[1::2], TAU, out=w[0:2])  # x += TAU * x_dot; theta += TAU * theta_dot
+    s[0::2] += w[0:2]
+    acc *= TAU  # x_dot += TAU * xacc; theta_dot += TAU * thetaacc
+    s[1::2] += acc
+
+
+_THRESHOLDS = np.array([X_THRESHOLD, THETA_THRESHOLD])[:, None, None]
 
 
 def _terminated(s: np.ndarray) -> np.ndarray:
@@ -73,6 +95,18 @@ def step(state: np.ndarray, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return np.moveaxis(s, 0, -1), _terminated(s)
 
 
+class _Buffers:
+    """Scratch arrays of one batch size: the observation (float32, and as float64, pins first)
+    and the physics' scratch rows, so a step allocates little."""
+
+    def __init__(self, shape: tuple[int, ...]) -> None:
+        self.obs32 = np.empty((N_OBS, *shape), dtype=np.float32)
+        self.obs64 = np.empty((N_OBS, *shape))
+        self.obs = self.obs64.transpose(*range(1, len(shape) + 1), 0)  # (P, E, 4) view
+        self.work = np.empty((5, *shape))
+        self.out = np.empty((2, *shape), dtype=bool)
+
+
 def _simulate(controller: BatchController, initial_states: np.ndarray,
               rng: np.random.Generator | None, alpha: float, max_steps: int
               ) -> tuple[np.ndarray, np.ndarray]:
@@ -84,6 +118,8 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
     ``take(rows)`` (a stack of populations, ``replication.nets.concat``) is compacted: every
     ``COMPACT_EVERY`` steps, once at most ``COMPACT_BELOW`` of its rows have an episode left,
     only those go on (a stack is many populations: most of its rows die long before the last).
+    The network sees the observation as a (P, E, 4) view of a pins-first array, which
+    ``CompiledPopulation.forward`` reads without a copy.
     """
     n_pop, n_ep = initial_states.shape[:2]
     controller.reset(n_ep, rng)
@@ -93,14 +129,19 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
     position = np.zeros((n_pop, n_ep))
     full_balance, full_position, rows = balance, position, np.arange(n_pop)
     compact = hasattr(controller, "take")
+    buf = _Buffers((n_pop, n_ep))
     for t in range(max_steps):
-        obs = np.moveaxis(s.astype(np.float32), 0, -1).astype(np.float64)
-        force = np.where(controller(obs)[..., 0] > 0.0, FORCE_MAG, -FORCE_MAG)
-        _advance(s, force)
+        np.copyto(buf.obs32, s, casting="same_kind")  # gymnasium's float32 observation
+        np.copyto(buf.obs64, buf.obs32)
+        force = np.where(controller(buf.obs)[..., 0] > 0.0, FORCE_MAG, -FORCE_MAG)
+        _advance(s, force, buf.work)
         balance += alive  # reward 1.0 on every step taken, the terminating one included
         if alpha:
             position -= alive * (alpha * np.abs(s[0].astype(np.float32).astype(np.float64)))  # Eq. (2)
-        alive &= ~_terminated(s)
+        over = buf.out  # alive &= ~((|x| > X_THRESHOLD) | (|theta| > THETA_THRESHOLD))
+        np.greater(np.abs(s[0::2], out=buf.work[:2]), _THRESHOLDS, out=over)
+        np.logical_or(over[0], over[1], out=over[0])
+        np.greater(alive, over[0], out=alive)
         if not alive.any():
             break
         if compact and t % COMPACT_EVERY == COMPACT_EVERY - 1:
@@ -110,6 +151,7 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
                 rows, s, alive = rows[keep], np.ascontiguousarray(s[:, keep]), alive[keep]
                 balance, position = balance[keep], position[keep]
                 controller = controller.take(keep)
+                buf = _Buffers((len(rows), n_ep))
     full_balance[rows], full_position[rows] = balance, position
     return full_balance, full_position
 
