@@ -141,13 +141,13 @@ def compile_population(genomes: Sequence, genome_config,
     shapes = shapes_for(input_keys, output_keys)  # genomes sharing a topology share these
 
     def make(genome) -> GenomePlan:
-        return plan_genome(genome, input_set, in_index, output_keys, act_index, shapes)
+        return plan_genome(genome, input_set, in_index, output_keys, shapes)
 
     plans = [make(g) if cache is None else cache.get(g, make) for g in genomes]
     if cache is not None:
         cache.keep(genomes)
     n_pop, n_in, n_out = len(plans), len(input_keys), len(output_keys)
-    n_nodes = [len(pl.shape.order) for pl in plans]
+    n_nodes = [len(pl.nodes) for pl in plans]
     n_slots = max(n_nodes + [n_out])
     w_in = np.zeros((n_pop, n_slots, n_in))
     w_node = np.zeros((n_pop, n_slots, n_slots))
@@ -162,26 +162,44 @@ def compile_population(genomes: Sequence, genome_config,
         """The lists one after another, as one array."""
         return np.fromiter(chain.from_iterable(lists), dtype)
 
+    # node values, every genome's slots in order (the genes' values, read once per population)
+    ngs = list(chain.from_iterable([pl.nodes for pl in plans]))
+    names = {ng.activation for ng in ngs}
+    if {ng.aggregation for ng in ngs} - {"sum"} or names - act_index.keys():
+        for ng in ngs:  # the first offending node, as a genome-by-genome check finds it
+            if ng.aggregation != "sum":
+                raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
+            if ng.activation not in act_index:
+                raise ValueError(f"activation {ng.activation!r} is not supported")
     counts = np.array(n_nodes, dtype=np.int64)
     ends = np.cumsum(counts)
-    at = np.repeat(genome_rows * n_slots - (ends - counts), counts) + np.arange(ends[-1] if n_pop else 0)
-    bias.reshape(-1)[at] = flat([pl.bias for pl in plans], np.float64)
-    response.reshape(-1)[at] = flat([pl.response for pl in plans], np.float64)
-    act.reshape(-1)[at] = flat([pl.act for pl in plans], np.int64)
+    at = np.repeat(genome_rows * n_slots - (ends - counts), counts) + np.arange(len(ngs))
+    bias.reshape(-1)[at] = [ng.bias for ng in ngs]
+    response.reshape(-1)[at] = [ng.response for ng in ngs]
+    act.reshape(-1)[at] = (act_index[next(iter(names))] if len(names) == 1 else
+                           [act_index[ng.activation] for ng in ngs])
     depth_arr.reshape(-1)[at] = flat([pl.shape.depth for pl in plans], np.int64)
-    p = np.repeat(genome_rows, [len(pl.in_w) for pl in plans])
+    # connections: every enabled connection's weight in genome order, then picked per shape
+    weights = np.array([cg.weight for pl in plans for cg in pl.genome.connections.values()
+                        if cg.enabled], dtype=np.float64)
+    n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
+    first = np.cumsum(n_conn) - n_conn
+    lens = [len(pl.shape.in_sel) for pl in plans]
+    p = np.repeat(genome_rows, lens)
     m = flat([pl.shape.in_slot for pl in plans], np.int64)
     i = flat([pl.shape.in_pin for pl in plans], np.int64)
-    w_in.reshape(-1)[(p * n_slots + m) * n_in + i] = flat([pl.in_w for pl in plans], np.float64) + 0.0
+    sel = flat([pl.shape.in_sel for pl in plans], np.int64) + np.repeat(first, lens)
+    w_in.reshape(-1)[(p * n_slots + m) * n_in + i] = weights[sel] + 0.0
     input_used.reshape(-1)[p * n_in + i] = True
-    p = np.repeat(genome_rows, [len(pl.node_w) for pl in plans])
+    lens = [len(pl.shape.node_sel) for pl in plans]
+    p = np.repeat(genome_rows, lens)
     m = flat([pl.shape.node_slot for pl in plans], np.int64)
     k = flat([pl.shape.node_src for pl in plans], np.int64)
+    sel = flat([pl.shape.node_sel for pl in plans], np.int64) + np.repeat(first, lens)
     # keys are unique, so (p, m, k) are: 0.0 + w, as np.add.at onto zeros did (-0.0 -> 0.0)
-    w_node.reshape(-1)[(p * n_slots + m) * n_slots + k] = flat([pl.node_w for pl in plans], np.float64) + 0.0
+    w_node.reshape(-1)[(p * n_slots + m) * n_slots + k] = weights[sel] + 0.0
     out_slot = flat([pl.shape.out_slot for pl in plans], np.int64).reshape(n_pop, n_out)
     n_hidden = np.array([pl.n_hidden for pl in plans], dtype=np.int64)
-    n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
     return CompiledPopulation(
         n_inputs=n_in, n_outputs=n_out, w_in=w_in, w_node=w_node,
         bias=bias, response=response, act=act, depth=depth_arr, out_slot=out_slot,

@@ -108,18 +108,16 @@ def make_shape(keys: tuple, input_set: set, in_index: dict, output_keys: list) -
 class GenomePlan(NamedTuple):
     """One genome's part of a compiled population (the genome held: cached by identity).
 
-    A named tuple, not a frozen dataclass: one is made per genome per generation, and a
+    Its shape and its node genes in slot order; the values (bias, response, activation,
+    weights) are read from the genes by ``compile_population`` for the whole population at
+    once. A named tuple, not a frozen dataclass: one is made per genome per generation, and a
     frozen dataclass's ``__init__`` costs more than the rest of a tiny genome's plan."""
 
     genome: object
     shape: Shape
-    bias: list
-    response: list
-    act: list
-    in_w: list  # weights of ``shape.in_sel``'s connections
-    node_w: list  # weights of ``shape.node_sel``'s connections
+    nodes: list  # node genes in slot order
     n_hidden: int
-    n_connections: int
+    n_connections: int  # enabled connections (``shape.in_sel`` / ``node_sel`` index them)
 
 
 #: (input keys, output keys) -> enabled connection keys -> Shape; shared by every compilation
@@ -139,33 +137,22 @@ def shapes_for(input_keys: Sequence, output_keys: Sequence) -> dict[tuple, Shape
 
 
 def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
-                act_index: dict[str, int], shapes: dict | None = None) -> GenomePlan:
-    """The slots, layers and weights of one genome, as ``compile_population`` lays them out.
+                shapes: dict | None = None) -> GenomePlan:
+    """The slots, layers and connections of one genome, as ``compile_population`` lays them out.
 
     The same steps as the loop of the former ``compile_population`` (which called
-    ``feed_forward_layers`` itself); ``act_index`` maps the supported activation names to
-    their index; ``shapes`` (enabled connection keys -> :class:`Shape`) is filled and reused.
+    ``feed_forward_layers`` itself); ``shapes`` (enabled connection keys -> :class:`Shape`)
+    is filled and reused.
     """
-    enabled = [cg for cg in genome.connections.values() if cg.enabled]
-    keys = tuple([cg.key for cg in enabled])
+    keys = tuple([k for k, cg in genome.connections.items() if cg.enabled])
     shape = None if shapes is None else shapes.get(keys)
     if shape is None:
         shape = make_shape(keys, input_set, in_index, output_keys)
         if shapes is not None:
             shapes[keys] = shape
     nodes = genome.nodes
-    ngs = [nodes[n] for n in shape.order]
-    for ng in ngs:
-        if ng.aggregation != "sum":
-            raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
-    try:
-        act = [act_index[ng.activation] for ng in ngs]
-    except KeyError as exc:
-        raise ValueError(f"activation {exc.args[0]!r} is not supported") from None
-    return GenomePlan(genome, shape, [ng.bias for ng in ngs], [ng.response for ng in ngs], act,
-                      [enabled[j].weight for j in shape.in_sel],
-                      [enabled[j].weight for j in shape.node_sel],
-                      len(nodes) - len(output_keys), len(enabled))
+    return GenomePlan(genome, shape, [nodes[n] for n in shape.order],
+                      len(nodes) - len(output_keys), len(keys))
 
 
 class CompileCache:
