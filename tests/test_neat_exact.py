@@ -104,3 +104,22 @@ def test_500_inputs_compile_and_forward_are_bit_identical(start):
     _assert_same_arrays(stacked.net, ref)
     x = x_rng.uniform(-1, 1, size=(stacked.n_individuals, 1, 500))
     assert stacked(x).tobytes() == forward_ref(ref, x).tobytes()
+
+
+def test_taken_rows_give_the_stacks_bits(cartpole_runs):
+    """Rows taken from a stack (before or after it has run, taken twice) give the bits the
+    stack gives them, for any number of episodes."""
+    gc = cartpole_runs[0][0].genome_config
+    stacked = concat_controllers([compile_population(run[-1], gc) for _, run in cartpole_runs])
+    rng = np.random.default_rng(8)
+    rows = np.flatnonzero(rng.random(stacked.n_individuals) < 0.6)
+    sub = np.flatnonzero(rng.random(len(rows)) < 0.5)
+    for n_ep in (1, 3):
+        x = rng.normal(size=(stacked.n_individuals, n_ep, 4))
+        fresh = concat_controllers([compile_population(run[-1], gc) for _, run in cartpole_runs])
+        before = fresh.take(rows)  # no plan yet: built from the taken arrays
+        want = stacked(x)
+        after = stacked.take(rows)
+        assert after(x[rows]).tobytes() == want[rows].tobytes()
+        assert before(x[rows]).tobytes() == want[rows].tobytes()
+        assert after.take(sub)(x[rows][sub]).tobytes() == want[rows][sub].tobytes()
