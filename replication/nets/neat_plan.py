@@ -120,24 +120,37 @@ class GenomePlan(NamedTuple):
     n_connections: int  # enabled connections (``shape.in_sel`` / ``node_sel`` index them)
 
 
-#: (input keys, output keys) -> enabled connection keys -> Shape; shared by every compilation
-#: (a Shape is a pure function of its keys), bounded by ``SHAPES_MAX`` per (inputs, outputs)
-_SHAPES: dict[tuple, dict[tuple, Shape]] = {}
-SHAPES_MAX = 20000
+class ShapeCache(dict):
+    """Enabled connection keys -> :class:`Shape`, with the number of keys its shapes hold
+    (``n_keys``: a 500-input genome's shape holds ~10^3 entries, a CartPole one's ~10)."""
+
+    n_keys: int = 0
+
+    def add(self, keys: tuple, shape: Shape) -> None:
+        """Cache ``shape`` under ``keys``."""
+        self[keys] = shape
+        self.n_keys += len(keys) + 1
 
 
-def shapes_for(input_keys: Sequence, output_keys: Sequence) -> dict[tuple, Shape]:
-    """The shared shape cache of genomes with these input and output keys (oldest half
-    dropped once it holds ``SHAPES_MAX``)."""
-    shapes = _SHAPES.setdefault((tuple(input_keys), tuple(output_keys)), {})
-    if len(shapes) >= SHAPES_MAX:
-        for key in list(islice(shapes, len(shapes) // 2)):
+#: (input keys, output keys) -> ShapeCache, shared by every compilation (a Shape is a pure
+#: function of its keys); each bounded to ``SHAPES_MAX_KEYS`` keys (some tens of MB)
+_SHAPES: dict[tuple, ShapeCache] = {}
+SHAPES_MAX_KEYS = 500_000
+
+
+def shapes_for(input_keys: Sequence, output_keys: Sequence) -> ShapeCache:
+    """The shared shape cache of genomes with these input and output keys (its older half
+    dropped once it holds ``SHAPES_MAX_KEYS`` keys)."""
+    shapes = _SHAPES.setdefault((tuple(input_keys), tuple(output_keys)), ShapeCache())
+    if shapes.n_keys >= SHAPES_MAX_KEYS:
+        for key in list(islice(shapes, len(shapes) // 2 + 1)):
             del shapes[key]
+        shapes.n_keys = sum(len(key) + 1 for key in shapes)
     return shapes
 
 
 def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
-                shapes: dict | None = None) -> GenomePlan:
+                shapes: ShapeCache | None = None) -> GenomePlan:
     """The slots, layers and connections of one genome, as ``compile_population`` lays them out.
 
     The same steps as the loop of the former ``compile_population`` (which called
@@ -149,7 +162,7 @@ def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
     if shape is None:
         shape = make_shape(keys, input_set, in_index, output_keys)
         if shapes is not None:
-            shapes[keys] = shape
+            shapes.add(keys, shape)
     nodes = genome.nodes
     return GenomePlan(genome, shape, [nodes[n] for n in shape.order],
                       len(nodes) - len(output_keys), len(keys))
