@@ -34,6 +34,8 @@ X_THRESHOLD = 2.4
 MAX_STEPS = 500
 COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only) ...
 COMPACT_BELOW = 0.85  # ... dropped once at most this fraction of the rows has an episode left
+# (0.5 until dropping rows became cheap, FlatPlan.take; 0.75-0.92 measured alike; rows are
+# independent, so neither constant changes any result)
 N_OBS = 4
 
 
