@@ -6,6 +6,9 @@ forward pass per call: node ``m`` of genome ``p`` is a slot, its inputs are the 
 ``w_in[p, m]`` (from the input pins) and ``w_node[p, m]`` (from other slots), and slots are
 evaluated in topological depth steps (the layers of ``neat.graphs.feed_forward_layers``), so a
 pass costs ``depth`` batched matrix products instead of ``nodes x links`` Python operations.
+The pass runs on a flat plan of the population (``replication.nets.neat_forward``); the
+genomes' slots and links come from ``replication.nets.neat_plan``, whose topology part is
+cached by enabled connection keys (most genomes of a population share theirs).
 
 The semantics are neat-python 2.0's, checked against ``FeedForwardNetwork.activate`` in
 ``tests/test_neat_compile.py``: only enabled connections, only nodes required for an output,
@@ -16,11 +19,13 @@ node value ``act(bias + response * sum(w * x))`` with neat-python's own activati
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import chain
 from typing import Callable, Sequence
 
 import numpy as np
 
-from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome
+from replication.nets.neat_forward import FlatPlan
+from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome, shapes_for
 
 
 def _tanh(z: np.ndarray) -> np.ndarray:
@@ -96,67 +101,25 @@ class CompiledPopulation:
     def forward(self, x: np.ndarray) -> np.ndarray:
         """Outputs ``(P, E, n_outputs)`` of every genome for inputs ``x`` of shape (P, E, n_in).
 
-        The population is one flat graph: a gather, a multiply and a ``bincount`` sum the
-        incoming links of every node at once; depth steps then fill the nodes layer by layer.
-        The cost grows with the number of links, not with P x slots x slots.
+        The population is one flat graph (``replication.nets.neat_forward``): a gather, a
+        multiply and a ``bincount`` sum the incoming links of every node at once; depth steps
+        then fill the nodes layer by layer. The cost grows with the number of links, not with
+        P x slots x slots. ``x`` may be a transposed view of an (n_in, P, E) array (what the
+        CartPole simulator passes): it is read in place.
         """
         x = np.asarray(x, dtype=np.float64)
         if x.ndim != 3 or x.shape[0] != self.n_individuals or x.shape[2] != self.n_inputs:
             raise ValueError(
                 f"inputs must have shape (P={self.n_individuals}, E, {self.n_inputs}), got {x.shape}"
             )
-        plan = self._plan(x.shape[1])
-        xf = np.ascontiguousarray(x).reshape(-1)
-        from_inputs = np.bincount(plan["in_dst"], weights=plan["in_w"] * xf[plan["in_src"]],
-                                  minlength=plan["size"])
-        values = np.zeros(plan["size"])
-        for rows, src, dst, w, bias, resp, groups in plan["depths"]:
-            s = from_inputs[rows]
-            if len(w):
-                s = s + np.bincount(dst, weights=w * values[src], minlength=len(rows))
-            z = bias + resp * s
-            if len(groups) == 1:
-                values[rows] = ACTIVATIONS[groups[0][0]](z)
-            else:
-                for name, sel in groups:
-                    values[rows[sel]] = ACTIVATIONS[name](z[sel])
-        return values[plan["out"]]
+        return self._plan(x.shape[1]).forward(x)
 
-    def _plan(self, n_episodes: int) -> dict:
-        """Index arrays of the flat graph for ``n_episodes`` episodes (built once, cached)."""
+    def _plan(self, n_episodes: int) -> FlatPlan:
+        """The flat graph for ``n_episodes`` episodes (built once, cached)."""
         cache = self.__dict__.setdefault("_plans", {})
-        if n_episodes in cache:
-            return cache[n_episodes]
-        n_pop, n_slots = self.bias.shape
-        ep = np.arange(n_episodes)
-
-        def flat(p, m, width):  # index of (genome p, episode e, slot/input m), all episodes
-            return (((p[:, None] * n_episodes + ep) * width) + m[:, None]).reshape(-1)
-
-        p, m, i = np.nonzero(self.w_in)
-        plan = {"size": n_pop * n_episodes * n_slots, "in_src": flat(p, i, self.n_inputs),
-                "in_dst": flat(p, m, n_slots), "in_w": np.repeat(self.w_in[p, m, i], n_episodes)}
-        pn, mn, kn = np.nonzero(self.w_node)
-        depths = []
-        for d in range(int(self.depth.max()) + 1):
-            dp, dm = np.nonzero(self.depth == d)
-            rows = flat(dp, dm, n_slots)
-            order = np.argsort(rows)
-            rows = rows[order]
-            into = self.depth[pn, mn] == d
-            dst = np.searchsorted(rows, flat(pn[into], mn[into], n_slots))
-            src = flat(pn[into], kn[into], n_slots)
-            w = np.repeat(self.w_node[pn[into], mn[into], kn[into]], n_episodes)
-            bias = np.repeat(self.bias[dp, dm], n_episodes)[order]
-            resp = np.repeat(self.response[dp, dm], n_episodes)[order]
-            acts = np.repeat(self.act[dp, dm], n_episodes)[order]
-            groups = [(_ACT_NAMES[a], np.flatnonzero(acts == a)) for a in np.unique(acts)]
-            depths.append((rows, src, dst, w, bias, resp, groups))
-        plan["depths"] = depths
-        po = np.repeat(np.arange(n_pop), self.n_outputs)
-        plan["out"] = flat(po, self.out_slot.reshape(-1), n_slots).reshape(
-            n_pop, self.n_outputs, n_episodes).transpose(0, 2, 1)
-        cache[n_episodes] = plan
+        plan = cache.get(n_episodes)
+        if plan is None:
+            plan = cache[n_episodes] = FlatPlan(self, n_episodes, ACTIVATIONS, _ACT_NAMES)
         return plan
 
 
@@ -175,46 +138,70 @@ def compile_population(genomes: Sequence, genome_config,
     input_set = set(input_keys)
 
     act_index = {name: k for k, name in enumerate(_ACT_NAMES)}
+    shapes = shapes_for(input_keys, output_keys)  # genomes sharing a topology share these
 
     def make(genome) -> GenomePlan:
-        return plan_genome(genome, input_set, in_index, output_keys, act_index)
+        return plan_genome(genome, input_set, in_index, output_keys, shapes)
 
     plans = [make(g) if cache is None else cache.get(g, make) for g in genomes]
     if cache is not None:
         cache.keep(genomes)
-    n_pop = len(plans)
-    n_slots = max([len(pl.order) for pl in plans] + [len(output_keys)])
-    w_in = np.zeros((n_pop, n_slots, len(input_keys)))
+    n_pop, n_in, n_out = len(plans), len(input_keys), len(output_keys)
+    n_nodes = [len(pl.nodes) for pl in plans]
+    n_slots = max(n_nodes + [n_out])
+    w_in = np.zeros((n_pop, n_slots, n_in))
     w_node = np.zeros((n_pop, n_slots, n_slots))
     bias = np.zeros((n_pop, n_slots))
     response = np.ones((n_pop, n_slots))
     act = np.zeros((n_pop, n_slots), dtype=np.int64)
     depth_arr = np.full((n_pop, n_slots), -1, dtype=np.int64)
-    input_used = np.zeros((n_pop, len(input_keys)), dtype=bool)
+    input_used = np.zeros((n_pop, n_in), dtype=bool)
+    genome_rows = np.arange(n_pop)
 
-    def rows(lengths: list[int]) -> np.ndarray:
-        return np.repeat(np.arange(n_pop), lengths)
+    def flat(lists, dtype) -> np.ndarray:
+        """The lists one after another, as one array."""
+        return np.fromiter(chain.from_iterable(lists), dtype)
 
-    n_nodes = [len(pl.order) for pl in plans]
-    p, m = rows(n_nodes), np.concatenate([np.arange(k) for k in n_nodes] + [np.zeros(0, int)])
-    bias[p, m] = [v for pl in plans for v in pl.bias]
-    response[p, m] = [v for pl in plans for v in pl.response]
-    act[p, m] = [v for pl in plans for v in pl.act]
-    depth_arr[p, m] = [v for pl in plans for v in pl.depth]
-    p = rows([len(pl.in_w) for pl in plans])
-    m = np.array([v for pl in plans for v in pl.in_slot], dtype=np.int64)
-    i = np.array([v for pl in plans for v in pl.in_pin], dtype=np.int64)
-    w_in[p, m, i] = np.array([v for pl in plans for v in pl.in_w], dtype=np.float64) + 0.0
-    input_used[p, i] = True
-    p = rows([len(pl.node_w) for pl in plans])
-    m = np.array([v for pl in plans for v in pl.node_slot], dtype=np.int64)
-    k = np.array([v for pl in plans for v in pl.node_src], dtype=np.int64)
-    np.add.at(w_node, (p, m, k), np.array([v for pl in plans for v in pl.node_w], dtype=np.float64))
-    out_slot = np.array([pl.out_slot for pl in plans], dtype=np.int64).reshape(n_pop, len(output_keys))
-    n_hidden = np.array([pl.n_hidden for pl in plans], dtype=np.int64)
+    # node values, every genome's slots in order (the genes' values, read once per population)
+    ngs = list(chain.from_iterable([pl.nodes for pl in plans]))
+    names = {ng.activation for ng in ngs}
+    if {ng.aggregation for ng in ngs} - {"sum"} or names - act_index.keys():
+        for ng in ngs:  # the first offending node, as a genome-by-genome check finds it
+            if ng.aggregation != "sum":
+                raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
+            if ng.activation not in act_index:
+                raise ValueError(f"activation {ng.activation!r} is not supported")
+    counts = np.array(n_nodes, dtype=np.int64)
+    ends = np.cumsum(counts)
+    at = np.repeat(genome_rows * n_slots - (ends - counts), counts) + np.arange(len(ngs))
+    bias.reshape(-1)[at] = [ng.bias for ng in ngs]
+    response.reshape(-1)[at] = [ng.response for ng in ngs]
+    act.reshape(-1)[at] = (act_index[next(iter(names))] if len(names) == 1 else
+                           [act_index[ng.activation] for ng in ngs])
+    depth_arr.reshape(-1)[at] = flat([pl.shape.depth for pl in plans], np.int64)
+    # connections: every enabled connection's weight in genome order, then picked per shape
+    weights = np.array([cg.weight for pl in plans for cg in pl.genome.connections.values()
+                        if cg.enabled], dtype=np.float64)
     n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
+    first = np.cumsum(n_conn) - n_conn
+    lens = [len(pl.shape.in_sel) for pl in plans]
+    p = np.repeat(genome_rows, lens)
+    m = flat([pl.shape.in_slot for pl in plans], np.int64)
+    i = flat([pl.shape.in_pin for pl in plans], np.int64)
+    sel = flat([pl.shape.in_sel for pl in plans], np.int64) + np.repeat(first, lens)
+    w_in.reshape(-1)[(p * n_slots + m) * n_in + i] = weights[sel] + 0.0
+    input_used.reshape(-1)[p * n_in + i] = True
+    lens = [len(pl.shape.node_sel) for pl in plans]
+    p = np.repeat(genome_rows, lens)
+    m = flat([pl.shape.node_slot for pl in plans], np.int64)
+    k = flat([pl.shape.node_src for pl in plans], np.int64)
+    sel = flat([pl.shape.node_sel for pl in plans], np.int64) + np.repeat(first, lens)
+    # keys are unique, so (p, m, k) are: 0.0 + w, as np.add.at onto zeros did (-0.0 -> 0.0)
+    w_node.reshape(-1)[(p * n_slots + m) * n_slots + k] = weights[sel] + 0.0
+    out_slot = flat([pl.shape.out_slot for pl in plans], np.int64).reshape(n_pop, n_out)
+    n_hidden = np.array([pl.n_hidden for pl in plans], dtype=np.int64)
     return CompiledPopulation(
-        n_inputs=len(input_keys), n_outputs=len(output_keys), w_in=w_in, w_node=w_node,
+        n_inputs=n_in, n_outputs=n_out, w_in=w_in, w_node=w_node,
         bias=bias, response=response, act=act, depth=depth_arr, out_slot=out_slot,
         n_hidden=n_hidden, n_connections=n_conn, input_used=input_used,
     )

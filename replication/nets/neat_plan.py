@@ -5,12 +5,17 @@ sorted), and lists its node values and enabled, required connections; ``compile_
 (``replication.nets.neat_compile``) stacks the plans into arrays. :func:`layers` gives the
 same sets as ``feed_forward_layers`` in time linear in the connections, which neat-python
 rescans per layer and per candidate node (at 500 inputs most of the former compile time).
+Everything that depends on the enabled connection keys alone (layers, slot order, where each
+connection goes: a :class:`Shape`) is computed once per distinct key tuple and shared by all
+compilations (:func:`shapes_for`): a population's genomes mostly share a topology, so a
+genome's plan is usually a cache lookup plus reading its node and connection values.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from itertools import islice
+from typing import Callable, NamedTuple, Sequence
 
 
 def layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], set]:
@@ -56,71 +61,111 @@ def layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], se
 
 
 @dataclass(frozen=True)
-class GenomePlan:
-    """One genome's part of a compiled population (the genome held: cached by identity)."""
+class Shape:
+    """What a genome's plan takes from its enabled connection keys alone (in genome order).
 
-    genome: object
-    order: list  # node keys in slot order
-    bias: list
-    response: list
-    act: list
-    depth: list
-    in_slot: list  # per enabled, required input connection: slot, input index, weight
-    in_pin: list
-    in_w: list
-    node_slot: list  # per enabled connection between required nodes: slot, source slot, weight
-    node_src: list
-    node_w: list
-    out_slot: list
-    n_hidden: int
-    n_connections: int
-
-
-def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
-                act_index: dict[str, int]) -> GenomePlan:
-    """The slots, layers and weights of one genome, as ``compile_population`` lays them out.
-
-    The same steps as the loop of the former ``compile_population`` (which called
-    ``feed_forward_layers`` itself); ``act_index`` maps the supported activation names to
-    their index.
+    Genomes of a population mostly share a topology and differ in weights, so this part of
+    :func:`plan_genome` (the layers, the slots, where each connection goes) is computed once
+    per distinct key tuple. ``in_sel`` / ``node_sel`` pick, from the enabled connections in
+    genome order, those from an input pin / from a required node into a slot.
     """
-    connections = [cg.key for cg in genome.connections.values() if cg.enabled]
-    steps, required = layers(input_set, output_keys, connections)
+
+    order: list  # node keys in slot order
+    depth: list
+    out_slot: list
+    in_sel: list
+    in_slot: list
+    in_pin: list
+    node_sel: list
+    node_slot: list
+    node_src: list
+
+
+def make_shape(keys: tuple, input_set: set, in_index: dict, output_keys: list) -> Shape:
+    """The :class:`Shape` of enabled connection keys ``keys`` (the former ``plan_genome`` steps)."""
+    steps, required = layers(input_set, output_keys, list(keys))
     order = [n for layer in steps for n in sorted(layer)]
     depth = {n: d for d, layer in enumerate(steps) for n in layer}
     slot = {n: m for m, n in enumerate(order)}
-    bias, response, act = [], [], []
-    for n in order:
-        ng = genome.nodes[n]
-        if ng.aggregation != "sum":
-            raise ValueError(f"aggregation {ng.aggregation!r} is not supported (only 'sum')")
-        if ng.activation not in act_index:
-            raise ValueError(f"activation {ng.activation!r} is not supported")
-        bias.append(ng.bias)
-        response.append(ng.response)
-        act.append(act_index[ng.activation])
-    in_slot, in_pin, in_w, node_slot, node_src, node_w = [], [], [], [], [], []
-    n_conn = 0
-    for cg in genome.connections.values():
-        if not cg.enabled:
-            continue
-        n_conn += 1
-        i, o = cg.key
+    in_sel, in_slot, in_pin, node_sel, node_slot, node_src = [], [], [], [], [], []
+    for j, (i, o) in enumerate(keys):
         m = slot.get(o)
         if m is None:
             continue
         k = in_index.get(i)
         if k is not None:
+            in_sel.append(j)
             in_slot.append(m)
             in_pin.append(k)
-            in_w.append(cg.weight)
         elif i in required:
+            node_sel.append(j)
             node_slot.append(m)
             node_src.append(slot[i])
-            node_w.append(cg.weight)
-    return GenomePlan(genome, order, bias, response, act, [depth[n] for n in order], in_slot,
-                       in_pin, in_w, node_slot, node_src, node_w, [slot[k] for k in output_keys],
-                       len(genome.nodes) - len(output_keys), n_conn)
+    return Shape(order, [depth[n] for n in order], [slot[k] for k in output_keys],
+                 in_sel, in_slot, in_pin, node_sel, node_slot, node_src)
+
+
+class GenomePlan(NamedTuple):
+    """One genome's part of a compiled population (the genome held: cached by identity).
+
+    Its shape and its node genes in slot order; the values (bias, response, activation,
+    weights) are read from the genes by ``compile_population`` for the whole population at
+    once. A named tuple, not a frozen dataclass: one is made per genome per generation, and a
+    frozen dataclass's ``__init__`` costs more than the rest of a tiny genome's plan."""
+
+    genome: object
+    shape: Shape
+    nodes: list  # node genes in slot order
+    n_hidden: int
+    n_connections: int  # enabled connections (``shape.in_sel`` / ``node_sel`` index them)
+
+
+class ShapeCache(dict):
+    """Enabled connection keys -> :class:`Shape`, with the number of keys its shapes hold
+    (``n_keys``: a 500-input genome's shape holds ~10^3 entries, a CartPole one's ~10)."""
+
+    n_keys: int = 0
+
+    def add(self, keys: tuple, shape: Shape) -> None:
+        """Cache ``shape`` under ``keys``."""
+        self[keys] = shape
+        self.n_keys += len(keys) + 1
+
+
+#: (input keys, output keys) -> ShapeCache, shared by every compilation (a Shape is a pure
+#: function of its keys); each bounded to ``SHAPES_MAX_KEYS`` keys (some tens of MB)
+_SHAPES: dict[tuple, ShapeCache] = {}
+SHAPES_MAX_KEYS = 500_000
+
+
+def shapes_for(input_keys: Sequence, output_keys: Sequence) -> ShapeCache:
+    """The shared shape cache of genomes with these input and output keys (its older half
+    dropped once it holds ``SHAPES_MAX_KEYS`` keys)."""
+    shapes = _SHAPES.setdefault((tuple(input_keys), tuple(output_keys)), ShapeCache())
+    if shapes.n_keys >= SHAPES_MAX_KEYS:
+        for key in list(islice(shapes, len(shapes) // 2 + 1)):
+            del shapes[key]
+        shapes.n_keys = sum(len(key) + 1 for key in shapes)
+    return shapes
+
+
+def plan_genome(genome, input_set: set, in_index: dict, output_keys: list,
+                shapes: ShapeCache | None = None) -> GenomePlan:
+    """The slots, layers and connections of one genome, as ``compile_population`` lays them out.
+
+    The same steps as the loop of the former ``compile_population`` (which called
+    ``feed_forward_layers`` itself); ``shapes`` (enabled connection keys -> :class:`Shape`)
+    is filled and reused.
+    """
+    keys = tuple([k for k, cg in genome.connections.items() if cg.enabled])
+    shape = None if shapes is None else shapes.get(keys)
+    if shape is None:
+        shape = make_shape(keys, input_set, in_index, output_keys)
+        if shapes is not None:
+            shapes.add(keys, shape)
+    nodes = genome.nodes
+    return GenomePlan(genome, shape, [nodes[n] for n in shape.order],
+                      len(nodes) - len(output_keys), len(keys))
 
 
 class CompileCache:
@@ -128,8 +173,9 @@ class CompileCache:
 
     A plan is reused for the same genome object; the owner promises that genomes are not
     changed after they are first compiled (neat-python never changes a genome once
-    reproduction has made it; elites are carried over as the same objects). ``keep`` drops
-    the plans of genomes not compiled in the last call.
+    reproduction has made it; elites are carried over as the same objects). ``keep``
+    drops the plans of genomes not compiled in the last call. (Shapes are shared by all
+    compilations, see :func:`shapes_for`.)
     """
 
     def __init__(self) -> None:
