@@ -202,16 +202,11 @@ def test_dropping_finished_individuals_changes_no_episode_of_a_deterministic_sch
 
 def test_random_extras_are_drawn_for_the_kept_individuals_only() -> None:
     scheme = make_input_scheme("random", N_OBS, 50, np.random.default_rng(0))
-    net = _SumNet(P, 1)
-    from replication.tasks.inputs import RowInputPipeline
-
-    pipe = RowInputPipeline(scheme, net)
-    pipe.reset(E, np.random.default_rng(3))
+    scheme.reset((P, E), np.random.default_rng(3))
     obs = _obs_sequence()[0]
-    pipe(obs)
+    scheme(obs)
     rows = np.array([0, 2])
-    part = RowInputPipeline(pipe.scheme.take(rows), net)  # _SumNet has no take: the scheme's
-    after = part.scheme(obs[rows])
+    after = scheme.take(rows)(obs[rows])
     ref = np.random.default_rng(3)
     ref.uniform(-1.0, 1.0, size=(P, E, 46))  # the first step: every row
     assert after.shape == (2, E, 50)

@@ -32,10 +32,11 @@ TAU = 0.02
 THETA_THRESHOLD = 12 * 2 * math.pi / 360
 X_THRESHOLD = 2.4
 MAX_STEPS = 500
-COMPACT_EVERY = 10  # steps between checks for rows to drop (stacked populations only) ...
+COMPACT_EVERY = 10  # steps between checks for rows to drop (controllers with ``take``) ...
 COMPACT_BELOW = 0.85  # ... dropped once at most this fraction of the rows has an episode left
 # (0.5 until dropping rows became cheap, FlatPlan.take; 0.75-0.92 measured alike; rows are
-# independent, so neither constant changes any result)
+# independent, so neither constant changes the result of a controller without random draws;
+# an input scheme with random extras draws them for the rows kept, ``tasks/inputs.py``)
 N_OBS = 4
 
 
@@ -117,9 +118,10 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
     A finished episode keeps being integrated (cheaper than freezing it) but earns nothing.
     Every operation is elementwise per (individual, episode), so a row's terms do not depend
     on the other rows of the batch (what :func:`evaluate_many` relies on). A controller with
-    ``take(rows)`` (a stack of populations, ``replication.nets.concat``) is compacted: every
-    ``COMPACT_EVERY`` steps, once at most ``COMPACT_BELOW`` of its rows have an episode left,
-    only those go on (a stack is many populations: most of its rows die long before the last).
+    ``take(rows)`` (a stack of populations, ``replication.nets.concat``; a NEAT population
+    behind an input scheme, ``tasks/inputs.py``) is compacted: every ``COMPACT_EVERY`` steps,
+    once at most ``COMPACT_BELOW`` of its rows have an episode left, only those go on (most
+    rows die long before the last).
     The network sees the observation as a (P, E, 4) view of a pins-first array, which
     ``CompiledPopulation.forward`` reads without a copy.
     """

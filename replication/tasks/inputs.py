@@ -238,12 +238,16 @@ class RowInputPipeline(InputPipeline):
     """An :class:`InputPipeline` that can drop individuals (``take``) mid-episode, so a task
     stops simulating (and drawing random extras for) individuals whose episodes are over."""
 
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.network(self.scheme(obs))
+
     def take(self, rows: np.ndarray) -> "RowInputPipeline":
-        """The individuals ``rows`` only: the scheme's state and the networks of those rows."""
-        from replication.nets.concat import take_compiled
+        """The individuals ``rows`` only: the scheme's state and the networks of those rows
+        (a compiled population's rows through its flat plan, ``replication.nets.concat``)."""
+        from replication.nets.concat import StackedPopulation
 
         net = self.network
-        net = net.take(rows) if hasattr(net, "take") else take_compiled(net, rows)
+        net = net.take(rows) if hasattr(net, "take") else StackedPopulation(net).take(rows)
         return RowInputPipeline(self.scheme.take(rows), net)
 
 
