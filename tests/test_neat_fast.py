@@ -103,15 +103,60 @@ def test_500_inputs_many_species_and_hidden_nodes_identical():
     (SCALING_INI, 60),
     (EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini", 6),
 ])
-def test_study_inis_identical_over_many_generations(ini, generations, monkeypatch):
+@pytest.mark.parametrize("path", ["arrays", "small"])
+def test_study_inis_identical_over_many_generations(ini, generations, path, monkeypatch):
     """The studies' INIs unchanged (4 inputs; the A1's 37, few generations: neat-python is slow).
 
-    Small genomes would take neat-python's own ``speciate``; the array path is forced here.
+    ``path``: speciation's distances over arrays (forced) or written out for small genomes
+    (forced; CartPole's genomes take it anyway).
     """
-    monkeypatch.setattr(neat_fast_species, "_MIN_GENES", 0)
+    monkeypatch.setattr(neat_fast_species, "_MIN_GENES", 0 if path == "arrays" else 10**9)
     plain, fast = _pair(ini, None, 5)
     _run_both(plain, fast, generations, _ties)
     assert max(len(g.nodes) for g in fast.ask()) > fast.config.genome_config.num_outputs
+
+
+def _changing(gen, genomes):  # fitness that improves in bursts: species stagnate, some die out
+    rng = np.random.default_rng(2000 + gen)
+    return rng.uniform(0.0, 10.0 + 40.0 * (gen // 25), len(genomes)) * (rng.random(len(genomes)) < 0.9)
+
+
+_NODE_MUTATIONS = {
+    "activation_options": "tanh sigmoid relu", "activation_mutate_rate": 0.2,
+    "aggregation_options": "sum product max", "aggregation_mutate_rate": 0.15,
+    "aggregation_default": "random",
+    "bias_mutate_rate": 0.5, "bias_replace_rate": 0.1, "bias_mutate_power": 2.0,
+    "bias_max_value": 1.5, "bias_min_value": -1.5,
+    "response_mutate_rate": 0.3, "response_replace_rate": 0.1, "response_mutate_power": 0.5,
+    "response_init_stdev": 0.5, "response_init_type": "uniform",
+    "time_constant_mutate_rate": 0.2, "time_constant_replace_rate": 0.05,
+    "time_constant_mutate_power": 0.4, "time_constant_init_stdev": 0.3,
+    "weight_mutate_rate": 0.8, "weight_replace_rate": 0.1, "weight_mutate_power": 0.5,
+    "enabled_mutate_rate": 0.05, "enabled_rate_to_true_add": 0.02,
+    "node_add_prob": 0.3, "conn_add_prob": 0.5, "node_delete_prob": 0.1,
+}
+
+
+@pytest.mark.parametrize("ini,overrides,generations", [
+    (EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", {}, 120),
+    (SCALING_INI, {}, 120),
+    (EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", {"DefaultGenome": _NODE_MUTATIONS}, 60),
+    (EXPERIMENTS / "neat_a1" / "neat-cartpole.ini",
+     {"DefaultGenome": {**_NODE_MUTATIONS, "single_structural_mutation": True},
+      "DefaultSpeciesSet": {"compatibility_threshold": 1.7},
+      "DefaultStagnation": {"max_stagnation": 8}}, 60),
+])
+def test_small_genomes_identical_with_changing_species(ini, overrides, generations):
+    """CartPole-sized genomes (4 inputs) on their own paths (written-out node genes and distances),
+    with species stagnating and being replaced, and every node attribute mutating."""
+    plain, fast = _pair(ini, overrides, 11)
+    assert sum(len(g.connections) for g in fast.ask()) < neat_fast_species._MIN_GENES * 150
+    _run_both(plain, fast, generations, _changing)
+    genomes = fast.ask()
+    assert max(len(g.nodes) for g in genomes) > fast.config.genome_config.num_outputs
+    if overrides:
+        assert len({g.nodes[0].activation for g in genomes}) > 1
+        assert len({n.aggregation for g in genomes for n in g.nodes.values()}) > 1
 
 
 def _structured_genomes(ini, n_genomes, seed, overrides=None):
@@ -160,3 +205,21 @@ def test_compile_cache_gives_the_same_arrays():
     for name in ("w_in", "w_node", "bias", "response", "act", "depth", "out_slot", "n_hidden",
                  "n_connections", "input_used"):
         assert np.array_equal(getattr(cached, name), getattr(fresh, name)), name
+
+
+@pytest.mark.parametrize("overrides", [None, {"DefaultGenome": _NODE_MUTATIONS}])
+def test_small_genome_distance_is_neat_pythons_float(overrides):
+    """``genome_distance`` returns neat-python's ``DefaultGenome.distance``, bit for bit, for
+    every ordered pair (species decisions alone would miss a last-bit difference)."""
+    from replication.algorithms.neat_fast_distance import genome_distance
+
+    gc, genomes = _structured_genomes(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 50, 6,
+                                      overrides)
+    wc, dc = gc.compatibility_weight_coefficient, gc.compatibility_disjoint_coefficient
+    for a in genomes:
+        for b in genomes:
+            expected = a.distance(b, gc)
+            got = genome_distance(a, b, wc, dc)
+            assert type(got) is float and got.hex() == expected.hex(), (a.key, b.key)
+    if overrides:
+        assert len({n.aggregation for g in genomes for n in g.nodes.values()}) > 1

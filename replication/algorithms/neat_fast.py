@@ -10,18 +10,20 @@ spends most of its time on three things per child (profiled with cProfile on
   i is reachable from o over conns"; here the child keeps the set of connection heads and a
   successor list as genes arrive, so an ``i`` that no gene enters (every input pin) is answered
   at once and the rest by a depth-first search.
-* ``BaseGene.crossover`` / ``copy`` and ``BaseGene.mutate`` with ``FloatAttribute`` /
-  ``BoolAttribute.mutate_value`` per connection gene: generic ``getattr``/``setattr`` over the
-  attribute list and config lookups per gene. Here the same operations, in the same order, with
-  the config values read once per generation.
+* ``BaseGene.crossover`` / ``copy`` and ``BaseGene.mutate`` per gene, connection and node:
+  generic ``getattr``/``setattr`` over the attribute list and config lookups per gene. Here the
+  same operations, in the same order, with the config values read once per generation
+  (``neat_fast_mutate``). At CartPole's size (~8 connection and ~3 node genes) these dominate.
+* ``configure_crossover`` rebuilds each parent's ``{innovation: gene}`` dict and key set for
+  every child; here once per parent and generation (see :func:`_innovations`).
 
 Every draw is still a draw of Python's global ``random`` (``random.random``, ``random.gauss``,
-the functions neat-python binds), in neat-python's order; structural mutations and node genes
-(a handful per genome) still run neat-python's own methods. The genomes are plain
-``neat.DefaultGenome`` objects whose gene objects carry the same attributes in the same order.
-The shortcuts apply only to ``DefaultGenome`` with neat-python's default gene classes and
-attribute lists; anything else falls back to neat-python's methods. ``tests/test_neat_fast.py``
-runs both side by side and compares the populations gene by gene.
+``random.choice``, the functions neat-python binds), in neat-python's order; structural
+mutations still run neat-python's own methods. The genomes are plain ``neat.DefaultGenome``
+objects whose gene objects carry the same attributes in the same order. The shortcuts apply
+only to ``DefaultGenome`` with neat-python's default gene classes and attribute lists (see
+:func:`supports`); anything else falls back to neat-python's methods.
+``tests/test_neat_fast.py`` runs both side by side and compares the populations gene by gene.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from neat.genes import DefaultConnectionGene, DefaultNodeGene
 from neat.math_util import mean
 
 from replication.algorithms.neat_config import SpawnFixReproduction
+from replication.algorithms.neat_fast_mutate import Rates, mutate_genes, nodes_supported
 
 _new = object.__new__
 
@@ -47,7 +50,8 @@ def supports(genome_type: type, genome_config: Any) -> bool:
             and genome_config.node_gene_type is DefaultNodeGene
             and [a.name for a in DefaultConnectionGene._gene_attributes] == ["weight", "enabled"]
             and type(DefaultConnectionGene._gene_attributes[0]) is neat.attributes.FloatAttribute
-            and type(DefaultConnectionGene._gene_attributes[1]) is neat.attributes.BoolAttribute)
+            and type(DefaultConnectionGene._gene_attributes[1]) is neat.attributes.BoolAttribute
+            and nodes_supported())
 
 
 def _reaches(conns: dict, succ: dict | None, start: Any, target: Any) -> tuple[bool, dict]:
@@ -71,23 +75,46 @@ def _reaches(conns: dict, succ: dict | None, start: Any, target: Any) -> tuple[b
     return False, succ
 
 
+def _innovations(genome: neat.DefaultGenome, cache: dict | None) -> tuple[dict, set]:
+    """``{innovation: gene}`` of a parent and ``set`` of its keys, as neat-python builds them.
+
+    A parent is drawn for many children of one generation and never changes; ``cache`` (by
+    ``id``, for one ``reproduce`` call) builds both once. A set built from the same keys in the
+    same order has the same table, so ``set1 | set2`` iterates as neat-python's does.
+    """
+    if cache is not None:
+        entry = cache.get(id(genome))
+        if entry is not None and entry[0] is genome:
+            return entry[1], entry[2]
+    inn = {cg.innovation: cg for cg in genome.connections.values()}
+    keys = set(inn.keys())
+    if cache is not None:
+        cache[id(genome)] = genome, inn, keys  # the genome held: its id stays its own
+    return inn, keys
+
+
 def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
-                        genome2: neat.DefaultGenome, config: Any) -> None:
+                        genome2: neat.DefaultGenome, config: Any, cache: dict | None = None) -> None:
     """``DefaultGenome.configure_crossover`` of neat-python 2.0 with an incremental cycle check.
 
     Same gene order (the iteration order of the same set of innovation numbers, built the same
     way), the same draws (two per matching gene for weight and enabled, a third for the 75 %
     disable rule when a parent's gene is disabled), genes rejected by the cycle check after
     their draws, as there. ``creates_cycle(list(conns), (i, o))`` is ``i == o`` or ``i``
-    reachable from ``o``; an ``i`` that no gene so far enters (every input pin) is not.
+    reachable from ``o``; an ``i`` that no gene so far enters (every input pin) is not. Node
+    genes are ``BaseGene.copy`` / ``crossover`` written out: one draw per attribute, in
+    ``DefaultNodeGene._gene_attributes`` order (bias, response, activation, aggregation,
+    time_constant), set on a bare object in that order.
     """
     if genome1.fitness > genome2.fitness:
         parent1, parent2 = genome1, genome2
     else:
         parent1, parent2 = genome2, genome1
-    inn1 = {cg.innovation: cg for cg in parent1.connections.values()}
-    inn2 = {cg.innovation: cg for cg in parent2.connections.values()}
-    all_innovations = set(inn1.keys()) | set(inn2.keys())
+    inn1, set1 = _innovations(parent1, cache)
+    inn2, set2 = _innovations(parent2, cache)
+    if set2 is set1:  # ``s | s`` skips the merge whose up-front resize neat-python's two sets get
+        set2 = set(inn2.keys())
+    all_innovations = set1 | set2
     rnd, cls = random.random, config.connection_gene_type
     get1, get2 = inn1.get, inn2.get
     conns, check = child.connections, config.feed_forward
@@ -129,10 +156,24 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
                 succ.setdefault(i, []).append(o)
         conns[key] = new
         heads_add(key[1])
-    nodes2 = parent2.nodes
+    nodes, nodes2, ncls = child.nodes, parent2.nodes, config.node_gene_type
     for key, ng1 in parent1.nodes.items():
         ng2 = nodes2.get(key)
-        child.nodes[key] = ng1.copy() if ng2 is None else ng1.crossover(ng2)
+        new = _new(ncls)
+        new.key = key
+        if ng2 is None:
+            new.bias = ng1.bias
+            new.response = ng1.response
+            new.activation = ng1.activation
+            new.aggregation = ng1.aggregation
+            new.time_constant = ng1.time_constant
+        else:
+            new.bias = ng1.bias if rnd() > 0.5 else ng2.bias
+            new.response = ng1.response if rnd() > 0.5 else ng2.response
+            new.activation = ng1.activation if rnd() > 0.5 else ng2.activation
+            new.aggregation = ng1.aggregation if rnd() > 0.5 else ng2.aggregation
+            new.time_constant = ng1.time_constant if rnd() > 0.5 else ng2.time_constant
+        nodes[key] = new
 
 
 def _mutate_structure(child: neat.DefaultGenome, config: Any) -> None:
@@ -162,81 +203,11 @@ def _mutate_structure(child: neat.DefaultGenome, config: Any) -> None:
             child.mutate_delete_connection()
 
 
-def _inline_gauss_matches() -> bool:
-    """Whether this Python's ``random.gauss`` is the Box-Muller pair that :func:`mutate` inlines."""
-    ref, own = random.Random(20261212), random.Random(20261212)
-    for k in range(7):
-        expected = ref.gauss(0.1 * k, 0.5)
-        z = own.gauss_next
-        if z is None:
-            x2pi = own.random() * _TWOPI
-            g2rad = math.sqrt(-2.0 * math.log(1.0 - own.random()))
-            z, own.gauss_next = math.cos(x2pi) * g2rad, math.sin(x2pi) * g2rad
-        else:
-            own.gauss_next = None
-        if 0.1 * k + z * 0.5 != expected or own.getstate() != ref.getstate():
-            return False
-    return True
-
-
-_TWOPI = 2.0 * math.pi
-_INLINE_GAUSS = _inline_gauss_matches()
-
-
-def mutate(child: neat.DefaultGenome, config: Any) -> None:
-    """``DefaultGenome.mutate``: structure, then every connection gene, then every node gene.
-
-    A connection gene's mutation is ``FloatAttribute.mutate_value`` for the weight and
-    ``BoolAttribute.mutate_value`` for enabled, written out with the config values read once;
-    ``random.gauss(0, power)`` is inlined (Python's Box-Muller with its cached second value in
-    ``gauss_next``, checked against ``random.gauss`` at import; otherwise it is called).
-    """
+def mutate(child: neat.DefaultGenome, config: Any, rates: Rates | None = None) -> None:
+    """``DefaultGenome.mutate``: structure (neat-python's operators), then every gene written out
+    (:func:`~replication.algorithms.neat_fast_mutate.mutate_genes`)."""
     _mutate_structure(child, config)
-    if not _INLINE_GAUSS:
-        for cg in child.connections.values():
-            cg.mutate(config)
-        for ng in child.nodes.values():
-            ng.mutate(config)
-        return
-    weight_attr = DefaultConnectionGene._gene_attributes[0]
-    mr, rr = config.weight_mutate_rate, config.weight_replace_rate
-    mp, lo, hi = config.weight_mutate_power, config.weight_min_value, config.weight_max_value
-    replace_below = rr + mr
-    emr = config.enabled_mutate_rate
-    rate_if_true = emr + config.enabled_rate_to_false_add
-    rate_if_false = emr + config.enabled_rate_to_true_add
-    rnd = random.random
-    state = rnd.__self__  # the instance behind the module functions neat-python calls
-    sqrt, log, cos, sin = math.sqrt, math.log, math.cos, math.sin
-    gnext = state.gauss_next
-    for cg in child.connections.values():
-        r = rnd()
-        if r < mr:
-            z = gnext
-            if z is None:
-                x2pi = rnd() * _TWOPI
-                g2rad = sqrt(-2.0 * log(1.0 - rnd()))
-                z = cos(x2pi) * g2rad
-                gnext = sin(x2pi) * g2rad
-            else:
-                gnext = None
-            v = cg.weight + (0.0 + z * mp)
-            if hi < v:  # max(min(v, hi), lo), as FloatAttribute.clamp
-                v = hi
-            if lo > v:
-                v = lo
-            cg.weight = v
-        elif r < replace_below:
-            state.gauss_next = gnext
-            cg.weight = weight_attr.init_value(config)
-            gnext = state.gauss_next
-        rate = rate_if_true if cg.enabled else rate_if_false
-        if rate > 0:
-            if rnd() < rate:
-                cg.enabled = rnd() < 0.5
-    state.gauss_next = gnext
-    for ng in child.nodes.values():
-        ng.mutate(config)
+    mutate_genes(child, config, Rates(config) if rates is None else rates)
 
 
 class FastReproduction(SpawnFixReproduction):
@@ -279,6 +250,8 @@ class FastReproduction(SpawnFixReproduction):
 
         gc = config.genome_config
         fast = supports(config.genome_type, gc)
+        if fast:
+            rates, parents = Rates(gc), {}
         new_population = {}
         species.species = {}
         for spawn, s in zip(spawn_amounts, remaining_species):
@@ -304,8 +277,9 @@ class FastReproduction(SpawnFixReproduction):
                 gid = next(self.genome_indexer)
                 child = config.genome_type(gid)
                 if fast:
-                    configure_crossover(child, parent1, parent2, gc)
-                    mutate(child, gc)
+                    configure_crossover(child, parent1, parent2, gc, parents)
+                    _mutate_structure(child, gc)
+                    mutate_genes(child, gc, rates)
                 else:
                     child.configure_crossover(parent1, parent2, gc)
                     child.mutate(gc)

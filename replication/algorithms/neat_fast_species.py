@@ -14,6 +14,12 @@ coefficient), and they are summed sequentially in ``self``'s gene order with ``n
 (strictly sequential, unlike ``np.sum``'s pairwise summation); absent genes add ``+0.0``, which
 changes no sum (a trailing ``+ 0.0`` turns a ``-0.0`` into Python's ``0.0``). The results are
 the Python floats neat-python computes; ``tests/test_neat_fast.py`` compares whole runs.
+
+Small genomes (CartPole's ~8 connection genes, where the array set-up costs more than it
+saves) get the same ``speciate`` with ``neat_fast_distance.genome_distance``: neat-python's
+distance written out, the same float operations in the same order. The mean and standard
+deviation of the distances, which neat-python computes only for a ``reporters.info`` message,
+are skipped when no reporter is attached.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from neat.math_util import mean, stdev
 from neat.species import Species
 
 from replication.algorithms.neat_fast import supports
+from replication.algorithms.neat_fast_distance import genome_distance
 
 
 _MIN_GENES = 40  # mean connection genes per genome below which neat-python's loop is faster
@@ -125,9 +132,9 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
 
     Gene arrays are cached per genome object between generations (elites and representatives
     recur); neat-python never changes a genome once reproduction has made it. Genome classes
-    other than neat-python's own (see ``neat_fast.supports``), and populations of small genomes
-    (fewer than ``_MIN_GENES`` connection genes on average, where the array set-up costs more
-    than it saves), get neat-python's ``speciate``: the same result either way.
+    other than neat-python's own (see ``neat_fast.supports``) get neat-python's ``speciate``;
+    populations of small genomes (fewer than ``_MIN_GENES`` connection genes on average) the
+    written-out distance. The same result in every case.
     """
 
     def __init__(self, config, reporters) -> None:
@@ -143,30 +150,42 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
         return entry
 
     def speciate(self, config, population, generation):
-        """``DefaultSpeciesSet.speciate`` of neat-python 2.0 with batched distances."""
-        if (not supports(config.genome_type, config.genome_config)
-                or sum(len(g.connections) for g in population.values()) < _MIN_GENES * len(population)):
-            return super().speciate(config, population, generation)  # small genomes: numpy costs more
+        """``DefaultSpeciesSet.speciate`` of neat-python 2.0 with faster, identical distances."""
+        if not supports(config.genome_type, config.genome_config):
+            return super().speciate(config, population, generation)
         assert isinstance(population, dict)
+        gc = config.genome_config
+        distances: dict[tuple, float] = {}
+        if sum(len(g.connections) for g in population.values()) < _MIN_GENES * len(population):
+            wc = gc.compatibility_weight_coefficient
+            dc = gc.compatibility_disjoint_coefficient
+
+            def distance(genome0, genome1) -> float:  # GenomeDistanceCache.__call__
+                g0, g1 = genome0.key, genome1.key
+                d = distances.get((g0, g1))
+                if d is None:
+                    d = distances[g0, g1] = distances[g1, g0] = genome_distance(
+                        genome0, genome1, wc, dc)
+                return d
+        else:
+            order = {gid: n for n, gid in enumerate(sorted(population))}
+            pop = _Population([self._genes(population[gid]) for gid in sorted(population)], gc)
+            rows: dict[int, list[float]] = {}
+
+            def distance(genome0, genome1) -> float:  # GenomeDistanceCache.__call__
+                g0, g1 = genome0.key, genome1.key
+                d = distances.get((g0, g1))
+                if d is None:
+                    row = rows.get(id(genome0))
+                    if row is None:
+                        row = rows[id(genome0)] = pop.distances(self._genes(genome0))
+                    d = row[order[g1]]
+                    distances[g0, g1] = d
+                    distances[g1, g0] = d
+                return d
+
         compatibility_threshold = self.species_set_config.compatibility_threshold
         unspeciated = list(sorted(population.keys()))
-        order = {gid: n for n, gid in enumerate(unspeciated)}
-        pop = _Population([self._genes(population[gid]) for gid in unspeciated], config.genome_config)
-        rows: dict[int, list[float]] = {}
-        distances: dict[tuple, float] = {}
-
-        def distance(genome0, genome1) -> float:  # GenomeDistanceCache.__call__
-            g0, g1 = genome0.key, genome1.key
-            d = distances.get((g0, g1))
-            if d is None:
-                row = rows.get(id(genome0))
-                if row is None:
-                    row = rows[id(genome0)] = pop.distances(self._genes(genome0))
-                d = row[order[g1]]
-                distances[g0, g1] = d
-                distances[g1, g0] = d
-            return d
-
         new_representatives = {}
         new_members = {}
         for sid in sorted(self.species.keys()):
@@ -209,9 +228,10 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
             member_dict = {gid: population[gid] for gid in members}
             s.update(population[rid], member_dict)
 
-        keep = {id(g) for g in population.values()}
-        self._cache = {k: v for k, v in self._cache.items() if k in keep}
-        if len(population) > 1:
+        if self._cache:
+            keep = {id(g) for g in population.values()}
+            self._cache = {k: v for k, v in self._cache.items() if k in keep}
+        if len(population) > 1 and self.reporters.reporters:  # a message nobody would receive
             gdmean = mean(distances.values())
             gdstdev = stdev(distances.values())
             self.reporters.info(
