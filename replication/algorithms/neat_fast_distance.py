@@ -20,16 +20,17 @@ from typing import Any
 def genome_distance(self: Any, other: Any, wc: float, dc: float) -> float:
     """``self.distance(other, config)`` for ``DefaultGenome``s of neat-python's default genes.
 
-    ``wc`` / ``dc`` are the config's compatibility weight / disjoint coefficients.
+    ``wc`` / ``dc`` are the config's compatibility weight / disjoint coefficients. Without
+    connection genes neat-python adds its ``connection_distance = 0.0``: so does this.
     """
-    node_distance = 0.0
-    sn, on = self.nodes, other.nodes
+    sn = self.nodes
+    on = other.nodes
     if sn or on:
-        total, matches = 0.0, 0
-        get = on.get
+        total = 0.0
+        matches = 0
         for k, n1 in sn.items():
-            n2 = get(k)
-            if n2 is not None:
+            if k in on:
+                n2 = on[k]
                 matches += 1
                 d = abs(n1.bias - n2.bias) + abs(n1.response - n2.response)
                 d += abs(n1.time_constant - n2.time_constant)
@@ -38,21 +39,25 @@ def genome_distance(self: Any, other: Any, wc: float, dc: float) -> float:
                 if n1.aggregation != n2.aggregation:
                     d += 1.0
                 total += d * wc
-        ls, lo = len(sn), len(on)
-        node_distance = (total + (dc * ((lo - matches) + (ls - matches)))) / max(ls, lo)
-    connection_distance = 0.0
-    sc, oc = self.connections, other.connections
+        ls = len(sn)
+        lo = len(on)
+        node_distance = (total + (dc * ((lo - matches) + (ls - matches)))) / (lo if lo > ls else ls)
+    else:
+        node_distance = 0.0
+    sc = self.connections
+    oc = other.connections
     if sc or oc:
-        total, matches = 0.0, 0
-        get = oc.get
+        total = 0.0
+        matches = 0
         for k, c1 in sc.items():
-            c2 = get(k)
+            c2 = oc.get(k)
             if c2 is not None:
                 matches += 1
                 d = abs(c1.weight - c2.weight)
                 if c1.enabled != c2.enabled:
                     d += 1.0
                 total += d * wc
-        ls, lo = len(sc), len(oc)
-        connection_distance = (total + (dc * ((lo - matches) + (ls - matches)))) / max(ls, lo)
-    return node_distance + connection_distance
+        ls = len(sc)
+        lo = len(oc)
+        return node_distance + (total + (dc * ((lo - matches) + (ls - matches)))) / (lo if lo > ls else ls)
+    return node_distance + 0.0

@@ -188,28 +188,30 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
         unspeciated = list(sorted(population.keys()))
         new_representatives = {}
         new_members = {}
+        # min(candidates, key=distance) written out: the first of the smallest, as ``min``
         for sid in sorted(self.species.keys()):
-            s = self.species[sid]
-            candidates = []
+            rep = self.species[sid].representative
+            new_rep = None
             for gid in unspeciated:
                 g = population[gid]
-                candidates.append((distance(s.representative, g), g))
-            ignored_rdist, new_rep = min(candidates, key=lambda x: x[0])
+                d = distance(rep, g)
+                if new_rep is None or d < best:
+                    best, new_rep = d, g
+            if new_rep is None:
+                raise ValueError("min() arg is an empty sequence")  # as neat-python's min
             new_rid = new_rep.key
             new_representatives[sid] = new_rid
             new_members[sid] = [new_rid]
             unspeciated.remove(new_rid)
-        while unspeciated:
-            gid = unspeciated.pop(0)
+        for gid in unspeciated:  # neat-python pops them from the front: the same order
             g = population[gid]
-            candidates = []
+            best_sid = None
             for sid, rid in new_representatives.items():
                 d = distance(population[rid], g)
-                if d < compatibility_threshold:
-                    candidates.append((d, sid))
-            if candidates:
-                ignored_sdist, sid = min(candidates, key=lambda x: x[0])
-                new_members[sid].append(gid)
+                if d < compatibility_threshold and (best_sid is None or d < best):
+                    best, best_sid = d, sid
+            if best_sid is not None:
+                new_members[best_sid].append(gid)
             else:
                 sid = next(self.indexer)
                 new_representatives[sid] = gid
