@@ -223,3 +223,37 @@ def test_small_genome_distance_is_neat_pythons_float(overrides):
             assert type(got) is float and got.hex() == expected.hex(), (a.key, b.key)
     if overrides:
         assert len({n.aggregation for g in genomes for n in g.nodes.values()}) > 1
+
+
+def test_crossover_of_cyclic_parents_checks_cycles_as_neat_python():
+    """Parents given a cycle by hand (neat-python never builds one feed-forward): the fast
+    crossover then runs its cycle check and drops the genes neat-python drops."""
+    import random
+
+    from replication.algorithms.neat_fast import _acyclic, configure_crossover
+
+    gc, genomes = _structured_genomes(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 40, 12)
+    dropped = 0
+    for n, (a, b) in enumerate(zip(genomes[::2], genomes[1::2])):
+        assert _acyclic(a.connections)
+        hidden = [k for k in a.nodes if k not in gc.output_keys]
+        a.fitness, b.fitness = float(n % 3), float(n % 2)
+        for g in (a, b):
+            for k in hidden[:2]:  # a back edge output -> hidden closes a cycle when a path exists
+                cg = gc.connection_gene_type((gc.output_keys[0], k), innovation=10**6 + k)
+                cg.weight, cg.enabled = 0.5, True
+                g.connections[cg.key] = cg
+        best = a if a.fitness > b.fitness else b
+        cyclic = not _acyclic(best.connections)
+        children = []
+        for fast in (False, True):
+            random.seed(n)
+            child = neat.DefaultGenome(1000 + n)
+            if fast:
+                configure_crossover(child, a, b, gc, {})
+            else:
+                child.configure_crossover(a, b, gc)
+            children.append((_genes(child.connections), _genes(child.nodes), random.getstate()))
+        assert children[0] == children[1]
+        dropped += cyclic and len(children[1][0]) < len(best.connections)
+    assert dropped > 0

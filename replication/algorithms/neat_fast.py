@@ -15,7 +15,8 @@ spends most of its time on three things per child (profiled with cProfile on
   same operations, in the same order, with the config values read once per generation
   (``neat_fast_mutate``). At CartPole's size (~8 connection and ~3 node genes) these dominate.
 * ``configure_crossover`` rebuilds each parent's ``{innovation: gene}`` dict and key set for
-  every child; here once per parent and generation (see :func:`_innovations`).
+  every child; here once per parent and generation, with whether its keys are acyclic (then
+  no cycle check can fail and none runs; see :func:`configure_crossover`).
 
 Every draw is still a draw of Python's global ``random`` (``random.random``, ``random.gauss``,
 ``random.choice``, the functions neat-python binds), in neat-python's order; structural
@@ -75,22 +76,50 @@ def _reaches(conns: dict, succ: dict | None, start: Any, target: Any) -> tuple[b
     return False, succ
 
 
-def _innovations(genome: neat.DefaultGenome, cache: dict | None) -> tuple[dict, set]:
-    """``{innovation: gene}`` of a parent and ``set`` of its keys, as neat-python builds them.
+def _acyclic(conns: Any) -> bool:
+    """Whether the directed graph of the connection keys ``conns`` has no cycle (Kahn)."""
+    succ: dict = {}
+    indeg: dict = {}
+    for a, b in conns:
+        if a == b:
+            return False
+        succ.setdefault(a, []).append(b)
+        indeg[b] = indeg.get(b, 0) + 1
+    todo = [n for n in succ if n not in indeg]
+    while todo:
+        for b in succ.get(todo.pop(), ()):
+            indeg[b] -= 1
+            if not indeg[b]:
+                todo.append(b)
+    return not any(indeg.values())
 
-    A parent is drawn for many children of one generation and never changes; ``cache`` (by
-    ``id``, for one ``reproduce`` call) builds both once. A set built from the same keys in the
-    same order has the same table, so ``set1 | set2`` iterates as neat-python's does.
+
+class _Parent:
+    """A parent's ``{innovation: gene}`` dict and key ``set``, built as neat-python builds them,
+    and (once asked) whether its connection keys are acyclic."""
+
+    __slots__ = ("genome", "inn", "keys", "dag")
+
+    def __init__(self, genome: neat.DefaultGenome) -> None:
+        self.genome = genome  # held: its id stays its own while cached
+        self.inn = {cg.innovation: cg for cg in genome.connections.values()}
+        self.keys = set(self.inn.keys())
+        self.dag: bool | None = None
+
+
+def _parent(genome: neat.DefaultGenome, cache: dict | None) -> _Parent:
+    """The :class:`_Parent` of ``genome``, from ``cache`` (by ``id``, one ``reproduce`` call).
+
+    A parent is drawn for many children of one generation and never changes. A set built from
+    the same keys in the same order has the same table, so ``set1 | set2`` iterates as
+    neat-python's does.
     """
-    if cache is not None:
-        entry = cache.get(id(genome))
-        if entry is not None and entry[0] is genome:
-            return entry[1], entry[2]
-    inn = {cg.innovation: cg for cg in genome.connections.values()}
-    keys = set(inn.keys())
-    if cache is not None:
-        cache[id(genome)] = genome, inn, keys  # the genome held: its id stays its own
-    return inn, keys
+    if cache is None:
+        return _Parent(genome)
+    entry = cache.get(id(genome))
+    if entry is None or entry.genome is not genome:
+        entry = cache[id(genome)] = _Parent(genome)
+    return entry
 
 
 def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
@@ -101,7 +130,9 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
     way), the same draws (two per matching gene for weight and enabled, a third for the 75 %
     disable rule when a parent's gene is disabled), genes rejected by the cycle check after
     their draws, as there. ``creates_cycle(list(conns), (i, o))`` is ``i == o`` or ``i``
-    reachable from ``o``; an ``i`` that no gene so far enters (every input pin) is not. Node
+    reachable from ``o``; an ``i`` that no gene so far enters (every input pin) is not. Every
+    inherited key is parent1's, so when parent1's keys are acyclic (as every genome neat-python
+    builds feed-forward is) no check can fail and none is run. Node
     genes are ``BaseGene.copy`` / ``crossover`` written out: one draw per attribute, in
     ``DefaultNodeGene._gene_attributes`` order (bias, response, activation, aggregation,
     time_constant), set on a bare object in that order.
@@ -110,14 +141,18 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
         parent1, parent2 = genome1, genome2
     else:
         parent1, parent2 = genome2, genome1
-    inn1, set1 = _innovations(parent1, cache)
-    inn2, set2 = _innovations(parent2, cache)
+    p1, p2 = _parent(parent1, cache), _parent(parent2, cache)
+    set1, set2 = p1.keys, p2.keys
     if set2 is set1:  # ``s | s`` skips the merge whose up-front resize neat-python's two sets get
-        set2 = set(inn2.keys())
+        set2 = set(p2.inn.keys())
     all_innovations = set1 | set2
     rnd, cls = random.random, config.connection_gene_type
-    get1, get2 = inn1.get, inn2.get
+    get1, get2 = p1.inn.get, p2.inn.get
     conns, check = child.connections, config.feed_forward
+    if check:
+        if p1.dag is None:
+            p1.dag = _acyclic(parent1.connections)
+        check = not p1.dag  # the child's keys are parent1's: no subset of a DAG has a cycle
     heads: set = set()
     heads_add = heads.add
     succ = None
