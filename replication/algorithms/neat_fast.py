@@ -245,12 +245,35 @@ def mutate(child: neat.DefaultGenome, config: Any, rates: Rates | None = None) -
     mutate_genes(child, config, Rates(config) if rates is None else rates)
 
 
+def _inline_choice_matches() -> bool:
+    """Whether ``random.choice(seq)`` is ``seq[r]`` with ``r`` drawn by ``getrandbits`` as
+    :meth:`FastReproduction.reproduce` writes it out (checked on seeded generators at import)."""
+    if getattr(random.choice, "__self__", None) is not getattr(random.getrandbits, "__self__", 0):
+        return False
+    ref, own = random.Random(20261212), random.Random(20261212)
+    for n in (1, 2, 3, 5, 8, 13, 30, 100, 1000):
+        seq = list(range(n))
+        for _ in range(5):
+            expected = ref.choice(seq)
+            k = n.bit_length()
+            r = own.getrandbits(k)
+            while r >= n:
+                r = own.getrandbits(k)
+            if seq[r] != expected or own.getstate() != ref.getstate():
+                return False
+    return True
+
+
+_INLINE_CHOICE = _inline_choice_matches()
+
+
 class FastReproduction(SpawnFixReproduction):
     """:class:`SpawnFixReproduction` whose children are made by the exact shortcuts above.
 
     ``reproduce`` is neat-python 2.0's ``DefaultReproduction.reproduce`` line for line, except
     that ``child.configure_crossover`` and ``child.mutate`` become :func:`configure_crossover`
-    and :func:`mutate` when :func:`supports` holds.
+    and :func:`mutate` when :func:`supports` holds, and ``random.choice`` of the parents is
+    written out (``seq[getrandbits]`` with rejection, as Python's ``choice``; checked at import).
     """
 
     def reproduce(self, config, species, pop_size, generation):
@@ -289,6 +312,7 @@ class FastReproduction(SpawnFixReproduction):
             rates, parents = Rates(gc), {}
         new_population = {}
         species.species = {}
+        getrandbits = random.getrandbits
         for spawn, s in zip(spawn_amounts, remaining_species):
             spawn = max(spawn, rc.elitism)
             assert spawn > 0
@@ -305,10 +329,23 @@ class FastReproduction(SpawnFixReproduction):
             repro_cutoff = int(math.ceil(rc.survival_threshold * len(old_members)))
             repro_cutoff = max(repro_cutoff, 2)
             old_members = old_members[:repro_cutoff]
+            n = len(old_members)
+            k = n.bit_length()
+            inline = _INLINE_CHOICE and n > 0
             while spawn > 0:
                 spawn -= 1
-                parent1_id, parent1 = random.choice(old_members)
-                parent2_id, parent2 = random.choice(old_members)
+                if inline:  # random.choice(old_members), twice
+                    r = getrandbits(k)
+                    while r >= n:
+                        r = getrandbits(k)
+                    parent1_id, parent1 = old_members[r]
+                    r = getrandbits(k)
+                    while r >= n:
+                        r = getrandbits(k)
+                    parent2_id, parent2 = old_members[r]
+                else:
+                    parent1_id, parent1 = random.choice(old_members)
+                    parent2_id, parent2 = random.choice(old_members)
                 gid = next(self.genome_indexer)
                 child = config.genome_type(gid)
                 if fast:
