@@ -189,8 +189,8 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
                     continue
             if succ is not None and key not in conns:
                 succ.setdefault(i, []).append(o)
+            heads_add(o)
         conns[key] = new
-        heads_add(key[1])
     nodes, nodes2, ncls = child.nodes, parent2.nodes, config.node_gene_type
     for key, ng1 in parent1.nodes.items():
         ng2 = nodes2.get(key)
@@ -211,37 +211,46 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
         nodes[key] = new
 
 
-def _mutate_structure(child: neat.DefaultGenome, config: Any) -> None:
-    """The structural part of ``DefaultGenome.mutate`` (neat-python's own operators)."""
+def _structure(config: Any) -> tuple:
+    """The thresholds ``DefaultGenome.mutate`` compares its structural draws with, computed by
+    the same expressions (once per generation instead of once per child)."""
+    na, nd, ca, cd = (config.node_add_prob, config.node_delete_prob, config.conn_add_prob,
+                      config.conn_delete_prob)
     if config.single_structural_mutation:
-        div = max(1, (config.node_add_prob + config.node_delete_prob +
-                      config.conn_add_prob + config.conn_delete_prob))
-        r = random.random()
-        if r < (config.node_add_prob / div):
+        div = max(1, (na + nd + ca + cd))
+        return True, na / div, (na + nd) / div, (na + nd + ca) / div, (na + nd + ca + cd) / div
+    return False, na, nd, ca, cd
+
+
+def _mutate_structure(child: neat.DefaultGenome, config: Any, thresholds: tuple) -> None:
+    """The structural part of ``DefaultGenome.mutate`` (neat-python's own operators)."""
+    single, t1, t2, t3, t4 = thresholds
+    rnd = random.random
+    if single:
+        r = rnd()
+        if r < t1:
             child.mutate_add_node(config)
-        elif r < ((config.node_add_prob + config.node_delete_prob) / div):
+        elif r < t2:
             child.mutate_delete_node(config)
-        elif r < ((config.node_add_prob + config.node_delete_prob +
-                   config.conn_add_prob) / div):
+        elif r < t3:
             child.mutate_add_connection(config)
-        elif r < ((config.node_add_prob + config.node_delete_prob +
-                   config.conn_add_prob + config.conn_delete_prob) / div):
+        elif r < t4:
             child.mutate_delete_connection()
     else:
-        if random.random() < config.node_add_prob:
+        if rnd() < t1:
             child.mutate_add_node(config)
-        if random.random() < config.node_delete_prob:
+        if rnd() < t2:
             child.mutate_delete_node(config)
-        if random.random() < config.conn_add_prob:
+        if rnd() < t3:
             child.mutate_add_connection(config)
-        if random.random() < config.conn_delete_prob:
+        if rnd() < t4:
             child.mutate_delete_connection()
 
 
 def mutate(child: neat.DefaultGenome, config: Any, rates: Rates | None = None) -> None:
     """``DefaultGenome.mutate``: structure (neat-python's operators), then every gene written out
     (:func:`~replication.algorithms.neat_fast_mutate.mutate_genes`)."""
-    _mutate_structure(child, config)
+    _mutate_structure(child, config, _structure(config))
     mutate_genes(child, config, Rates(config) if rates is None else rates)
 
 
@@ -297,8 +306,9 @@ class FastReproduction(SpawnFixReproduction):
             msf = mean([m.fitness for m in afs.members.values()])
             afs.adjusted_fitness = (msf - min_fitness) / fitness_range
         adjusted_fitnesses = [s.adjusted_fitness for s in remaining_species]
-        avg_adjusted_fitness = mean(adjusted_fitnesses)
-        self.reporters.info(f"Average adjusted fitness: {avg_adjusted_fitness:.3f}")
+        if self.reporters.reporters:  # a message nobody would receive otherwise
+            avg_adjusted_fitness = mean(adjusted_fitnesses)
+            self.reporters.info(f"Average adjusted fitness: {avg_adjusted_fitness:.3f}")
         previous_sizes = [len(s.members) for s in remaining_species]
         rc = self.reproduction_config
         min_species_size = max(rc.min_species_size, rc.elitism)
@@ -309,7 +319,7 @@ class FastReproduction(SpawnFixReproduction):
         gc = config.genome_config
         fast = supports(config.genome_type, gc)
         if fast:
-            rates, parents = Rates(gc), {}
+            rates, thresholds, parents = Rates(gc), _structure(gc), {}
         new_population = {}
         species.species = {}
         getrandbits = random.getrandbits
@@ -350,7 +360,7 @@ class FastReproduction(SpawnFixReproduction):
                 child = config.genome_type(gid)
                 if fast:
                     configure_crossover(child, parent1, parent2, gc, parents)
-                    _mutate_structure(child, gc)
+                    _mutate_structure(child, gc, thresholds)
                     mutate_genes(child, gc, rates)
                 else:
                     child.configure_crossover(parent1, parent2, gc)

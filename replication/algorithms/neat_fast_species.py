@@ -167,6 +167,17 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
                     d = distances[g0, g1] = distances[g1, g0] = genome_distance(
                         genome0, genome1, wc, dc)
                 return d
+
+            def distances_from(genome0, genomes) -> list[float]:  # distance(genome0, g) for each
+                g0, out = genome0.key, []
+                for genome1 in genomes:
+                    g1 = genome1.key
+                    d = distances.get((g0, g1))
+                    if d is None:
+                        d = distances[g0, g1] = distances[g1, g0] = genome_distance(
+                            genome0, genome1, wc, dc)
+                    out.append(d)
+                return out
         else:
             order = {gid: n for n, gid in enumerate(sorted(population))}
             pop = _Population([self._genes(population[gid]) for gid in sorted(population)], gc)
@@ -184,6 +195,9 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
                     distances[g1, g0] = d
                 return d
 
+            def distances_from(genome0, genomes) -> list[float]:  # distance(genome0, g) for each
+                return [distance(genome0, g) for g in genomes]
+
         compatibility_threshold = self.species_set_config.compatibility_threshold
         unspeciated = list(sorted(population.keys()))
         new_representatives = {}
@@ -191,10 +205,9 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
         # min(candidates, key=distance) written out: the first of the smallest, as ``min``
         for sid in sorted(self.species.keys()):
             rep = self.species[sid].representative
+            genomes = [population[gid] for gid in unspeciated]
             new_rep = None
-            for gid in unspeciated:
-                g = population[gid]
-                d = distance(rep, g)
+            for d, g in zip(distances_from(rep, genomes), genomes):
                 if new_rep is None or d < best:
                     best, new_rep = d, g
             if new_rep is None:
