@@ -211,7 +211,7 @@ def test_compile_cache_gives_the_same_arrays():
 def test_small_genome_distance_is_neat_pythons_float(overrides):
     """``genome_distance`` returns neat-python's ``DefaultGenome.distance``, bit for bit, for
     every ordered pair (species decisions alone would miss a last-bit difference)."""
-    from replication.algorithms.neat_fast_distance import genome_distance
+    from replication.algorithms.neat_fast_distance import genome_distance, genome_distances
 
     gc, genomes = _structured_genomes(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 50, 6,
                                       overrides)
@@ -221,6 +221,8 @@ def test_small_genome_distance_is_neat_pythons_float(overrides):
             expected = a.distance(b, gc)
             got = genome_distance(a, b, wc, dc)
             assert type(got) is float and got.hex() == expected.hex(), (a.key, b.key)
+        batch = genome_distances(a, genomes, wc, dc)
+        assert [d.hex() for d in batch] == [a.distance(b, gc).hex() for b in genomes], a.key
     if overrides:
         assert len({n.aggregation for g in genomes for n in g.nodes.values()}) > 1
 

@@ -41,7 +41,8 @@ def genome_distance(self: Any, other: Any, wc: float, dc: float) -> float:
                 total += d * wc
         ls = len(sn)
         lo = len(on)
-        node_distance = (total + (dc * ((lo - matches) + (ls - matches)))) / (lo if lo > ls else ls)
+        node_distance = ((total + (dc * ((lo - matches) + (ls - matches))))
+                         / (lo if lo > ls else ls))
     else:
         node_distance = 0.0
     sc = self.connections
@@ -59,5 +60,58 @@ def genome_distance(self: Any, other: Any, wc: float, dc: float) -> float:
                 total += d * wc
         ls = len(sc)
         lo = len(oc)
-        return node_distance + (total + (dc * ((lo - matches) + (ls - matches)))) / (lo if lo > ls else ls)
+        return node_distance + ((total + (dc * ((lo - matches) + (ls - matches))))
+                                / (lo if lo > ls else ls))
     return node_distance + 0.0
+
+
+def genome_distances(self: Any, others: list, wc: float, dc: float) -> list[float]:
+    """:func:`genome_distance` of ``self`` to each of ``others``, ``self``'s genes read once.
+
+    The same operations as :func:`genome_distance`, ``self``'s attributes taken from tuples
+    made once instead of from its gene objects for every pair.
+    """
+    sn = [(k, n.bias, n.response, n.time_constant, n.activation, n.aggregation)
+          for k, n in self.nodes.items()]
+    sc = [(k, c.weight, c.enabled) for k, c in self.connections.items()]
+    lsn, lsc = len(sn), len(sc)
+    out = []
+    for other in others:
+        on = other.nodes
+        lo = len(on)
+        if lsn or lo:
+            total = 0.0
+            matches = 0
+            for k, b, r, t, a, g in sn:
+                n2 = on.get(k)
+                if n2 is not None:
+                    matches += 1
+                    d = abs(b - n2.bias) + abs(r - n2.response)
+                    d += abs(t - n2.time_constant)
+                    if a != n2.activation:
+                        d += 1.0
+                    if g != n2.aggregation:
+                        d += 1.0
+                    total += d * wc
+            node_distance = ((total + (dc * ((lo - matches) + (lsn - matches))))
+                             / (lo if lo > lsn else lsn))
+        else:
+            node_distance = 0.0
+        oc = other.connections
+        lo = len(oc)
+        if lsc or lo:
+            total = 0.0
+            matches = 0
+            for k, w, e in sc:
+                c2 = oc.get(k)
+                if c2 is not None:
+                    matches += 1
+                    d = abs(w - c2.weight)
+                    if e != c2.enabled:
+                        d += 1.0
+                    total += d * wc
+            out.append(node_distance + (total + (dc * ((lo - matches) + (lsc - matches))))
+                       / (lo if lo > lsc else lsc))
+        else:
+            out.append(node_distance + 0.0)
+    return out

@@ -32,7 +32,7 @@ from neat.math_util import mean, stdev
 from neat.species import Species
 
 from replication.algorithms.neat_fast import supports
-from replication.algorithms.neat_fast_distance import genome_distance
+from replication.algorithms.neat_fast_distance import genome_distance, genome_distances
 
 
 _MIN_GENES = 40  # mean connection genes per genome below which neat-python's loop is faster
@@ -169,15 +169,12 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
                 return d
 
             def distances_from(genome0, genomes) -> list[float]:  # distance(genome0, g) for each
-                g0, out = genome0.key, []
-                for genome1 in genomes:
-                    g1 = genome1.key
-                    d = distances.get((g0, g1))
-                    if d is None:
-                        d = distances[g0, g1] = distances[g1, g0] = genome_distance(
-                            genome0, genome1, wc, dc)
-                    out.append(d)
-                return out
+                g0 = genome0.key  # genomes are distinct: the misses, computed in their order
+                todo = [g for g in genomes if (g0, g.key) not in distances]
+                for g, d in zip(todo, genome_distances(genome0, todo, wc, dc)):
+                    distances[g0, g.key] = d
+                    distances[g.key, g0] = d
+                return [distances[g0, g.key] for g in genomes]
         else:
             order = {gid: n for n, gid in enumerate(sorted(population))}
             pop = _Population([self._genes(population[gid]) for gid in sorted(population)], gc)
