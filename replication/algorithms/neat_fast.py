@@ -141,7 +141,14 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
         parent1, parent2 = genome1, genome2
     else:
         parent1, parent2 = genome2, genome1
-    p1, p2 = _parent(parent1, cache), _parent(parent2, cache)
+    if cache is None:
+        p1, p2 = _parent(parent1, None), _parent(parent2, None)
+    else:  # _parent(parent, cache), written out
+        p1, p2 = cache.get(id(parent1)), cache.get(id(parent2))
+        if p1 is None or p1.genome is not parent1:
+            p1 = _parent(parent1, cache)
+        if p2 is None or p2.genome is not parent2:
+            p2 = _parent(parent2, cache)
     set1, set2 = p1.keys, p2.keys
     if set2 is set1:  # ``s | s`` skips the merge whose up-front resize neat-python's two sets get
         set2 = set(p2.inn.keys())
@@ -322,7 +329,7 @@ class FastReproduction(SpawnFixReproduction):
             rates, thresholds, parents = Rates(gc), _structure(gc), {}
         new_population = {}
         species.species = {}
-        getrandbits = random.getrandbits
+        getrandbits, genome_type = random.getrandbits, config.genome_type
         for spawn, s in zip(spawn_amounts, remaining_species):
             spawn = max(spawn, rc.elitism)
             assert spawn > 0
@@ -357,12 +364,14 @@ class FastReproduction(SpawnFixReproduction):
                     parent1_id, parent1 = random.choice(old_members)
                     parent2_id, parent2 = random.choice(old_members)
                 gid = next(self.genome_indexer)
-                child = config.genome_type(gid)
-                if fast:
+                if fast:  # DefaultGenome.__init__ written out: key, connections, nodes, fitness
+                    child = _new(genome_type)
+                    child.key, child.connections, child.nodes, child.fitness = gid, {}, {}, None
                     configure_crossover(child, parent1, parent2, gc, parents)
                     _mutate_structure(child, gc, thresholds)
                     mutate_genes(child, gc, rates)
                 else:
+                    child = config.genome_type(gid)
                     child.configure_crossover(parent1, parent2, gc)
                     child.mutate(gc)
                 new_population[gid] = child
