@@ -107,9 +107,10 @@ class NeatPopulation:
         """Assign fitness to the genomes of ``ask``; reproduce unless the threshold is reached."""
         genomes = self.ask()
         fit = check_fitness(fitness, len(genomes))
-        for g, f in zip(genomes, fit):
-            g.fitness = float(f)
-        best = max(genomes, key=lambda g: g.fitness)  # first of the maxima, as neat-python
+        values = fit.tolist()  # the floats float(f) gives, made in one call
+        for g, f in zip(genomes, values):
+            g.fitness = f
+        best = genomes[max(range(len(values)), key=values.__getitem__)]  # first of the maxima
         if self.best_genome is None or best.fitness > self.best_genome.fitness:
             self.best_genome = best
         solved = (not self.config.no_fitness_termination
@@ -122,8 +123,14 @@ class NeatPopulation:
         return stats
 
     def _reproduce(self) -> None:
+        """One neat-python generation under :meth:`_rng` and :func:`_no_gc` (written out: the
+        same calls, without two generator-based context managers per generation)."""
         cfg = self.config
-        with self._rng(), _no_gc():
+        outer = random.getstate()
+        random.setstate(self._rstate)
+        was = gc.isenabled()
+        gc.disable()
+        try:
             self.population = self.reproduction.reproduce(cfg, self.species, cfg.pop_size,
                                                           self.generation)
             if not self.species.species:
@@ -133,6 +140,11 @@ class NeatPopulation:
                 self.population = self.reproduction.create_new(cfg.genome_type, cfg.genome_config,
                                                                cfg.pop_size)
             self.species.speciate(cfg, self.population, self.generation)
+        finally:
+            if was:
+                gc.enable()
+            self._rstate = random.getstate()
+            random.setstate(outer)
         self.generation += 1
 
     # -- checkpoints: everything but the config, which is rebuilt from the INI -----------------
