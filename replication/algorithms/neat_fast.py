@@ -39,7 +39,7 @@ from neat.genes import DefaultConnectionGene, DefaultNodeGene
 from neat.math_util import mean
 
 from replication.algorithms.neat_config import SpawnFixReproduction
-from replication.algorithms.neat_fast_mutate import Rates, mutate_genes, nodes_supported
+from replication.algorithms.neat_fast_mutate import gene_mutator, nodes_supported
 
 _new = object.__new__
 
@@ -254,11 +254,11 @@ def _mutate_structure(child: neat.DefaultGenome, config: Any, thresholds: tuple)
             child.mutate_delete_connection()
 
 
-def mutate(child: neat.DefaultGenome, config: Any, rates: Rates | None = None) -> None:
+def mutate(child: neat.DefaultGenome, config: Any) -> None:
     """``DefaultGenome.mutate``: structure (neat-python's operators), then every gene written out
-    (:func:`~replication.algorithms.neat_fast_mutate.mutate_genes`)."""
+    (:func:`~replication.algorithms.neat_fast_mutate.gene_mutator`)."""
     _mutate_structure(child, config, _structure(config))
-    mutate_genes(child, config, Rates(config) if rates is None else rates)
+    gene_mutator(config)(child)
 
 
 def _inline_choice_matches() -> bool:
@@ -326,7 +326,7 @@ class FastReproduction(SpawnFixReproduction):
         gc = config.genome_config
         fast = supports(config.genome_type, gc)
         if fast:
-            rates, thresholds, parents = Rates(gc), _structure(gc), {}
+            mutate_genes, thresholds, parents = gene_mutator(gc), _structure(gc), {}
         new_population = {}
         species.species = {}
         getrandbits, genome_type = random.getrandbits, config.genome_type
@@ -369,7 +369,7 @@ class FastReproduction(SpawnFixReproduction):
                     child.key, child.connections, child.nodes, child.fitness = gid, {}, {}, None
                     configure_crossover(child, parent1, parent2, gc, parents)
                     _mutate_structure(child, gc, thresholds)
-                    mutate_genes(child, gc, rates)
+                    mutate_genes(child)
                 else:
                     child = config.genome_type(gid)
                     child.configure_crossover(parent1, parent2, gc)

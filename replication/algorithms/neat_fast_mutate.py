@@ -3,7 +3,8 @@
 neat-python mutates a gene through ``BaseGene.mutate``: for every attribute of the gene class's
 ``_gene_attributes`` a ``getattr``, the attribute's ``mutate_value`` (which reads its rates from
 the config by name) and a ``setattr``. Here the same operations run in the same order on the
-genes' attributes directly, with the config values read once per generation (:class:`Rates`):
+genes' attributes directly, with the config values read once per generation
+(:func:`gene_mutator`):
 
 * ``FloatAttribute.mutate_value``: one ``random()`` always (even at a zero rate); below the
   mutate rate ``value + gauss(0.0, power)`` clamped as ``max(min(v, hi), lo)``, below
@@ -22,7 +23,7 @@ from __future__ import annotations
 
 import math
 import random
-from typing import Any
+from typing import Any, Callable
 
 import neat
 from neat.genes import DefaultConnectionGene, DefaultNodeGene
@@ -72,98 +73,96 @@ def _string(config: Any, attr: Any) -> tuple:
     return getattr(config, attr.mutate_rate_name), getattr(config, attr.options_name)
 
 
-class Rates:
-    """The config values :func:`mutate` reads, looked up once per generation."""
-
-    def __init__(self, config: Any) -> None:
-        w, e = DefaultConnectionGene._gene_attributes
-        self.weight = _float(config, w)
-        emr = getattr(config, e.mutate_rate_name)
-        self.enabled = (emr + getattr(config, e.rate_to_false_add_name),
-                        emr + getattr(config, e.rate_to_true_add_name))
-        b, r, a, g, t = DefaultNodeGene._gene_attributes
-        self.nodes = (_float(config, b), _float(config, r), _string(config, a),
-                      _string(config, g), _float(config, t))
-
-
-def mutate_genes(child: neat.DefaultGenome, config: Any, rates: Rates) -> None:
-    """The gene part of ``DefaultGenome.mutate``: every connection gene, then every node gene."""
+def gene_mutator(config: Any) -> Callable[[Any], None]:
+    """The gene part of ``DefaultGenome.mutate`` for one generation: ``mutate(child)`` mutates
+    every connection gene, then every node gene, with the config values read here once (closed
+    over, so a call unpacks nothing)."""
     if not _INLINE_GAUSS:
-        for cg in child.connections.values():
-            cg.mutate(config)
-        for ng in child.nodes.values():
-            ng.mutate(config)
-        return
-    mr, replace_below, mp, lo, hi, weight_init = rates.weight
-    rate_if_true, rate_if_false = rates.enabled
-    rnd = random.random
+        def mutate_plain(child: Any) -> None:
+            for cg in child.connections.values():
+                cg.mutate(config)
+            for ng in child.nodes.values():
+                ng.mutate(config)
+        return mutate_plain
+    w, e = DefaultConnectionGene._gene_attributes
+    mr, replace_below, mp, lo, hi, weight_init = _float(config, w)
+    emr = getattr(config, e.mutate_rate_name)
+    rate_if_true = emr + getattr(config, e.rate_to_false_add_name)
+    rate_if_false = emr + getattr(config, e.rate_to_true_add_name)
+    b, r_, a, g, t = DefaultNodeGene._gene_attributes
+    b_mr, b_rm, b_mp, b_lo, b_hi, b_init = _float(config, b)
+    r_mr, r_rm, r_mp, r_lo, r_hi, r_init = _float(config, r_)
+    a_mr, a_opts = _string(config, a)
+    g_mr, g_opts = _string(config, g)
+    t_mr, t_rm, t_mp, t_lo, t_hi, t_init = _float(config, t)
+    rnd, gauss, choice = random.random, random.gauss, random.choice
     state = rnd.__self__  # the instance behind the module functions neat-python calls
-    gnext = state.gauss_next
-    for cg in child.connections.values():
-        r = rnd()
-        if r < mr:
-            z = gnext
-            if z is None:
-                x2pi = rnd() * _TWOPI
-                g2rad = math.sqrt(-2.0 * math.log(1.0 - rnd()))
-                z = math.cos(x2pi) * g2rad
-                gnext = math.sin(x2pi) * g2rad
-            else:
-                gnext = None
-            v = cg.weight + (0.0 + z * mp)
-            if hi < v:  # max(min(v, hi), lo), as FloatAttribute.clamp
-                v = hi
-            if lo > v:
-                v = lo
-            cg.weight = v
-        elif r < replace_below:
-            state.gauss_next = gnext
-            cg.weight = weight_init(config)
-            gnext = state.gauss_next
-        rate = rate_if_true if cg.enabled else rate_if_false
-        if rate > 0:
-            if rnd() < rate:
-                cg.enabled = rnd() < 0.5
-    state.gauss_next = gnext
-    if not child.nodes:
-        return
-    gauss, choice = random.gauss, random.choice
-    ((b_mr, b_rm, b_mp, b_lo, b_hi, b_init), (r_mr, r_rm, r_mp, r_lo, r_hi, r_init),
-     (a_mr, a_opts), (g_mr, g_opts), (t_mr, t_rm, t_mp, t_lo, t_hi, t_init)) = rates.nodes
-    for ng in child.nodes.values():
-        r = rnd()
-        if r < b_mr:
-            v = ng.bias + gauss(0.0, b_mp)
-            if b_hi < v:
-                v = b_hi
-            if b_lo > v:
-                v = b_lo
-            ng.bias = v
-        elif r < b_rm:
-            ng.bias = b_init(config)
-        r = rnd()
-        if r < r_mr:
-            v = ng.response + gauss(0.0, r_mp)
-            if r_hi < v:
-                v = r_hi
-            if r_lo > v:
-                v = r_lo
-            ng.response = v
-        elif r < r_rm:
-            ng.response = r_init(config)
-        if a_mr > 0:
-            if rnd() < a_mr:
-                ng.activation = choice(a_opts)
-        if g_mr > 0:
-            if rnd() < g_mr:
-                ng.aggregation = choice(g_opts)
-        r = rnd()
-        if r < t_mr:
-            v = ng.time_constant + gauss(0.0, t_mp)
-            if t_hi < v:
-                v = t_hi
-            if t_lo > v:
-                v = t_lo
-            ng.time_constant = v
-        elif r < t_rm:
-            ng.time_constant = t_init(config)
+    sqrt, log, cos, sin = math.sqrt, math.log, math.cos, math.sin
+
+    def mutate(child: Any) -> None:
+        gnext = state.gauss_next
+        for cg in child.connections.values():
+            r = rnd()
+            if r < mr:
+                z = gnext
+                if z is None:
+                    x2pi = rnd() * _TWOPI
+                    g2rad = sqrt(-2.0 * log(1.0 - rnd()))
+                    z = cos(x2pi) * g2rad
+                    gnext = sin(x2pi) * g2rad
+                else:
+                    gnext = None
+                v = cg.weight + (0.0 + z * mp)
+                if hi < v:  # max(min(v, hi), lo), as FloatAttribute.clamp
+                    v = hi
+                if lo > v:
+                    v = lo
+                cg.weight = v
+            elif r < replace_below:
+                state.gauss_next = gnext
+                cg.weight = weight_init(config)
+                gnext = state.gauss_next
+            rate = rate_if_true if cg.enabled else rate_if_false
+            if rate > 0:
+                if rnd() < rate:
+                    cg.enabled = rnd() < 0.5
+        state.gauss_next = gnext
+        for ng in child.nodes.values():
+            r = rnd()
+            if r < b_mr:
+                v = ng.bias + gauss(0.0, b_mp)
+                if b_hi < v:
+                    v = b_hi
+                if b_lo > v:
+                    v = b_lo
+                ng.bias = v
+            elif r < b_rm:
+                ng.bias = b_init(config)
+            r = rnd()
+            if r < r_mr:
+                v = ng.response + gauss(0.0, r_mp)
+                if r_hi < v:
+                    v = r_hi
+                if r_lo > v:
+                    v = r_lo
+                ng.response = v
+            elif r < r_rm:
+                ng.response = r_init(config)
+            if a_mr > 0:
+                if rnd() < a_mr:
+                    ng.activation = choice(a_opts)
+            if g_mr > 0:
+                if rnd() < g_mr:
+                    ng.aggregation = choice(g_opts)
+            r = rnd()
+            if r < t_mr:
+                v = ng.time_constant + gauss(0.0, t_mp)
+                if t_hi < v:
+                    v = t_hi
+                if t_lo > v:
+                    v = t_lo
+                ng.time_constant = v
+            elif r < t_rm:
+                ng.time_constant = t_init(config)
+
+    return mutate
