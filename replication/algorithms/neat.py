@@ -20,7 +20,8 @@ Three things neat-python 2.0 does that this driver works around (see the study R
 Reproduction and speciation run neat-python's algorithms through exact shortcuts
 (``neat_fast.FastReproduction``, ``neat_fast_species.FastSpeciesSet``, installed by
 ``load_config``): the same genomes, species and ``random`` draws, several times faster at 500
-inputs (``tests/test_neat_fast.py`` compares them with neat-python's own classes).
+inputs and about 1.6 times at CartPole's size (``tests/test_neat_fast.py`` compares them with
+neat-python's own classes).
 """
 
 from __future__ import annotations
@@ -49,19 +50,6 @@ __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "gen
 def _peek(counter: count) -> int:
     """Next value of an ``itertools.count`` without advancing it."""
     return int(re.fullmatch(r"count\((-?\d+)\)", repr(counter)).group(1))
-
-
-@contextlib.contextmanager
-def _no_gc() -> Iterator[None]:
-    """The cyclic garbage collector paused: a generation allocates ~10^5 gene objects (500
-    inputs), which would trigger collections that traverse every live gene; nothing changes."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 @dataclass
@@ -123,8 +111,10 @@ class NeatPopulation:
         return stats
 
     def _reproduce(self) -> None:
-        """One neat-python generation under :meth:`_rng` and :func:`_no_gc` (written out: the
-        same calls, without two generator-based context managers per generation)."""
+        """One neat-python generation with the driver's ``random`` state swapped in (as
+        :meth:`_rng`, written out) and the cyclic garbage collector paused: a generation
+        allocates ~10^5 gene objects (500 inputs), which would trigger collections that
+        traverse every live gene; nothing changes."""
         cfg = self.config
         outer = random.getstate()
         random.setstate(self._rstate)
