@@ -259,3 +259,32 @@ def test_crossover_of_cyclic_parents_checks_cycles_as_neat_python():
         assert children[0] == children[1]
         dropped += cyclic and len(children[1][0]) < len(best.connections)
     assert dropped > 0
+
+
+class _Messages(neat.reporting.BaseReporter):
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+
+    def info(self, msg: str) -> None:
+        self.lines.append(msg)
+
+    def species_stagnant(self, sid, species) -> None:
+        self.lines.append(f"stagnant {sid}")
+
+
+@pytest.mark.parametrize("path", ["arrays", "small"])
+def test_reported_messages_identical(path, monkeypatch):
+    """With a reporter attached the shortcuts compute neat-python's messages too (mean genetic
+    distance over the cache in its insertion order, average adjusted fitness, stagnation)."""
+    monkeypatch.setattr(neat_fast_species, "_MIN_GENES", 0 if path == "arrays" else 10**9)
+    plain, fast = _pair(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini",
+                        {"DefaultGenome": _NODE_MUTATIONS,
+                         "DefaultSpeciesSet": {"compatibility_threshold": 1.7},
+                         "DefaultStagnation": {"max_stagnation": 8}}, 11)
+    logs = [_Messages(), _Messages()]
+    for algo, log in zip((plain, fast), logs):
+        algo.reporters.add(log)
+    _run_both(plain, fast, 40, _changing)
+    assert logs[0].lines == logs[1].lines
+    assert any(line.startswith("stagnant") for line in logs[1].lines)
+    assert sum(line.startswith("Mean genetic distance") for line in logs[1].lines) == 40

@@ -160,13 +160,24 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
             wc = gc.compatibility_weight_coefficient
             dc = gc.compatibility_disjoint_coefficient
 
+            ahead: dict[tuple, float] = {}  # computed by prefetch, not yet asked for
+
             def distance(genome0, genome1) -> float:  # GenomeDistanceCache.__call__
                 g0, g1 = genome0.key, genome1.key
                 d = distances.get((g0, g1))
                 if d is None:
-                    d = distances[g0, g1] = distances[g1, g0] = genome_distance(
-                        genome0, genome1, wc, dc)
+                    d = ahead.pop((g0, g1), None)
+                    if d is None:
+                        d = genome_distance(genome0, genome1, wc, dc)
+                    distances[g0, g1] = d
+                    distances[g1, g0] = d
                 return d
+
+            def prefetch(genome0, genomes) -> None:  # distance(genome0, g) will be asked for each
+                g0 = genome0.key
+                todo = [g for g in genomes if (g0, g.key) not in distances]
+                for g, d in zip(todo, genome_distances(genome0, todo, wc, dc)):
+                    ahead[g0, g.key] = d
 
             def distances_from(genome0, genomes) -> list[float]:  # distance(genome0, g) for each
                 g0 = genome0.key  # genomes are distinct: the misses, computed in their order
@@ -195,6 +206,9 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
             def distances_from(genome0, genomes) -> list[float]:  # distance(genome0, g) for each
                 return [distance(genome0, g) for g in genomes]
 
+            def prefetch(genome0, genomes) -> None:  # rows are computed per genome0 anyway
+                pass
+
         compatibility_threshold = self.species_set_config.compatibility_threshold
         unspeciated = list(sorted(population.keys()))
         new_representatives = {}
@@ -213,7 +227,12 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
             new_representatives[sid] = new_rid
             new_members[sid] = [new_rid]
             unspeciated.remove(new_rid)
-        for gid in unspeciated:  # neat-python pops them from the front: the same order
+        # Phase 2 asks distance(rep, g) for every representative at g's turn: a representative's
+        # distances to the genomes after it are computed ahead in one batch (the same pairs,
+        # ``rep`` as ``self``; the cache still fills in neat-python's order).
+        for rid in new_representatives.values():
+            prefetch(population[rid], [population[gid] for gid in unspeciated])
+        for n, gid in enumerate(unspeciated):  # neat-python pops them from the front: same order
             g = population[gid]
             best_sid = None
             for sid, rid in new_representatives.items():
@@ -226,6 +245,7 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
                 sid = next(self.indexer)
                 new_representatives[sid] = gid
                 new_members[sid] = [gid]
+                prefetch(g, [population[k] for k in unspeciated[n + 1:]])
 
         self.genome_to_species = {}
         for sid in sorted(new_representatives.keys()):
