@@ -20,7 +20,8 @@ Three things neat-python 2.0 does that this driver works around (see the study R
 Reproduction and speciation run neat-python's algorithms through exact shortcuts
 (``neat_fast.FastReproduction``, ``neat_fast_species.FastSpeciesSet``, installed by
 ``load_config``): the same genomes, species and ``random`` draws, several times faster at 500
-inputs (``tests/test_neat_fast.py`` compares them with neat-python's own classes).
+inputs and about 1.6 times at CartPole's size (``tests/test_neat_fast.py`` compares them with
+neat-python's own classes).
 """
 
 from __future__ import annotations
@@ -49,19 +50,6 @@ __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "gen
 def _peek(counter: count) -> int:
     """Next value of an ``itertools.count`` without advancing it."""
     return int(re.fullmatch(r"count\((-?\d+)\)", repr(counter)).group(1))
-
-
-@contextlib.contextmanager
-def _no_gc() -> Iterator[None]:
-    """The cyclic garbage collector paused: a generation allocates ~10^5 gene objects (500
-    inputs), which would trigger collections that traverse every live gene; nothing changes."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 @dataclass
@@ -107,9 +95,10 @@ class NeatPopulation:
         """Assign fitness to the genomes of ``ask``; reproduce unless the threshold is reached."""
         genomes = self.ask()
         fit = check_fitness(fitness, len(genomes))
-        for g, f in zip(genomes, fit):
-            g.fitness = float(f)
-        best = max(genomes, key=lambda g: g.fitness)  # first of the maxima, as neat-python
+        values = fit.tolist()  # the floats float(f) gives, made in one call
+        for g, f in zip(genomes, values):
+            g.fitness = f
+        best = genomes[max(range(len(values)), key=values.__getitem__)]  # first of the maxima
         if self.best_genome is None or best.fitness > self.best_genome.fitness:
             self.best_genome = best
         solved = (not self.config.no_fitness_termination
@@ -122,8 +111,16 @@ class NeatPopulation:
         return stats
 
     def _reproduce(self) -> None:
+        """One neat-python generation with the driver's ``random`` state swapped in (as
+        :meth:`_rng`, written out) and the cyclic garbage collector paused: a generation
+        allocates ~10^5 gene objects (500 inputs), which would trigger collections that
+        traverse every live gene; nothing changes."""
         cfg = self.config
-        with self._rng(), _no_gc():
+        outer = random.getstate()
+        random.setstate(self._rstate)
+        was = gc.isenabled()
+        gc.disable()
+        try:
             self.population = self.reproduction.reproduce(cfg, self.species, cfg.pop_size,
                                                           self.generation)
             if not self.species.species:
@@ -133,6 +130,11 @@ class NeatPopulation:
                 self.population = self.reproduction.create_new(cfg.genome_type, cfg.genome_config,
                                                                cfg.pop_size)
             self.species.speciate(cfg, self.population, self.generation)
+        finally:
+            if was:
+                gc.enable()
+            self._rstate = random.getstate()
+            random.setstate(outer)
         self.generation += 1
 
     # -- checkpoints: everything but the config, which is rebuilt from the INI -----------------

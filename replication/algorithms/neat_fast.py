@@ -10,18 +10,21 @@ spends most of its time on three things per child (profiled with cProfile on
   i is reachable from o over conns"; here the child keeps the set of connection heads and a
   successor list as genes arrive, so an ``i`` that no gene enters (every input pin) is answered
   at once and the rest by a depth-first search.
-* ``BaseGene.crossover`` / ``copy`` and ``BaseGene.mutate`` with ``FloatAttribute`` /
-  ``BoolAttribute.mutate_value`` per connection gene: generic ``getattr``/``setattr`` over the
-  attribute list and config lookups per gene. Here the same operations, in the same order, with
-  the config values read once per generation.
+* ``BaseGene.crossover`` / ``copy`` and ``BaseGene.mutate`` per gene, connection and node:
+  generic ``getattr``/``setattr`` over the attribute list and config lookups per gene. Here the
+  same operations, in the same order, with the config values read once per generation
+  (``neat_fast_mutate``). At CartPole's size (~8 connection and ~3 node genes) these dominate.
+* ``configure_crossover`` rebuilds each parent's ``{innovation: gene}`` dict and key set for
+  every child; here once per parent and generation, with whether its keys are acyclic (then
+  no cycle check can fail and none runs; see :func:`configure_crossover`).
 
 Every draw is still a draw of Python's global ``random`` (``random.random``, ``random.gauss``,
-the functions neat-python binds), in neat-python's order; structural mutations and node genes
-(a handful per genome) still run neat-python's own methods. The genomes are plain
-``neat.DefaultGenome`` objects whose gene objects carry the same attributes in the same order.
-The shortcuts apply only to ``DefaultGenome`` with neat-python's default gene classes and
-attribute lists; anything else falls back to neat-python's methods. ``tests/test_neat_fast.py``
-runs both side by side and compares the populations gene by gene.
+``random.choice``, the functions neat-python binds), in neat-python's order; structural
+mutations still run neat-python's own methods. The genomes are plain ``neat.DefaultGenome``
+objects whose gene objects carry the same attributes in the same order. The shortcuts apply
+only to ``DefaultGenome`` with neat-python's default gene classes and attribute lists (see
+:func:`supports`); anything else falls back to neat-python's methods.
+``tests/test_neat_fast.py`` runs both side by side and compares the populations gene by gene.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from neat.genes import DefaultConnectionGene, DefaultNodeGene
 from neat.math_util import mean
 
 from replication.algorithms.neat_config import SpawnFixReproduction
+from replication.algorithms.neat_fast_mutate import gene_mutator, nodes_supported
 
 _new = object.__new__
 
@@ -47,7 +51,8 @@ def supports(genome_type: type, genome_config: Any) -> bool:
             and genome_config.node_gene_type is DefaultNodeGene
             and [a.name for a in DefaultConnectionGene._gene_attributes] == ["weight", "enabled"]
             and type(DefaultConnectionGene._gene_attributes[0]) is neat.attributes.FloatAttribute
-            and type(DefaultConnectionGene._gene_attributes[1]) is neat.attributes.BoolAttribute)
+            and type(DefaultConnectionGene._gene_attributes[1]) is neat.attributes.BoolAttribute
+            and nodes_supported())
 
 
 def _reaches(conns: dict, succ: dict | None, start: Any, target: Any) -> tuple[bool, dict]:
@@ -71,26 +76,90 @@ def _reaches(conns: dict, succ: dict | None, start: Any, target: Any) -> tuple[b
     return False, succ
 
 
+def _acyclic(conns: Any) -> bool:
+    """Whether the directed graph of the connection keys ``conns`` has no cycle (Kahn)."""
+    succ: dict = {}
+    indeg: dict = {}
+    for a, b in conns:
+        if a == b:
+            return False
+        succ.setdefault(a, []).append(b)
+        indeg[b] = indeg.get(b, 0) + 1
+    todo = [n for n in succ if n not in indeg]
+    while todo:
+        for b in succ.get(todo.pop(), ()):
+            indeg[b] -= 1
+            if not indeg[b]:
+                todo.append(b)
+    return not any(indeg.values())
+
+
+class _Parent:
+    """A parent's ``{innovation: gene}`` dict and key ``set``, built as neat-python builds them,
+    and (once asked) whether its connection keys are acyclic."""
+
+    __slots__ = ("genome", "inn", "keys", "dag")
+
+    def __init__(self, genome: neat.DefaultGenome) -> None:
+        self.genome = genome  # held: its id stays its own while cached
+        self.inn = {cg.innovation: cg for cg in genome.connections.values()}
+        self.keys = set(self.inn.keys())
+        self.dag: bool | None = None
+
+
+def _parent(genome: neat.DefaultGenome, cache: dict | None) -> _Parent:
+    """The :class:`_Parent` of ``genome``, from ``cache`` (by ``id``, one ``reproduce`` call).
+
+    A parent is drawn for many children of one generation and never changes. A set built from
+    the same keys in the same order has the same table, so ``set1 | set2`` iterates as
+    neat-python's does.
+    """
+    if cache is None:
+        return _Parent(genome)
+    entry = cache.get(id(genome))
+    if entry is None or entry.genome is not genome:
+        entry = cache[id(genome)] = _Parent(genome)
+    return entry
+
+
 def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
-                        genome2: neat.DefaultGenome, config: Any) -> None:
+                        genome2: neat.DefaultGenome, config: Any, cache: dict | None = None) -> None:
     """``DefaultGenome.configure_crossover`` of neat-python 2.0 with an incremental cycle check.
 
     Same gene order (the iteration order of the same set of innovation numbers, built the same
     way), the same draws (two per matching gene for weight and enabled, a third for the 75 %
     disable rule when a parent's gene is disabled), genes rejected by the cycle check after
     their draws, as there. ``creates_cycle(list(conns), (i, o))`` is ``i == o`` or ``i``
-    reachable from ``o``; an ``i`` that no gene so far enters (every input pin) is not.
+    reachable from ``o``; an ``i`` that no gene so far enters (every input pin) is not. Every
+    inherited key is parent1's, so when parent1's keys are acyclic (as every genome neat-python
+    builds feed-forward is) no check can fail and none is run. Node
+    genes are ``BaseGene.copy`` / ``crossover`` written out: one draw per attribute, in
+    ``DefaultNodeGene._gene_attributes`` order (bias, response, activation, aggregation,
+    time_constant), set on a bare object in that order.
     """
     if genome1.fitness > genome2.fitness:
         parent1, parent2 = genome1, genome2
     else:
         parent1, parent2 = genome2, genome1
-    inn1 = {cg.innovation: cg for cg in parent1.connections.values()}
-    inn2 = {cg.innovation: cg for cg in parent2.connections.values()}
-    all_innovations = set(inn1.keys()) | set(inn2.keys())
+    if cache is None:
+        p1, p2 = _parent(parent1, None), _parent(parent2, None)
+    else:  # _parent(parent, cache), written out
+        p1, p2 = cache.get(id(parent1)), cache.get(id(parent2))
+        if p1 is None or p1.genome is not parent1:
+            p1 = _parent(parent1, cache)
+        if p2 is None or p2.genome is not parent2:
+            p2 = _parent(parent2, cache)
+    set1, set2 = p1.keys, p2.keys
+    if set2 is set1:  # ``s | s`` skips the merge whose up-front resize neat-python's two sets get
+        set2 = set(p2.inn.keys())
+    all_innovations = set1 | set2
     rnd, cls = random.random, config.connection_gene_type
-    get1, get2 = inn1.get, inn2.get
+    get1, get2 = p1.inn.get, p2.inn.get
     conns, check = child.connections, config.feed_forward
+    if check:
+        if p1.dag is None:
+            p1.dag = _acyclic(parent1.connections)
+        check = not p1.dag  # the child's keys are parent1's: no subset of a DAG has a cycle
     heads: set = set()
     heads_add = heads.add
     succ = None
@@ -127,116 +196,91 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
                     continue
             if succ is not None and key not in conns:
                 succ.setdefault(i, []).append(o)
+            heads_add(o)
         conns[key] = new
-        heads_add(key[1])
-    nodes2 = parent2.nodes
+    nodes, nodes2, ncls = child.nodes, parent2.nodes, config.node_gene_type
     for key, ng1 in parent1.nodes.items():
         ng2 = nodes2.get(key)
-        child.nodes[key] = ng1.copy() if ng2 is None else ng1.crossover(ng2)
+        new = _new(ncls)
+        new.key = key
+        if ng2 is None:
+            new.bias = ng1.bias
+            new.response = ng1.response
+            new.activation = ng1.activation
+            new.aggregation = ng1.aggregation
+            new.time_constant = ng1.time_constant
+        else:
+            new.bias = ng1.bias if rnd() > 0.5 else ng2.bias
+            new.response = ng1.response if rnd() > 0.5 else ng2.response
+            new.activation = ng1.activation if rnd() > 0.5 else ng2.activation
+            new.aggregation = ng1.aggregation if rnd() > 0.5 else ng2.aggregation
+            new.time_constant = ng1.time_constant if rnd() > 0.5 else ng2.time_constant
+        nodes[key] = new
 
 
-def _mutate_structure(child: neat.DefaultGenome, config: Any) -> None:
-    """The structural part of ``DefaultGenome.mutate`` (neat-python's own operators)."""
+def _structure(config: Any) -> tuple:
+    """The thresholds ``DefaultGenome.mutate`` compares its structural draws with, computed by
+    the same expressions (once per generation instead of once per child)."""
+    na, nd, ca, cd = (config.node_add_prob, config.node_delete_prob, config.conn_add_prob,
+                      config.conn_delete_prob)
     if config.single_structural_mutation:
-        div = max(1, (config.node_add_prob + config.node_delete_prob +
-                      config.conn_add_prob + config.conn_delete_prob))
-        r = random.random()
-        if r < (config.node_add_prob / div):
+        div = max(1, (na + nd + ca + cd))
+        return True, na / div, (na + nd) / div, (na + nd + ca) / div, (na + nd + ca + cd) / div
+    return False, na, nd, ca, cd
+
+
+def _mutate_structure(child: neat.DefaultGenome, config: Any, thresholds: tuple) -> None:
+    """The structural part of ``DefaultGenome.mutate`` (neat-python's own operators)."""
+    single, t1, t2, t3, t4 = thresholds
+    rnd = random.random
+    if single:
+        r = rnd()
+        if r < t1:
             child.mutate_add_node(config)
-        elif r < ((config.node_add_prob + config.node_delete_prob) / div):
+        elif r < t2:
             child.mutate_delete_node(config)
-        elif r < ((config.node_add_prob + config.node_delete_prob +
-                   config.conn_add_prob) / div):
+        elif r < t3:
             child.mutate_add_connection(config)
-        elif r < ((config.node_add_prob + config.node_delete_prob +
-                   config.conn_add_prob + config.conn_delete_prob) / div):
+        elif r < t4:
             child.mutate_delete_connection()
     else:
-        if random.random() < config.node_add_prob:
+        if rnd() < t1:
             child.mutate_add_node(config)
-        if random.random() < config.node_delete_prob:
+        if rnd() < t2:
             child.mutate_delete_node(config)
-        if random.random() < config.conn_add_prob:
+        if rnd() < t3:
             child.mutate_add_connection(config)
-        if random.random() < config.conn_delete_prob:
+        if rnd() < t4:
             child.mutate_delete_connection()
-
-
-def _inline_gauss_matches() -> bool:
-    """Whether this Python's ``random.gauss`` is the Box-Muller pair that :func:`mutate` inlines."""
-    ref, own = random.Random(20261212), random.Random(20261212)
-    for k in range(7):
-        expected = ref.gauss(0.1 * k, 0.5)
-        z = own.gauss_next
-        if z is None:
-            x2pi = own.random() * _TWOPI
-            g2rad = math.sqrt(-2.0 * math.log(1.0 - own.random()))
-            z, own.gauss_next = math.cos(x2pi) * g2rad, math.sin(x2pi) * g2rad
-        else:
-            own.gauss_next = None
-        if 0.1 * k + z * 0.5 != expected or own.getstate() != ref.getstate():
-            return False
-    return True
-
-
-_TWOPI = 2.0 * math.pi
-_INLINE_GAUSS = _inline_gauss_matches()
 
 
 def mutate(child: neat.DefaultGenome, config: Any) -> None:
-    """``DefaultGenome.mutate``: structure, then every connection gene, then every node gene.
+    """``DefaultGenome.mutate``: structure (neat-python's operators), then every gene written out
+    (:func:`~replication.algorithms.neat_fast_mutate.gene_mutator`)."""
+    _mutate_structure(child, config, _structure(config))
+    gene_mutator(config)(child)
 
-    A connection gene's mutation is ``FloatAttribute.mutate_value`` for the weight and
-    ``BoolAttribute.mutate_value`` for enabled, written out with the config values read once;
-    ``random.gauss(0, power)`` is inlined (Python's Box-Muller with its cached second value in
-    ``gauss_next``, checked against ``random.gauss`` at import; otherwise it is called).
-    """
-    _mutate_structure(child, config)
-    if not _INLINE_GAUSS:
-        for cg in child.connections.values():
-            cg.mutate(config)
-        for ng in child.nodes.values():
-            ng.mutate(config)
-        return
-    weight_attr = DefaultConnectionGene._gene_attributes[0]
-    mr, rr = config.weight_mutate_rate, config.weight_replace_rate
-    mp, lo, hi = config.weight_mutate_power, config.weight_min_value, config.weight_max_value
-    replace_below = rr + mr
-    emr = config.enabled_mutate_rate
-    rate_if_true = emr + config.enabled_rate_to_false_add
-    rate_if_false = emr + config.enabled_rate_to_true_add
-    rnd = random.random
-    state = rnd.__self__  # the instance behind the module functions neat-python calls
-    sqrt, log, cos, sin = math.sqrt, math.log, math.cos, math.sin
-    gnext = state.gauss_next
-    for cg in child.connections.values():
-        r = rnd()
-        if r < mr:
-            z = gnext
-            if z is None:
-                x2pi = rnd() * _TWOPI
-                g2rad = sqrt(-2.0 * log(1.0 - rnd()))
-                z = cos(x2pi) * g2rad
-                gnext = sin(x2pi) * g2rad
-            else:
-                gnext = None
-            v = cg.weight + (0.0 + z * mp)
-            if hi < v:  # max(min(v, hi), lo), as FloatAttribute.clamp
-                v = hi
-            if lo > v:
-                v = lo
-            cg.weight = v
-        elif r < replace_below:
-            state.gauss_next = gnext
-            cg.weight = weight_attr.init_value(config)
-            gnext = state.gauss_next
-        rate = rate_if_true if cg.enabled else rate_if_false
-        if rate > 0:
-            if rnd() < rate:
-                cg.enabled = rnd() < 0.5
-    state.gauss_next = gnext
-    for ng in child.nodes.values():
-        ng.mutate(config)
+
+def _inline_choice_matches() -> bool:
+    """Whether ``random.choice(seq)`` is ``seq[r]`` with ``r`` drawn by ``getrandbits`` as
+    :meth:`FastReproduction.reproduce` writes it out (checked on seeded generators at import)."""
+    if getattr(random.choice, "__self__", None) is not getattr(random.getrandbits, "__self__", 0):
+        return False
+    ref, own = random.Random(20261212), random.Random(20261212)
+    for n in (1, 2, 3, 5, 8, 13, 30, 100, 1000):
+        seq = list(range(n))
+        for _ in range(5):
+            expected = ref.choice(seq)
+            k = n.bit_length()
+            r = own.getrandbits(k)
+            while r >= n:
+                r = own.getrandbits(k)
+            if seq[r] != expected or own.getstate() != ref.getstate():
+                return False
+    return True
+
+
+_INLINE_CHOICE = _inline_choice_matches()
 
 
 class FastReproduction(SpawnFixReproduction):
@@ -244,7 +288,8 @@ class FastReproduction(SpawnFixReproduction):
 
     ``reproduce`` is neat-python 2.0's ``DefaultReproduction.reproduce`` line for line, except
     that ``child.configure_crossover`` and ``child.mutate`` become :func:`configure_crossover`
-    and :func:`mutate` when :func:`supports` holds.
+    and :func:`mutate` when :func:`supports` holds, and ``random.choice`` of the parents is
+    written out (``seq[getrandbits]`` with rejection, as Python's ``choice``; checked at import).
     """
 
     def reproduce(self, config, species, pop_size, generation):
@@ -268,8 +313,9 @@ class FastReproduction(SpawnFixReproduction):
             msf = mean([m.fitness for m in afs.members.values()])
             afs.adjusted_fitness = (msf - min_fitness) / fitness_range
         adjusted_fitnesses = [s.adjusted_fitness for s in remaining_species]
-        avg_adjusted_fitness = mean(adjusted_fitnesses)
-        self.reporters.info(f"Average adjusted fitness: {avg_adjusted_fitness:.3f}")
+        if self.reporters.reporters:  # a message nobody would receive otherwise
+            avg_adjusted_fitness = mean(adjusted_fitnesses)
+            self.reporters.info(f"Average adjusted fitness: {avg_adjusted_fitness:.3f}")
         previous_sizes = [len(s.members) for s in remaining_species]
         rc = self.reproduction_config
         min_species_size = max(rc.min_species_size, rc.elitism)
@@ -279,8 +325,11 @@ class FastReproduction(SpawnFixReproduction):
 
         gc = config.genome_config
         fast = supports(config.genome_type, gc)
+        if fast:
+            mutate_genes, thresholds, parents = gene_mutator(gc), _structure(gc), {}
         new_population = {}
         species.species = {}
+        getrandbits, genome_type = random.getrandbits, config.genome_type
         for spawn, s in zip(spawn_amounts, remaining_species):
             spawn = max(spawn, rc.elitism)
             assert spawn > 0
@@ -297,16 +346,32 @@ class FastReproduction(SpawnFixReproduction):
             repro_cutoff = int(math.ceil(rc.survival_threshold * len(old_members)))
             repro_cutoff = max(repro_cutoff, 2)
             old_members = old_members[:repro_cutoff]
+            n = len(old_members)
+            k = n.bit_length()
+            inline = _INLINE_CHOICE and n > 0
             while spawn > 0:
                 spawn -= 1
-                parent1_id, parent1 = random.choice(old_members)
-                parent2_id, parent2 = random.choice(old_members)
-                gid = next(self.genome_indexer)
-                child = config.genome_type(gid)
-                if fast:
-                    configure_crossover(child, parent1, parent2, gc)
-                    mutate(child, gc)
+                if inline:  # random.choice(old_members), twice
+                    r = getrandbits(k)
+                    while r >= n:
+                        r = getrandbits(k)
+                    parent1_id, parent1 = old_members[r]
+                    r = getrandbits(k)
+                    while r >= n:
+                        r = getrandbits(k)
+                    parent2_id, parent2 = old_members[r]
                 else:
+                    parent1_id, parent1 = random.choice(old_members)
+                    parent2_id, parent2 = random.choice(old_members)
+                gid = next(self.genome_indexer)
+                if fast:  # DefaultGenome.__init__ written out: key, connections, nodes, fitness
+                    child = _new(genome_type)
+                    child.key, child.connections, child.nodes, child.fitness = gid, {}, {}, None
+                    configure_crossover(child, parent1, parent2, gc, parents)
+                    _mutate_structure(child, gc, thresholds)
+                    mutate_genes(child)
+                else:
+                    child = config.genome_type(gid)
                     child.configure_crossover(parent1, parent2, gc)
                     child.mutate(gc)
                 new_population[gid] = child
