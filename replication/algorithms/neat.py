@@ -238,6 +238,7 @@ class Neat(Algorithm):
         self.setup, self.population = setup, population
         self._net: CompiledPopulation | None = None
         self._compiled = CompileCache()  # elites survive as the same, unchanged objects
+        self._champion: tuple[Any, CompiledPopulation] | None = None
 
     # -- configuration ----------------------------------------------------------------------
     @staticmethod
@@ -314,8 +315,11 @@ class Neat(Algorithm):
 
     # -- the champion ------------------------------------------------------------------------
     def champion_controller(self) -> CompiledPopulation:
-        """The best genome so far, compiled."""
-        return compile_population([self.population.best_genome], self.config.genome_config)
+        """The best genome so far, compiled (once per champion: a trial's end asks three times)."""
+        champ = self.population.best_genome
+        if self._champion is None or self._champion[0] is not champ:
+            self._champion = (champ, compile_population([champ], self.config.genome_config))
+        return self._champion[1]
 
     def champion(self) -> dict:
         """Fitness, size (nodes = hidden + outputs, as neat-python's ``size``) and the genome."""
