@@ -474,8 +474,8 @@ budgets:
     bipedal: {runs: 1, max_generations: 1, max_steps: 10, seeds_per_job: 1, test_episodes: 0}
   quick:
     baseline: {runs: 20, max_generations: 100, seeds_per_job: 20, test_episodes: 100}
-    random: {runs: 10, max_generations: 200, seeds_per_job: 5, test_episodes: 100}
-    random_heavy: {runs: 10, max_generations: 100, seeds_per_job: 2, test_episodes: 100}
+    random: {runs: 10, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
+    random_heavy: {runs: 10, max_generations: 200, seeds_per_job: 2, test_episodes: 100}
     combined: {runs: 10, max_generations: 100, seeds_per_job: 5, test_episodes: 100}
     combined_heavy: {runs: 10, max_generations: 50, seeds_per_job: 2, test_episodes: 100}
     esn_only: {runs: 10, max_generations: 100, seeds_per_job: 5, test_episodes: 100}
