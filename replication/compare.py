@@ -21,7 +21,7 @@ import pandas as pd
 from replication.atomic import atomic_write
 
 IGNORED = (".snakemake_timestamp", "COMPARISON.md", "comparison.json")
-PROVENANCE_VOLATILE = ("commit", "dirty", "trial_wall_seconds", "machine")
+PROVENANCE_VOLATILE = ("commit", "dirty", "trial_wall_seconds", "machine", "cpu")
 
 
 def _study_attr(study: str, name: str) -> tuple[str, ...]:

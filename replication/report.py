@@ -83,6 +83,23 @@ def _git(*args: str) -> str:
         return "unknown"
 
 
+def _cpu() -> str:
+    """CPU model and numpy's SIMD level: last bits of floating point can differ between CPUs."""
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        simd = np.show_config(mode="dicts")["SIMD Extensions"]["found"]
+    except Exception:  # noqa: BLE001 - provenance is best effort; older numpy has no dicts mode
+        simd = []
+    return f"{model}; numpy SIMD {' '.join(simd) or 'unknown'}"
+
+
 def provenance(scale: str, results: Path, studies: list[str]) -> dict:
     """Commit, scale, versions and the summed wall time of the trials behind the report."""
     wall = 0.0
@@ -101,6 +118,7 @@ def provenance(scale: str, results: Path, studies: list[str]) -> dict:
         "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!paper")),
         "scale": scale, "studies": studies, "python": platform.python_version(),
         "machine": f"{platform.machine()}, {__import__('os').cpu_count()} cores",
+        "cpu": _cpu(),
         "versions": versions, "trial_wall_seconds": round(wall, 1),
     }
 
