@@ -1,11 +1,17 @@
-"""Regression tests of the eant2_servoing study: one smoke trial exactly, and the study's
-comparison claims on fixed seeds at a small budget (statistical regression tests)."""
+"""Regression tests of the eant2_servoing study: one smoke trial pinned, and the study's
+comparison claims on fixed seeds at a small budget (statistical regression tests).
+
+The smoke trial's counts and sizes are pinned exactly, its fitness values to a relative 1e-8:
+numpy and OpenBLAS choose SIMD kernels by CPU, and two CPUs were seen to differ in the 11th
+digit here (same-machine byte equality is tests/test_conformance.py's job).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 from scipy.stats import binomtest
 
@@ -19,6 +25,7 @@ from replication.trial import STREAM_METHOD, seed_sequence, stream
 
 STUDY_DIR = Path(__file__).resolve().parents[1] / "experiments" / "eant2_servoing"
 CONFIG = yaml.safe_load((STUDY_DIR / "config.yaml").read_text())
+REL = 1e-8  # across CPUs; see the module docstring
 
 
 def _run(cls, params: dict, cond: str, seed: int, move_scale: float, max_evals: int,
@@ -41,9 +48,10 @@ def test_smoke_trial_of_eant2_exactly():
     algo, rows = _run(Eant2, cond["method_params"], "eant2", 0, cond["task_params"]["move_scale"],
                       budget["max_evaluations"], budget["max_generations"])
     assert [r[0] for r in rows] == [682, 1364, 2046]
-    assert [r[1] for r in rows] == [-0.447335616381237, -0.3581079984359899, -0.3964227475231855]
-    assert rows[1][2] == -2.451466790546278 and rows[2][4] == 12
-    assert algo.champion()["fitness"] == -0.3581079984359899
+    assert [r[1] for r in rows] == pytest.approx(
+        [-0.447335616381237, -0.3581079984359899, -0.3964227475231855], rel=REL)
+    assert rows[1][2] == pytest.approx(-2.451466790546278, rel=REL) and rows[2][4] == 12
+    assert algo.champion()["fitness"] == pytest.approx(-0.3581079984359899, rel=REL)
 
 
 SMALL = {"population": 3, "cma_max_iterations": 40}  # a small EANT2, so 5 runs take seconds
@@ -72,6 +80,7 @@ def test_smoke_trial_through_the_runner(tmp_path):
     from replication.config import condition
 
     s = trial.run_trial(condition("eant2_servoing", "eant2", "smoke"), 0, tmp_path, log=lambda m: None)
-    assert s["fitness"] == -0.3581079984359899 and s["evaluations"] == 2046
+    assert s["fitness"] == pytest.approx(-0.3581079984359899, rel=REL) and s["evaluations"] == 2046
     log = (tmp_path / "seed_0.csv").read_text().splitlines()
-    assert log[2].startswith("1,1364,") and ",-0.3581079984359899," in log[2]
+    assert log[2].startswith("1,1364,")
+    assert float(log[2].split(",")[3]) == pytest.approx(-0.3581079984359899, rel=REL)

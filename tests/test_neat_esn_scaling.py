@@ -29,11 +29,11 @@ from conftest import trial_digest
 STUDY = "neat_esn_scaling"
 
 # sha256 of seed_0.csv and seed_0.json (without its code fingerprint) of `python -m replication
-# trial neat_esn_scaling random_50_unc --seed 0 --scale smoke`; the log is unchanged since the
-# runner became method-agnostic
+# trial neat_esn_scaling random_50_unc --seed 0 --scale smoke`; changed (both) when random
+# extras came to be drawn for live rows only (commit 7e15f81), not since
 DIGESTS = {
-    "log": "167919980e53773ecd39fe34eb958ac581c5ba4d1323898b7c074d6a59b22346",
-    "champion": "4bbec54471d706d4a0614190d12ec79e7ae8be13dea2b802ac3e45c8b44ee6f4",
+    "log": "b8442b3a9028510c36402806ecdb8ed3e655002448df23f016ff88d4ad86a04a",
+    "champion": "529b6c5e23da5ebe7b60d578191fe9056b230ffa89eb23a3c4cc59bc6839239a",
 }
 
 
@@ -75,18 +75,23 @@ def test_common_cap_truncates_every_sample_at_the_lowest_cap():
 
 
 def test_random_inputs_slow_down(trials):
-    """random_inputs_slow_down: 50 inputs (46 random) need more generations than 4 inputs."""
-    four = trials("plain_4_unc", range(6), 20)
-    fifty = trials("random_50_unc", range(1, 5), 20)
+    """random_inputs_slow_down: 50 inputs (46 random) need more generations than 4 inputs.
+
+    10 seeds each, cap 50 (quick-scale runs of these cells need at most 8 and 44 generations).
+    """
+    four = trials("plain_4_unc", range(10), 50)
+    fifty = trials("random_50_unc", range(10), 50)
     r = st.mann_whitney(fifty.generations, four.generations, "greater")
     assert r.p < 0.01, (fifty.generations.tolist(), four.generations.tolist())
 
 
 def test_unconnected_winners_use_fewer_random_inputs(trials):
-    """unconnected_fewest_random: at 50 inputs, a partial 0.5 start keeps more random inputs."""
-    unc = trials("random_50_unc", range(1, 5), 20)
-    part = trials("random_50_part", range(4), 20)
-    assert unc.solved.all() and part.solved.all()
+    """unconnected_fewest_random: at 50 inputs, a partial 0.5 start keeps more random inputs.
+
+    As in the study's analysis: the champion of every run (10 seeds each, cap 50).
+    """
+    unc = trials("random_50_unc", range(10), 50)
+    part = trials("random_50_part", range(10), 50)
     r = st.mann_whitney(_extra_used(part), _extra_used(unc), "greater")
     assert r.p < 0.05, (_extra_used(part), _extra_used(unc))
 

@@ -1,4 +1,4 @@
-"""ga_pso_robot_ball regression tests: one exact smoke trial per method, and the learning effect
+"""ga_pso_robot_ball regression tests: one pinned smoke trial per method, and the learning effect
 every Fig. 7.3 claim rests on, on fixed seeds.
 
 The learning test was measured once from the code (seeds 0-5, 10 generations, 2 rows of
@@ -9,7 +9,6 @@ beat the first population's mean score on the same matrix in 9 of 12 runs (GA +0
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
@@ -23,29 +22,41 @@ from replication.algorithms.pso import Pso
 from replication.tasks import robot_ball as rb
 
 STUDY = "ga_pso_robot_ball"
-# sha256 of seed_0.csv and of seed_0.json without its code fingerprint (sorted-key JSON) of
-# `python -m replication trial ga_pso_robot_ball <condition> --seed 0 --scale smoke`
-# (generated once from the code as it is)
-DIGESTS = {
-    "cmp_ga_h5": ("27597fad35943f52c67a0c4d267a303362400c87cca5632fa3885ac470f3a08b",
-                  "70a9fc3564f478c4e0dd93594dbb509ebd7d1919e57a58a669fe9cd8b48c4332"),
-    "cmp_pso_h5": ("5fb5cd6a74a8792d10b488c5fda65efebbd5009230772841876ad4cd004748e1",
-                   "0c5eac387b3f6c2b0634ce9152df01f5c1e725490bbb5c4166d68eac4085b1bf"),
+# `python -m replication trial ga_pso_robot_ball <condition> --seed 0 --scale smoke` (generated
+# once from the code as it is): per generation (evaluations, steps) exactly and (best, mean,
+# std) to a relative 1e-8; the champion's fitness, connections, genome length and sum of |genes|.
+# Not byte digests: numpy picks SIMD kernels (exp, tanh) by CPU, and two CPUs were seen to end
+# a few quick-scale GA/PSO trials differently; same-machine bytes are tests/test_conformance.py's.
+REL = 1e-8
+PINS = {
+    "cmp_ga_h5": ([(20, 600), (40, 1200)],
+                  [[0.4644875739512713, 0.4454225334345473, 0.006925989592812937],
+                   [0.5007007153343154, 0.4861088170597004, 0.006452287265038093]],
+                  (0.5007007153343154, 45, 54, 23.33518827376607)),
+    "cmp_pso_h5": ([(20, 600), (40, 1200)],
+                   [[0.5081218734449825, 0.5029018334162492, 0.0027301406037415848],
+                    [0.44438485783862536, 0.43926541513561607, 0.003638238339260252]],
+                   (0.5081218734449825, 45, 54, 25.72267030114146)),
 }
 
 
-@pytest.mark.parametrize("name", sorted(DIGESTS))
-def test_smoke_trial_bytes_are_pinned(name, tmp_path):
+@pytest.mark.parametrize("name", sorted(PINS))
+def test_smoke_trial_is_pinned(name, tmp_path):
+    import pandas as pd
+
     from replication.config import condition
     from replication.trial import TrialPaths, run_trial
 
     run_trial(condition(STUDY, name, "smoke"), 0, tmp_path, log=lambda m: None)
     paths = TrialPaths(tmp_path, 0)
-    summary = json.loads(paths.champion.read_text())
-    summary.pop("fingerprint")
-    got = (hashlib.sha256(paths.log.read_bytes()).hexdigest(),
-           hashlib.sha256(json.dumps(summary, sort_keys=True).encode()).hexdigest())
-    assert got == DIGESTS[name]
+    log = pd.read_csv(paths.log)
+    champ = json.loads(paths.champion.read_text())["champion"]
+    counts, floats, (fitness, connections, n_genes, abs_sum) = PINS[name]
+    assert [tuple(r) for r in log[["evaluations", "steps"]].itertuples(index=False)] == counts
+    assert np.asarray(log[["best", "mean", "std"]]) == pytest.approx(np.array(floats), rel=REL)
+    assert champ["fitness"] == pytest.approx(fitness, rel=REL)
+    assert (champ["connections"], len(champ["genome"])) == (connections, n_genes)
+    assert sum(abs(x) for x in champ["genome"]) == pytest.approx(abs_sum, rel=REL)
 
 
 def _gain(cls, params, seed, gens=10):
