@@ -1,4 +1,4 @@
-# Reproduce every figure, table and the replication report: `snakemake` (quick scale, see
+# Reproduce every figure and table and the replication report: `snakemake` (quick scale, see
 # profiles/default), `snakemake neat_a1` (one study), `snakemake --config scale=smoke|paper`.
 # Outputs go to results/<scale>/paper/, never over the committed paper/; at the committed scale
 # the run ends by comparing the two (results/<scale>/paper/COMPARISON.md). `snakemake publish`
@@ -10,6 +10,7 @@ import sys
 from snakemake.utils import validate
 
 from replication.codehash import code_digest
+from replication.studies import STUDIES
 
 
 validate(config, "workflow.schema.yaml")
@@ -18,58 +19,7 @@ PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
-STUDIES = ["neat_a1", "neat_esn_scaling", "eant2_servoing", "ga_pso_robot_ball", "neat_sane_gathering"]
 PY = sys.executable
-
-
-module neat_a1:
-    snakefile:
-        "experiments/neat_a1/Snakefile"
-    config:
-        config
-
-
-use rule * from neat_a1 as neat_a1_*
-
-
-module neat_esn_scaling:
-    snakefile:
-        "experiments/neat_esn_scaling/Snakefile"
-    config:
-        config
-
-
-use rule * from neat_esn_scaling as neat_esn_scaling_*
-
-
-module eant2_servoing:
-    snakefile:
-        "experiments/eant2_servoing/Snakefile"
-    config:
-        config
-
-
-use rule * from eant2_servoing as eant2_servoing_*
-
-
-module ga_pso_robot_ball:
-    snakefile:
-        "experiments/ga_pso_robot_ball/Snakefile"
-    config:
-        config
-
-
-use rule * from ga_pso_robot_ball as ga_pso_robot_ball_*
-
-
-module neat_sane_gathering:
-    snakefile:
-        "experiments/neat_sane_gathering/Snakefile"
-    config:
-        config
-
-
-use rule * from neat_sane_gathering as neat_sane_gathering_*
 
 
 rule all:
@@ -80,29 +30,13 @@ rule all:
         [f"{PAPER}/COMPARISON.md"] if SCALE == COMMITTED_SCALE and PAPER != COMMITTED else [],
 
 
-rule neat_a1:
-    input:
-        f"{PAPER}/neat_a1/claims.csv",
+# every study's rules (`<study>` target, `<study>_trials`, `<study>_analyse`, ...), in turn
+for STUDY in STUDIES:
+
+    include: f"experiments/{STUDY}/Snakefile"
 
 
-rule neat_esn_scaling:
-    input:
-        f"{PAPER}/neat_esn_scaling/claims.csv",
-
-
-rule eant2_servoing:
-    input:
-        f"{PAPER}/eant2_servoing/claims.csv",
-
-
-rule ga_pso_robot_ball:
-    input:
-        f"{PAPER}/ga_pso_robot_ball/claims.csv",
-
-
-rule neat_sane_gathering:
-    input:
-        f"{PAPER}/neat_sane_gathering/claims.csv",
+PY = sys.executable
 
 
 rule report:
@@ -116,9 +50,9 @@ rule report:
     params:
         py=PY,
         studies=" ".join(STUDIES),
-        paper=lambda w, output: os.path.dirname(output[0]),
+        paper=PAPER,
         scale=SCALE,
-        code=code_digest(["replication.report"]),
+        code=code_digest(["replication.analysis.report"]),
     conda:
         "experiments/environment.yaml"
     shell:
@@ -136,9 +70,9 @@ rule compare:
         f"results/logs/compare_{SCALE}.log",
     params:
         py=PY,
-        new=lambda w, input: os.path.dirname(input[0]),
+        new=PAPER,
         committed=COMMITTED,
-        code=code_digest(["replication.compare"]),
+        code=code_digest(["replication.analysis.compare"]),
     conda:
         "experiments/environment.yaml"
     shell:
@@ -154,7 +88,7 @@ rule publish:
         f"results/logs/publish_{SCALE}.log",
     params:
         py=PY,
-        new=lambda w, input: os.path.dirname(input[0]),
+        new=PAPER,
         committed=COMMITTED,
     conda:
         "experiments/environment.yaml"

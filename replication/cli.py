@@ -41,19 +41,19 @@ def _analyse(args: argparse.Namespace) -> None:
 
 
 def _report(args: argparse.Namespace) -> None:
-    from replication.report import write_report
+    from replication.analysis.report import write_report
 
     write_report(args.studies, args.scale, Path(args.paper), Path(args.results))
 
 
 def _bench(args: argparse.Namespace) -> None:
-    from replication.benchmarks import run_benchmark
+    from replication.studies import run_benchmark
 
     run_benchmark(args.study, quick=args.quick)
 
 
 def _pipeline(args: argparse.Namespace) -> None:
-    from replication.benchmarks.neat_a1 import batched_vs_serial
+    from replication.studies.neat_a1.bench import batched_vs_serial
     from replication.atomic import atomic_write
 
     if args.seeds < 1:
@@ -62,14 +62,21 @@ def _pipeline(args: argparse.Namespace) -> None:
     atomic_write(Path(args.out), df.to_csv(index=False, lineterminator="\n"))
 
 
+def _test_scores(args: argparse.Namespace) -> None:
+    from replication.studies.eant2_servoing.baselines import write_test_scores
+
+    for path in write_test_scores(Path(args.folder)):
+        print(path)
+
+
 def _compare(args: argparse.Namespace) -> None:
-    from replication.compare import write_comparison
+    from replication.analysis.compare import write_comparison
 
     write_comparison(Path(args.new), Path(args.committed))
 
 
 def _publish(args: argparse.Namespace) -> None:
-    from replication.compare import publish
+    from replication.analysis.compare import publish
 
     files = publish(Path(args.new), Path(args.committed))
     print(f"published {len(files)} files from {args.new} to {args.committed}")
@@ -91,7 +98,7 @@ def _budgets(args: argparse.Namespace) -> None:
 
 
 def _settings(args: argparse.Namespace) -> None:
-    from replication.settings import write_settings
+    from replication.studies import write_settings
 
     write_settings(args.study, Path(args.out))
 
@@ -148,6 +155,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("study")
     g.add_argument("--write", action="store_true", help="update the table in the study README")
     g.set_defaults(func=_budgets)
+    s = sub.add_parser("test-scores",
+                       help="eant2_servoing: score every network of a condition's EANT2 runs on the test tasks")
+    s.add_argument("folder", help="results/eant2_servoing/<scale>/<condition>")
+    s.set_defaults(func=_test_scores)
     k = sub.add_parser("compare", help="regenerated report folder vs the committed paper/")
     k.add_argument("--new", required=True)
     k.add_argument("--committed", default="paper")

@@ -2,7 +2,11 @@
 
 The code of a trial is the closure of ``replication`` modules imported (statically, by
 ``import`` statements anywhere in a module) from its method's module, its task's module, the
-input pipeline's module and the runner ``replication.trial``. The two registries
+input pipeline's module and the runner ``replication.trial``, with the package ``__init__``
+of every module in it (importing a module runs them). A module enters the digest as its
+normalised syntax tree (``ast.dump`` without docstrings, comments or line numbers), so an
+edit to a docstring or a comment reruns nothing, and an edit to code reruns exactly the trials
+whose closure holds the module. The two registries
 (``replication.algorithms`` and ``replication.tasks`` package files) are left out: they map
 names to modules, and the resolved module names enter the fingerprint instead, so registering a
 new method reruns nothing. Analysis, figures, statistics and the report are never imported by
@@ -33,6 +37,28 @@ def _is_type_checking(node: ast.AST) -> bool:
     return isinstance(node, ast.If) and (
         isinstance(test, ast.Name) and test.id == "TYPE_CHECKING"
         or isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
+
+
+def _parents(name: str) -> list[str]:
+    """The packages whose ``__init__`` runs when ``name`` is imported (registries excepted)."""
+    parts = name.split(".")
+    return [p for p in (".".join(parts[:i]) for i in range(1, len(parts))) if p not in REGISTRIES]
+
+
+def _strip_docstrings(tree: ast.AST) -> ast.AST:
+    """``tree`` without the docstrings of its module, classes and functions."""
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+    return tree
+
+
+def normalised_code(source: str) -> str:
+    """The code of a module as its syntax tree: no docstrings, comments, layout or line numbers."""
+    return ast.dump(_strip_docstrings(ast.parse(source)), include_attributes=False)
 
 
 def _imports(name: str, source: str) -> set[str]:
@@ -67,6 +93,7 @@ def _closure(names: tuple[str, ...], root: Path) -> tuple[str, ...]:
             continue
         seen.add(name)
         todo.extend(_imports(name, path.read_text()))
+        todo.extend(_parents(name))
     return tuple(sorted(seen))
 
 
@@ -76,8 +103,20 @@ def module_closure(names: Iterable[str], root: Path = PACKAGE_ROOT) -> list[str]
 
 
 def code_digest(names: Iterable[str], root: Path = PACKAGE_ROOT) -> str:
-    """sha256 over the names and sources of :func:`module_closure` (16 hex digits)."""
+    """sha256 over the names and normalised code of :func:`module_closure` (16 hex digits)."""
     h = hashlib.sha256()
     for name in module_closure(names, root):
-        h.update(name.encode() + b"\0" + module_file(name, root).read_bytes() + b"\0")
+        code = normalised_code(module_file(name, root).read_text())
+        h.update(name.encode() + b"\0" + code.encode() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def files_digest(paths: Iterable[Path]) -> str:
+    """sha256 over the names and bytes of data files (16 hex digits); a missing file is an error."""
+    h = hashlib.sha256()
+    for path in paths:
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"data file {path} is missing")
+        h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()[:16]

@@ -16,18 +16,22 @@ import copy
 import hashlib
 import json
 import os
-from dataclasses import dataclass
-from functools import lru_cache
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 import jsonschema
 import yaml
 
 from replication.algorithms import METHODS, get_method, method_module
-from replication.codehash import code_digest
+from replication.codehash import code_digest, files_digest
 from replication.tasks import TASKS, get_task, task_module
+
+if TYPE_CHECKING:
+    from replication.algorithms.base import Algorithm
+    from replication.tasks.base import TaskSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the study folders; ``REPLICATION_EXPERIMENTS`` points elsewhere (tests of bad configs do)
@@ -35,7 +39,7 @@ EXPERIMENTS = Path(os.environ.get("REPLICATION_EXPERIMENTS", ROOT / "experiments
 SCHEMA = ROOT / "experiments" / "study.schema.yaml"
 SCALES = ("smoke", "quick", "paper")
 RUNNER_MODULE = "replication.trial"
-INPUTS_MODULE = "replication.tasks.inputs"  # the same name as trial.INPUTS_MODULE (a test checks)
+INPUTS_MODULE = "replication.inputs"  # the same name as trial.INPUTS_MODULE (a test checks)
 
 
 class StudyConfigError(ValueError):
@@ -44,7 +48,11 @@ class StudyConfigError(ValueError):
 
 @dataclass(frozen=True)
 class Condition:
-    """One condition of a study at one scale: method, task and budget, all frozen."""
+    """One condition of a study at one scale: method, task and budget, all frozen.
+
+    The method's class and the task's spec are resolved from the registries once, when the
+    condition is loaded (``method_class``, ``task_spec``), and travel with it to the runner.
+    """
 
     study: str
     name: str
@@ -62,6 +70,8 @@ class Condition:
     max_steps: int | None
     seeds_per_job: int
     test_episodes: int
+    method_class: "type[Algorithm]" = field(repr=False, compare=False)
+    task_spec: "TaskSpec" = field(repr=False, compare=False)
 
     @property
     def code_modules(self) -> list[str]:
@@ -69,15 +79,15 @@ class Condition:
         mods = [RUNNER_MODULE, method_module(self.method), task_module(self.task)]
         return mods + ([INPUTS_MODULE] if self.inputs else [])
 
-    @property
+    @cached_property
     def fingerprint(self) -> str:
         """Digest of all that determines a trial but the seed: budget, method, task, their files
         (an INI's text) and the code of the modules the trial runs."""
-        skip = ("runs", "seeds_per_job", "base_dir")
+        skip = ("runs", "seeds_per_job", "base_dir", "method_class", "task_spec", "fingerprint")
         fields = {k: _thaw(v) for k, v in self.__dict__.items() if k not in skip}
-        method = get_method(self.method)
         blob = (json.dumps(fields, sort_keys=True, default=str)
-                + method.fingerprint_data(self.method_params, self.base_dir)
+                + self.method_class.fingerprint_data(self.method_params, self.base_dir)
+                + files_digest(self.task_spec.data_files)
                 + json.dumps(self.code_modules) + code_digest(self.code_modules))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
@@ -141,7 +151,7 @@ def _check_condition(path: Path, name: str, cond: dict) -> None:
         raise StudyConfigError(f"{where}/method_params: {exc}") from None
     n_in, source = task.n_obs, f"task {cond['task']!r}"
     if cond.get("inputs"):
-        from replication.tasks.inputs import check_input_scheme
+        from replication.inputs import check_input_scheme
 
         spec = dict(cond["inputs"])
         try:
@@ -232,6 +242,7 @@ def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS
         max_generations=budget["max_generations"], max_evaluations=budget.get("max_evaluations"),
         episodes=budget.get("episodes", 1), max_steps=budget.get("max_steps"),
         seeds_per_job=budget.get("seeds_per_job", 1), test_episodes=budget.get("test_episodes", 0),
+        method_class=get_method(cond["method"]), task_spec=get_task(cond["task"]),
     )
 
 

@@ -23,7 +23,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
 
 from replication.nets.concat import concat_controllers
-from replication.tasks import get_task
 from replication.trial import Trial, run_trial, task_kwargs
 
 if TYPE_CHECKING:
@@ -32,7 +31,7 @@ if TYPE_CHECKING:
 
 def lockstep_capable(cond: "Condition") -> bool:
     """The condition's trials can share an evaluation: the task is row-separable, no input scheme."""
-    return get_task(cond.task).evaluate_many is not None and not cond.inputs
+    return cond.task_spec.evaluate_many is not None and not cond.inputs
 
 
 def _step(cond: "Condition", trials: Sequence[Trial]) -> None:
@@ -48,7 +47,7 @@ def _step(cond: "Condition", trials: Sequence[Trial]) -> None:
             seconds.append(time.perf_counter() - t0)
     else:
         sizes = [c.n_individuals for c in controllers]
-        evs = get_task(cond.task).evaluate_many(
+        evs = cond.task_spec.evaluate_many(
             batch, sizes, [t.eval_rng() for t in trials], n_episodes=cond.episodes,
             **task_kwargs(cond))
         shared = time.perf_counter() - t0  # stacking included: split by rows

@@ -53,11 +53,10 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-from replication.algorithms import get_method
 from replication.algorithms.base import Algorithm, Setup
 from replication.atomic import atomic_write
-from replication.tasks import get_task
-from replication.tasks.base import BatchController, Evaluation
+from replication.protocols import BatchController
+from replication.tasks.base import Evaluation
 
 if TYPE_CHECKING:
     from replication.config import Condition
@@ -66,7 +65,7 @@ LOG_COLUMNS = ("generation", "evaluations", "steps", "best", "mean", "std", "bes
                "best_connections", "n_species")
 CHECKPOINT_VERSION = 2
 STREAM_METHOD, STREAM_INPUTS, STREAM_EVAL, STREAM_TEST = 0, 1, 2, 3
-INPUTS_MODULE = "replication.tasks.inputs"
+INPUTS_MODULE = "replication.inputs"
 #: set to a generation number, the trial kills itself (SIGKILL) right after that generation's
 #: checkpoint: how the tests kill a real process at a known point
 KILL_ENV = "REPLICATION_KILL_AFTER_GENERATION"
@@ -108,7 +107,7 @@ def stream(root: np.random.SeedSequence, *key: int) -> np.random.Generator:
 
 def n_controller_inputs(cond: "Condition") -> int:
     """Inputs the method's networks get: the input scheme's width, else the task's observation."""
-    return int(cond.inputs["n_inputs"]) if cond.inputs else get_task(cond.task).n_obs
+    return int(cond.inputs["n_inputs"]) if cond.inputs else cond.task_spec.n_obs
 
 
 def task_kwargs(cond: "Condition") -> dict:
@@ -121,7 +120,7 @@ def task_kwargs(cond: "Condition") -> dict:
 
 def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator:
     """``evaluate(controller, rng, n_episodes) -> Evaluation`` for the condition's task and inputs."""
-    task = get_task(cond.task)
+    task = cond.task_spec
     kwargs = task_kwargs(cond)
 
     def run(ctrl: BatchController, rng: np.random.Generator, n_episodes: int) -> Evaluation:
@@ -141,7 +140,7 @@ def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator
 def make_setup(cond: "Condition") -> Setup:
     """The :class:`Setup` of the condition's method."""
     return Setup(params=cond.method_params, n_inputs=n_controller_inputs(cond),
-                 n_outputs=get_task(cond.task).n_out, base_dir=Path(cond.base_dir),
+                 n_outputs=cond.task_spec.n_out, base_dir=Path(cond.base_dir),
                  max_generations=cond.max_generations)
 
 
@@ -174,7 +173,7 @@ def _csv(rows: list[tuple], header: tuple[str, ...]) -> str:
 
 def log_columns(cond: "Condition") -> tuple[str, ...]:
     """The columns of a trial's log: common ones, the method's extras, the task's counters."""
-    return LOG_COLUMNS + get_method(cond.method).extra_columns + get_task(cond.task).counters
+    return LOG_COLUMNS + cond.method_class.extra_columns + cond.task_spec.counters
 
 
 def _row(gen: int, totals: list[int], stats, extra_columns: tuple[str, ...],
@@ -213,7 +212,7 @@ class Trial:
                 return
             self.log(f"{self.tag} config or code changed since the last run: rerunning")
         self.root = seed_sequence(cond.study, cond.name, seed)
-        self.method, self.counters = get_method(cond.method), get_task(cond.task).counters
+        self.method, self.counters = cond.method_class, cond.task_spec.counters
         self.evaluate = make_evaluator(cond, self.root)
         self._key = (cond.study, cond.name, seed, fingerprint)
         self._checkpointed = time.perf_counter()
@@ -313,7 +312,7 @@ def _finish(cond: "Condition", seed: int, paths: TrialPaths, algo: Algorithm, ro
         "evaluations": rows[-1][1], "steps": rows[-1][2], **algo.summary(), "champion": champ,
     }
     columns = log_columns(cond)
-    counters = get_task(cond.task).counters
+    counters = cond.task_spec.counters
     if counters:  # failures the task caught (worst fitness given), summed over the trial
         summary["failures"] = {c: int(sum(r[columns.index(c)] for r in rows)) for c in counters}
     if cond.test_episodes:

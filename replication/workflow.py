@@ -8,7 +8,6 @@ seeds run in lockstep where the task allows it (``replication.lockstep``), with 
 
 from __future__ import annotations
 
-import importlib
 import json
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import pandas as pd
 from replication.config import Condition, condition, conditions
 from replication.atomic import atomic_write
 from replication.lockstep import run_trials
+from replication.studies import get_study
 
 
 def chunk_path(results: Path, cond: Condition, chunk: int) -> Path:
@@ -58,5 +58,4 @@ def load_study_results(study: str, scale: str, results: Path) -> dict[str, tuple
 
 def analyse(study: str, scale: str, results: Path, paper: Path) -> None:
     """Tables, figures and claim verdicts of a study into ``paper`` (its own folder)."""
-    module = importlib.import_module(f"replication.studies.{study}")
-    module.analyse(load_study_results(study, scale, results), scale, Path(paper), Path(results))
+    get_study(study).part("analysis").analyse(load_study_results(study, scale, results), scale, Path(paper), Path(results))

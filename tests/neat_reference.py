@@ -1,6 +1,6 @@
 """A frozen copy of the NEAT compile, forward pass and CartPole rollout as of 4753945.
 
-The optimised code in ``replication.nets`` and ``replication.tasks.cartpole`` must give the
+The optimised code in ``replication.nets`` and ``replication.tasks.classic_control.cartpole`` must give the
 same bits as this (``tests/test_neat_exact.py``): the project's committed results were made
 with it. Layers come from ``neat.graphs.feed_forward_layers`` itself (what
 ``replication.nets.neat_plan.layers`` reproduces, ``tests/test_neat_fast.py``). Do not
@@ -124,7 +124,7 @@ def forward_ref(a: dict, x: np.ndarray) -> np.ndarray:
 
 def simulate_ref(a: dict, states: np.ndarray, alpha: float, max_steps: int = 500):
     """The former CartPole ``_simulate`` (no compaction: rows are independent), on arrays ``a``."""
-    from replication.tasks.cartpole import (FORCE_MAG, GRAVITY, LENGTH, MASSPOLE, POLEMASS_LENGTH,
+    from replication.tasks.classic_control.cartpole import (FORCE_MAG, GRAVITY, LENGTH, MASSPOLE, POLEMASS_LENGTH,
                                             TAU, THETA_THRESHOLD, TOTAL_MASS, X_THRESHOLD)
     s = np.moveaxis(states.astype(np.float64), -1, 0).copy()
     alive = np.ones(states.shape[:2], dtype=bool)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from replication.tasks import a1
+from replication.tasks.locomotion import a1
 from replication.tasks.base import LinearController
 
 

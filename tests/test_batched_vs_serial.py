@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from replication.benchmarks.neat_a1 import batched_vs_serial
+from replication.studies.neat_a1.bench import batched_vs_serial
 
 
 @pytest.mark.slow

@@ -1,13 +1,13 @@
-"""BipedalWalker-v3 evaluator (replication.tasks.bipedal): batched loop vs a single-env loop."""
+"""BipedalWalker-v3 evaluator (replication.tasks.locomotion.bipedal): batched loop vs a single-env loop."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from replication.tasks import bipedal
+from replication.tasks.locomotion import bipedal
 from replication.tasks.base import LinearController
-from replication.tasks.inputs import InputPipeline, make_input_scheme
+from replication.inputs import InputPipeline, make_input_scheme
 
 MAX_STEPS = 200
 

@@ -3,7 +3,7 @@
 import gymnasium as gym
 import numpy as np
 
-from replication.tasks import cartpole
+from replication.tasks.classic_control import cartpole
 from replication.tasks.base import LinearController
 
 

@@ -4,8 +4,8 @@ import shutil
 
 import pandas as pd
 
-from replication.compare import compare, publish
-from replication.report import write_table
+from replication.analysis.compare import compare, publish
+from replication.analysis.report import write_table
 
 from conftest import ROOT
 

@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 from replication.algorithms.base import Setup
-from replication.algorithms.eant2 import Eant2
-from replication.algorithms.eant2_mutation import OPERATORS, minimal_genome, mutate
-from replication.algorithms.eant2_selection import select
+from replication.algorithms.eant2.algorithm import Eant2
+from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
+from replication.algorithms.eant2.selection import select
 from replication.nets.linear_genome import (BIAS, INPUT, JF, JR, NEURON, Genome, GenomeBatch,
                                             compile_genome, evaluate_plain, neuron_key, size,
                                             structure_key, validate)
-from replication.tasks import servoing
+from replication.tasks.servoing import task as servoing
 
 N_IN, N_OUT = 4, 2
 

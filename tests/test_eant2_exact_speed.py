@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from replication.algorithms.eant2 import DEFAULT_MUTATION_WEIGHTS
-from replication.algorithms.eant2_mutation import minimal_genome, mutate
+from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS
+from replication.algorithms.eant2.mutation import minimal_genome, mutate
 from replication.nets.linear_genome import GenomeBatch, Program, compile_genome
-from replication.tasks import servoing
+from replication.tasks.servoing import task as servoing
 from replication.tasks.base import LinearController
 
 

@@ -15,12 +15,12 @@ import pytest
 import yaml
 from scipy.stats import binomtest
 
-from replication import stats as st
+from replication.analysis import stats as st
 from replication.algorithms.base import Setup
-from replication.algorithms.eant2 import Eant2
-from replication.algorithms.neat import Neat
-from replication.baselines.servoing import jacobian_moves, summarise
-from replication.tasks import servoing
+from replication.algorithms.eant2.algorithm import Eant2
+from replication.algorithms.neat.algorithm import Neat
+from replication.studies.eant2_servoing.baselines import jacobian_moves, summarise
+from replication.tasks.servoing import task as servoing
 from replication.trial import STREAM_METHOD, seed_sequence, stream
 
 STUDY_DIR = Path(__file__).resolve().parents[1] / "experiments" / "eant2_servoing"

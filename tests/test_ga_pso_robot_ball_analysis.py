@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from replication.studies import ga_pso_robot_ball as an
+from replication.studies.ga_pso_robot_ball import analysis as an
 
 CONFIG = Path(__file__).resolve().parents[1] / "experiments" / "ga_pso_robot_ball" / "config.yaml"
 

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from replication.tasks import gathering
+from replication.tasks.gathering import task as gathering
 from replication.tasks.base import LinearController
-from replication.tasks.gathering_env import ENV_ID, GatheringEnv, advance, rollout
-from replication.tasks.gathering_world import BOX_SIZE, ROBOT_RADIUS, Arena, Layout, Worlds
+from replication.tasks.gathering.env import ENV_ID, GatheringEnv, advance, rollout
+from replication.tasks.gathering.world import BOX_SIZE, ROBOT_RADIUS, Arena, Layout, Worlds
 
 ARENA = Arena(10.0, 5.0, 2.0)
 
@@ -156,7 +156,7 @@ def test_bad_parameters_name_the_key(params, key):
 def test_numpy_drive_matches_pymunk_point_forces():
     """Batched wheel forces, torque and lateral grip vs pymunk's own point-force and impulse
     calls, robot by robot (the reference loop), over 30 steps."""
-    from replication.tasks import gathering_world as gw
+    from replication.tasks.gathering import world as gw
 
     rng = np.random.default_rng(4)
     lay = gathering.random_layout(rng, ARENA, 5, ((2, 0), (0, 0), (0, 0)))
@@ -185,7 +185,7 @@ def test_numpy_drive_matches_pymunk_point_forces():
 def test_batch_read_and_write_reach_the_right_body_fields():
     """``Worlds.read`` and ``Worlds.drive`` go through ``pymunk.batch`` records: each column is
     the body field it is meant to be (pymunk 7.4 changed the record layout: ``batch_columns``)."""
-    from replication.tasks import gathering_world as gw
+    from replication.tasks.gathering import world as gw
 
     rng = np.random.default_rng(5)
     lay = gathering.random_layout(rng, ARENA, 3, ((2, 0), (1, 0), (0, 0)))

@@ -9,8 +9,8 @@ import numpy as np
 import pymunk
 import pytest
 
-from replication.tasks import gathering_sensors as gs
-from replication.tasks.gathering_world import Arena, Layout, Worlds, random_layout
+from replication.tasks.gathering import sensors as gs
+from replication.tasks.gathering.world import Arena, Layout, Worlds, random_layout
 
 ARENA = Arena(10.0, 5.0, 2.0)
 KIND_OF_SHAPE = {pymunk.Segment: gs.WALL, pymunk.Circle: gs.ROBOT}

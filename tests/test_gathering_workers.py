@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 
 from replication.algorithms.base import Setup
-from replication.algorithms.neat import Neat
+from replication.algorithms.neat.algorithm import Neat
 from replication.algorithms.sane import Sane
 from replication.config import condition
 from replication.nets.layered import LayeredPopulation
-from replication.tasks import gathering
+from replication.tasks.gathering import task as gathering
 from replication.tasks.base import LinearController
-from replication.tasks.workers import PaddedSlice, blocks, map_blocks, take_individuals, workers_from_env
+from replication.workers import PaddedSlice, blocks, map_blocks, take_individuals, workers_from_env
 from replication.trial import TrialPaths, run_trial
 
 from conftest import EXPERIMENTS

@@ -1,11 +1,11 @@
-"""Input schemes (replication.tasks.inputs): shapes, seeding, observation pass-through, errors."""
+"""Input schemes (replication.inputs): shapes, seeding, observation pass-through, errors."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from replication.tasks.inputs import InputPipeline, make_input_scheme
+from replication.inputs import InputPipeline, make_input_scheme
 
 P, E, N_OBS = 3, 2, 4
 COUNTS = (4, 50, 100, 500)
@@ -167,7 +167,7 @@ def test_pipeline_is_a_batch_controller() -> None:
 
 def _neat_population(n_inputs: int, start: str, generations: int = 3):
     """Compiled NEAT populations of a few generations (study INI), with random fitness."""
-    from replication.algorithms.neat import NeatPopulation, load_config
+    from replication.algorithms.neat.algorithm import NeatPopulation, load_config
     from replication.nets.neat_compile import compile_population
 
     from conftest import EXPERIMENTS
@@ -188,8 +188,8 @@ def test_dropping_finished_individuals_changes_no_episode_of_a_deterministic_sch
         name: str, n_inputs: int, start: str) -> None:
     """CartPole drops individuals whose episodes are over (``take``); a scheme without random
     draws gives every episode the same bits as without dropping."""
-    from replication.tasks import cartpole
-    from replication.tasks.inputs import RowInputPipeline, pipeline
+    from replication.tasks.classic_control import cartpole
+    from replication.inputs import RowInputPipeline, pipeline
 
     net = _neat_population(n_inputs, start)
     scheme = make_input_scheme(name, N_OBS, n_inputs, np.random.default_rng(1))

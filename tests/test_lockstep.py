@@ -12,12 +12,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication.algorithms.neat import NeatPopulation, load_config
+from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.config import condition
 from replication.lockstep import lockstep_capable, run_trials, run_trials_lockstep
 from replication.nets.concat import concat_controllers
 from replication.nets.neat_compile import compile_population
-from replication.tasks import cartpole
+from replication.tasks.classic_control import cartpole
 from replication.trial import KILL_ENV, TrialPaths, run_trial
 
 from conftest import ROOT

@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from replication.algorithms.neat import NeatPopulation, load_config
+from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.config import condition
 from replication.trial import TrialPaths, run_trial
 

@@ -6,7 +6,7 @@ import neat
 import numpy as np
 import pytest
 
-from replication.algorithms.neat import load_config
+from replication.algorithms.neat.algorithm import load_config
 from replication.nets.neat_compile import compile_population
 
 from conftest import EXPERIMENTS

@@ -8,7 +8,7 @@ import neat
 import numpy as np
 import pytest
 
-from replication.algorithms.neat import (ConfigError, NeatPopulation, SpawnFixReproduction, load_config,
+from replication.algorithms.neat.algorithm import (ConfigError, NeatPopulation, SpawnFixReproduction, load_config,
                                          validate_ini)
 
 

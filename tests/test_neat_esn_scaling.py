@@ -18,10 +18,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replication import stats as st
+from replication.analysis import stats as st
 from replication.config import condition
-from replication.studies.neat_esn_scaling import at_common_cap
-from replication.studies.neat_esn_scaling_claims import _margin
+from replication.studies.neat_esn_scaling.analysis import at_common_cap
+from replication.studies.neat_esn_scaling.claims import _margin
 from replication.trial import TrialPaths, run_trial
 
 from conftest import trial_digest
@@ -132,7 +132,7 @@ def test_esn_reduction_is_slower_than_four_inputs(trials):
 
 def _first_generation_fitness(name: str, seed: int, max_steps: int) -> np.ndarray:
     """Fitness of every genome of generation 0 of a trial, evaluated as ``run_trial`` does."""
-    from replication.algorithms.neat import Neat
+    from replication.algorithms.neat.algorithm import Neat
     from replication.trial import (STREAM_EVAL, STREAM_METHOD, make_evaluator, make_setup,
                                    seed_sequence, stream)
 
@@ -154,9 +154,9 @@ def test_bipedal_random_inputs_make_worse_best_walkers():
 
 def test_generation_cost_grows_with_inputs():
     """generation_times: one step of inputs + network costs more at 500 than at 4 inputs."""
-    from replication.algorithms.neat import NeatPopulation, load_config
+    from replication.algorithms.neat.algorithm import NeatPopulation, load_config
     from replication.nets.neat_compile import compile_population
-    from replication.tasks.inputs import make_input_scheme
+    from replication.inputs import make_input_scheme
 
     cond = condition(STUDY, "random_500_unc", "smoke")
     ini = cond.base_dir / cond.method_params["ini"]
@@ -176,8 +176,8 @@ def test_generation_cost_grows_with_inputs():
 
 
 def test_parts_from_leaves_out_only_underpowered_failures():
-    from replication import stats as st
-    from replication.studies.neat_esn_scaling_claims import _parts_from
+    from replication.analysis import stats as st
+    from replication.studies.neat_esn_scaling.claims import _parts_from
 
     def part(p: float, cells: dict) -> tuple:
         return ("part", st.Verdict("c", "partly", "JT", 0.0, p, 0.3, "n", ""), True, cells)

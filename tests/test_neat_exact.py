@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from neat_reference import FIELDS, compile_ref, concat_ref, forward_ref, simulate_ref
-from replication.algorithms.neat import NeatPopulation, load_config
+from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.nets.concat import concat_controllers
 from replication.nets.neat_compile import compile_population
 from replication.nets.neat_plan import CompileCache
-from replication.tasks import cartpole
+from replication.tasks.classic_control import cartpole
 
 from conftest import EXPERIMENTS
 

@@ -13,11 +13,11 @@ import neat
 import numpy as np
 import pytest
 
-from replication.algorithms.neat import NeatPopulation, load_config
-from replication.algorithms import neat_fast_species
-from replication.algorithms.neat_config import SpawnFixReproduction
-from replication.algorithms.neat_fast import FastReproduction
-from replication.algorithms.neat_fast_species import FastSpeciesSet
+from replication.algorithms.neat.algorithm import NeatPopulation, load_config
+from replication.algorithms.neat import fast_species as neat_fast_species
+from replication.algorithms.neat.config import SpawnFixReproduction
+from replication.algorithms.neat.fast import FastReproduction
+from replication.algorithms.neat.fast_species import FastSpeciesSet
 
 from conftest import EXPERIMENTS
 
@@ -211,7 +211,7 @@ def test_compile_cache_gives_the_same_arrays():
 def test_small_genome_distance_is_neat_pythons_float(overrides):
     """``genome_distance`` returns neat-python's ``DefaultGenome.distance``, bit for bit, for
     every ordered pair (species decisions alone would miss a last-bit difference)."""
-    from replication.algorithms.neat_fast_distance import genome_distance, genome_distances
+    from replication.algorithms.neat.fast_distance import genome_distance, genome_distances
 
     gc, genomes = _structured_genomes(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 50, 6,
                                       overrides)
@@ -232,7 +232,7 @@ def test_crossover_of_cyclic_parents_checks_cycles_as_neat_python():
     crossover then runs its cycle check and drops the genes neat-python drops."""
     import random
 
-    from replication.algorithms.neat_fast import _acyclic, configure_crossover
+    from replication.algorithms.neat.fast import _acyclic, configure_crossover
 
     gc, genomes = _structured_genomes(EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 40, 12)
     dropped = 0

@@ -8,9 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replication.report import original_values
-from replication.studies import neat_sane_gathering as ana
-from replication.studies import neat_sane_gathering_claims as cl
+from replication.analysis.report import original_values
+from replication.studies.neat_sane_gathering import analysis as ana
+from replication.studies.neat_sane_gathering import claims as cl
 
 
 def _results(n_runs: int, gap: float, seed: int = 0, gens: int = 6) -> dict:

@@ -32,7 +32,7 @@ import pytest
 from scipy import stats
 
 from replication.config import condition
-from replication.studies.neat_sane_gathering import convergence_fraction
+from replication.studies.neat_sane_gathering.analysis import convergence_fraction
 from replication.trial import TrialPaths, run_trial
 
 BUDGET = {"max_generations": 3, "max_steps": 150, "episodes": 1}

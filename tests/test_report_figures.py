@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replication import figures
+from replication.analysis import figures
 from replication.config import StudyConfigError, condition
-from replication.report import claims_table, markdown, original_values
+from replication.analysis.report import claims_table, markdown, original_values
 from replication.workflow import run_chunk
 
 

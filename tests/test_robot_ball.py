@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from replication.nets import ctrnn
-from replication.tasks import robot_ball as rb
-from replication.tasks import robot_ball_physics as ph
+from replication.tasks.robot_ball import task as rb
+from replication.tasks.robot_ball import physics as ph
 from replication.tasks.base import LinearController
 
 

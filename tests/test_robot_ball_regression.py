@@ -19,7 +19,7 @@ from scipy import stats
 from replication.algorithms.base import Setup
 from replication.algorithms.ga import Ga
 from replication.algorithms.pso import Pso
-from replication.tasks import robot_ball as rb
+from replication.tasks.robot_ball import task as rb
 
 STUDY = "ga_pso_robot_ball"
 # `python -m replication trial ga_pso_robot_ball <condition> --seed 0 --scale smoke` (generated

@@ -10,10 +10,10 @@ import numpy as np
 
 from replication.algorithms.base import Setup
 from replication.algorithms.sane import Sane
-from replication.tasks import gathering
-from replication.tasks.gathering_env import advance
-from replication.tasks.gathering_sensors import observe
-from replication.tasks.gathering_world import Worlds
+from replication.tasks.gathering import task as gathering
+from replication.tasks.gathering.env import advance
+from replication.tasks.gathering.sensors import observe
+from replication.tasks.gathering.world import Worlds
 
 SETUP = Setup({"n_neurons": 80, "n_blueprints": 12, "hidden": 8, "genes": 9}, 11, 2, Path("."))
 

@@ -10,12 +10,12 @@ from gymnasium.utils.env_checker import check_env
 
 import pandas as pd
 
-from replication.baselines.servoing import (baselines_frame, best_translation,
+from replication.studies.eant2_servoing.baselines import (baselines_frame, best_translation,
                                             jacobian_moves, pose_after, summarise)
-from replication.tasks import servoing
+from replication.tasks.servoing import task as servoing
 from replication.tasks.base import LinearController
-from replication.tasks.servoing_arm import Arm, pose_to_world
-from replication.tasks.servoing_data import (DATA_DIR, TEST_SEED, TRAIN_SEED, TaskSet,
+from replication.tasks.servoing.arm import Arm, pose_to_world
+from replication.tasks.servoing.data import (DATA_DIR, TEST_SEED, TRAIN_SEED, TaskSet,
                                              interaction_matrix, on_sensor, project, sample_tasks)
 
 TRAIN = servoing.task_set("train")

@@ -1,4 +1,4 @@
-"""Tests of replication.stats against known answers, scipy and brute-force permutations."""
+"""Tests of replication.analysis.stats against known answers, scipy and brute-force permutations."""
 from __future__ import annotations
 
 import itertools
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy import stats as st
 
-from replication import stats as S
+from replication.analysis import stats as S
 
 
 def rng(seed: int = 0) -> np.random.Generator:

@@ -9,7 +9,7 @@ from replication.algorithms.base import Setup
 from replication.algorithms.ga import Ga
 from replication.algorithms.pso import Pso
 from replication.nets import ctrnn
-from replication.tasks import xor
+from replication.tasks.supervised import xor
 
 
 def test_xor_fitness_and_solved_flag():

@@ -1,37 +1,47 @@
-# Rules shared by every study: trials in jobs of several seeds, then the study's analysis.
-# The including Snakefile sets STUDY; all paths are relative to the working directory (the
-# repository root). Each rule is a thin wrapper around `python -m replication ...`.
-import importlib.util
+# Rules of one study: trials in jobs of several seeds, the study's settings tables, its analysis.
+# The including Snakefile (experiments/<study>/Snakefile) sets STUDY; the root Snakefile includes
+# every study's Snakefile in turn, so each rule is named after its study (`<study>_trials`, ...)
+# and binds its study's values when it is defined. Paths are relative to the working directory
+# (the repository root). Each rule is a thin wrapper around `python -m replication ...`.
 import os
 import sys
 
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
+from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
 
 SCALE = config.get("scale", "quick")
 PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 RESULTS = f"results/{STUDY}/{SCALE}"
-CONDITIONS = _conditions(STUDY, SCALE)
-CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS for k in range(len(c.chunks))]
 PY = sys.executable
-EXTRA_INPUTS = [f"{RESULTS}/{name}" for name in globals().get("ANALYSE_EXTRA", [])]
-# a study with replication/settings/<study>.py gets its settings-as-run tables written by a rule
-HAS_SETTINGS = importlib.util.find_spec(f"replication.settings.{STUDY}") is not None
-if HAS_SETTINGS:
+SPEC = _get_study(STUDY) if STUDY in _REGISTERED else _Study(STUDY)  # tests' ad-hoc studies
+CONDITIONS = {c.name: c for c in _conditions(STUDY, SCALE)}
+CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS.values() for k in range(len(c.chunks))]
+EXTRA_INPUTS = [f"{RESULTS}/{name}" for name in SPEC.analysis_inputs]
+if SPEC.has("settings"):
     EXTRA_INPUTS.append(f"{RESULTS}/settings")
 
 
-rule all:
+def _fingerprint(conds):
+    return lambda w: conds[w.condition].fingerprint
+
+
+def _seeds(conds):
+    return lambda w: ",".join(map(str, conds[w.condition].chunks[int(w.chunk)]))
+
+
+rule:
+    name:
+        STUDY
     input:
         f"{PAPER}/{STUDY}/claims.csv",
 
 
-_BY_NAME = {c.name: c for c in CONDITIONS}
-
-
-# A trial job reruns when its condition's fingerprint (budget, parameters, the method's files
-# such as a NEAT INI, and the code of the modules it runs) changes: `params.fingerprint`.
-rule trials:
+# A trial job reruns when its condition's fingerprint (budget, parameters, the files its method
+# and task read, and the code of the modules it runs) changes: `params.fingerprint`.
+rule:
+    name:
+        f"{STUDY}_trials"
     output:
         f"{RESULTS}/{{condition}}/chunk_{{chunk}}.json",
     log:
@@ -44,10 +54,10 @@ rule trials:
         study=STUDY,
         scale=SCALE,
         out=lambda w, output: os.path.dirname(output[0]),
-        fingerprint=lambda w: _BY_NAME[w.condition].fingerprint,
+        fingerprint=_fingerprint(CONDITIONS),
         # the job's seeds: a change of runs or seeds_per_job rewrites the chunk files (the
         # trials themselves are reused: their fingerprint does not include the chunking)
-        seeds=lambda w: ",".join(map(str, _BY_NAME[w.condition].chunks[int(w.chunk)])),
+        seeds=_seeds(CONDITIONS),
     threads: 1
     conda:
         "../environment.yaml"
@@ -56,9 +66,11 @@ rule trials:
         " --chunk {wildcards.chunk} --out {params.out} 2> {log}"
 
 
-if HAS_SETTINGS:
+if SPEC.has("settings"):
 
-    rule settings:
+    rule:
+        name:
+            f"{STUDY}_settings"
         output:
             directory(f"{RESULTS}/settings"),
         log:
@@ -66,14 +78,16 @@ if HAS_SETTINGS:
         params:
             py=PY,
             study=STUDY,
-            code=code_digest([f"replication.settings.{STUDY}"]),
+            code=code_digest([SPEC.module_name("settings")]),
         conda:
             "../environment.yaml"
         shell:
             "{params.py} -m replication settings {params.study} --out {output} 2> {log}"
 
 
-rule analyse:
+rule:
+    name:
+        f"{STUDY}_analyse"
     input:
         CHUNKS,
         EXTRA_INPUTS,
@@ -88,10 +102,10 @@ rule analyse:
         py=PY,
         study=STUDY,
         scale=SCALE,
-        results=lambda w, input: os.path.dirname(os.path.dirname(input[0])),
-        paper=lambda w, output: os.path.dirname(os.path.dirname(output.claims)),
+        results=RESULTS,
+        paper=PAPER,
         # reruns the analysis (never a trial) when the study's analysis code changes
-        code=code_digest([f"replication.studies.{STUDY}"]),
+        code=code_digest([SPEC.module_name("analysis")]) if SPEC.has("analysis") else "",
     conda:
         "../environment.yaml"
     shell:

@@ -13,9 +13,9 @@ if TYPE_CHECKING:  # the registry itself imports no method
     from replication.algorithms.base import Algorithm
 
 METHODS: dict[str, str] = {
-    "neat": "replication.algorithms.neat:Neat",
+    "neat": "replication.algorithms.neat.algorithm:Neat",
     "cmaes": "replication.algorithms.cmaes:CmaEs",
-    "eant2": "replication.algorithms.eant2:Eant2",
+    "eant2": "replication.algorithms.eant2.algorithm:Eant2",
     "ga": "replication.algorithms.ga:Ga",
     "pso": "replication.algorithms.pso:Pso",
     "sane": "replication.algorithms.sane:Sane",

@@ -27,7 +27,7 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-from replication.tasks.base import BatchController
+from replication.protocols import BatchController
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ import numpy as np
 
 from replication.nets.neat_compile import CompiledPopulation
 from replication.nets.neat_forward import FlatPlan
-from replication.tasks.base import BatchController
+from replication.protocols import BatchController
 
 
 def concat_compiled(pops: Sequence[CompiledPopulation]) -> CompiledPopulation:

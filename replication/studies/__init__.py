@@ -1,0 +1,117 @@
+"""The study registry and the contract every study meets.
+
+A study is two places side by side: ``experiments/<name>/`` holds its data (``config.yaml``,
+INIs and task files, ``original.csv`` with the source's values, ``README.md`` with every
+assumption), and the package ``replication/studies/<name>/`` holds its code:
+
+``__init__.py``
+    ``SPEC = Study(name, ...)``: the study's declarations (below). Imports nothing but this
+    module, so reading a declaration imports no task, method or analysis code.
+``analysis.py``
+    ``analyse(results, scale, paper, results_dir) -> None``: tables, figures and
+    ``claims.csv`` from the tidy results of every condition (``results[name] = (trials,
+    logs)``). It reads tables only: it imports no task, method or network module.
+``claims.py`` (optional)
+    the claim verdicts, where the analysis splits them out.
+``settings.py`` (optional)
+    ``tables() -> dict[str, DataFrame]``: tables computed from the study's task and method
+    code without trials (the settings as run, learning-free baselines); the Snakemake rule
+    ``<study>_settings`` writes them for the analysis.
+``bench.py``
+    ``run(quick: bool) -> dict``: the speed figures ``python -m replication bench <name>``
+    prints; never a timed test.
+
+Every study declares its wall-clock outputs, so the comparison with the committed ``paper/``
+shows them beside and never counts them as differences. ``tests/test_studies.py`` checks that
+every registered study meets this contract.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Callable, Mapping
+
+import pandas as pd
+
+#: the registered studies, in report order (the root Snakefile takes this list)
+STUDIES: tuple[str, ...] = ("neat_a1", "neat_esn_scaling", "eant2_servoing", "ga_pso_robot_ball",
+                            "neat_sane_gathering")
+
+#: the module of each part of a study package, and the function it must define
+PARTS: Mapping[str, str] = {"analysis": "analyse", "settings": "tables", "bench": "run"}
+
+Results = Mapping[str, tuple[pd.DataFrame, pd.DataFrame]]
+Analyse = Callable[[Results, str, Path, Path], None]
+
+
+@dataclass(frozen=True)
+class Study:
+    """What a study declares in ``replication/studies/<name>/__init__.py`` as ``SPEC``.
+
+    ``wall_clock``: globs (relative to the study's report folder) of outputs that hold wall-clock
+    seconds; ``wall_clock_claims``: claim ids whose values are timings; ``wall_clock_columns``:
+    table columns of timings. ``analysis_inputs``: files under ``results/<name>/<scale>/``
+    besides the trial chunks that the analysis reads (outputs of the study's own rules).
+    """
+
+    name: str
+    wall_clock: tuple[str, ...] = ()
+    wall_clock_claims: tuple[str, ...] = ()
+    wall_clock_columns: tuple[str, ...] = ()
+    analysis_inputs: tuple[str, ...] = ()
+
+    def module_name(self, part: str) -> str:
+        """The module of ``part`` (a key of :data:`PARTS`) of this study."""
+        if part not in PARTS:
+            raise ValueError(f"unknown study part {part!r}; known: {', '.join(PARTS)}")
+        return f"{__name__}.{self.name}.{part}"
+
+    def has(self, part: str) -> bool:
+        """Whether the study has the (optional) part."""
+        return importlib.util.find_spec(self.module_name(part)) is not None
+
+    def part(self, part: str) -> ModuleType:
+        """The imported module of ``part``."""
+        return importlib.import_module(self.module_name(part))
+
+
+def get_study(name: str) -> Study:
+    """The registered study ``name``; ``ValueError`` naming the known ones otherwise."""
+    if name not in STUDIES:
+        raise ValueError(f"unknown study {name!r}; known: {', '.join(STUDIES)}")
+    spec = importlib.import_module(f"{__name__}.{name}").SPEC
+    if not isinstance(spec, Study) or spec.name != name:
+        raise TypeError(f"{__name__}.{name}.SPEC must be Study(name={name!r}, ...)")
+    return spec
+
+
+def write_settings(name: str, out: Path) -> list[Path]:
+    """Write the study's settings tables as CSV files into ``out``."""
+    from replication.atomic import atomic_write
+
+    paths = []
+    for stem, df in get_study(name).part("settings").tables().items():
+        path = Path(out) / f"{stem}.csv"
+        atomic_write(path, df.to_csv(index=False, lineterminator="\n"))
+        paths.append(path)
+    return paths
+
+
+def with_bench() -> list[str]:
+    """The studies that have a benchmark."""
+    return [s for s in STUDIES if get_study(s).has("bench")]
+
+
+def run_benchmark(name: str, quick: bool = False) -> dict:
+    """Run a study's benchmark and print its figures, one per line."""
+    if name not in with_bench():
+        raise ValueError(f"no benchmark for study {name!r}; known: {', '.join(with_bench())}")
+    res = get_study(name).part("bench").run(quick=quick)
+    width = max(len(k) for k in res)
+    for k, v in res.items():
+        print(f"{k:<{width}}  {v:.4g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
+    return res

@@ -1,7 +1,14 @@
-"""The task registry: name -> module declaring ``TASK`` (a :class:`~replication.tasks.base.TaskSpec`).
+"""The task registry: name -> module declaring ``TASK`` (a :class:`~replication.tasks.base.TaskSpec`),
+and the gymnasium envs of the tasks, registered by id with string entry points.
 
-Adding a task: write ``replication/tasks/<name>.py`` ending with ``TASK = TaskSpec(...)`` and
-add one line here. Modules are imported on first use only.
+One package per task family (``classic_control``, ``locomotion``, ``servoing``, ``robot_ball``,
+``gathering``, ``supervised``), as gymnasium's ``envs/<family>/``. Adding a task: write its
+module ending with ``TASK = TaskSpec(...)``, add one line to ``TASKS`` and, if it has a
+gymnasium env, one line to ``ENVS``. Modules are imported on first use only.
+
+``import replication`` registers ``ENVS`` (gymnasium 1.x loads no plugin entry points), so
+``gymnasium.make("replication/A1-v0")`` works after it, and
+``gymnasium.make("replication:replication/A1-v0")`` in a fresh interpreter.
 """
 
 from __future__ import annotations
@@ -13,14 +20,31 @@ if TYPE_CHECKING:  # the registry itself imports no task
     from replication.tasks.base import TaskSpec
 
 TASKS: dict[str, str] = {
-    "cartpole": "replication.tasks.cartpole",
-    "a1": "replication.tasks.a1",
-    "bipedal": "replication.tasks.bipedal",
-    "servoing": "replication.tasks.servoing",
-    "robot_ball": "replication.tasks.robot_ball",
-    "xor": "replication.tasks.xor",
-    "gathering": "replication.tasks.gathering",
+    "cartpole": "replication.tasks.classic_control.cartpole",
+    "a1": "replication.tasks.locomotion.a1",
+    "bipedal": "replication.tasks.locomotion.bipedal",
+    "servoing": "replication.tasks.servoing.task",
+    "robot_ball": "replication.tasks.robot_ball.task",
+    "xor": "replication.tasks.supervised.xor",
+    "gathering": "replication.tasks.gathering.task",
 }
+
+#: gymnasium id -> string entry point (``module:Class``): registering imports no task code
+ENVS: dict[str, str] = {
+    "replication/A1-v0": "replication.tasks.locomotion.a1:A1Env",
+    "replication/Servoing-v0": "replication.tasks.servoing.task:ServoingEnv",
+    "replication/RobotBall-v0": "replication.tasks.robot_ball.env:RobotBallEnv",
+    "replication/Gathering-v0": "replication.tasks.gathering.env:GatheringEnv",
+}
+
+
+def register_envs() -> None:
+    """Register every env of ``ENVS`` with gymnasium (idempotent)."""
+    import gymnasium
+
+    for env_id, entry_point in ENVS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point=entry_point)
 
 
 def get_task(name: str) -> "TaskSpec":

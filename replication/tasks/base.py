@@ -1,29 +1,15 @@
-"""What every batched task evaluator shares: the controller protocol and the result record.
+"""What every batched task evaluator shares: the result record and the task's declaration.
 
-A controller maps a batch of observations ``(P, E, n_obs)`` (P individuals, E episodes) to raw
-network outputs ``(P, E, n_out)``; the task turns outputs into actions, so the same compiled
-population serves every task. ``reset`` is called at the start of each batch of episodes, so
-stateful input pipelines (an echo state network, random extra inputs) start from their seed.
+Tasks score populations given as controllers of ``replication.protocols``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Protocol
+from pathlib import Path
+from typing import Callable
 
 import numpy as np
-
-
-class BatchController(Protocol):
-    """A population of controllers evaluated together."""
-
-    n_individuals: int
-
-    def reset(self, n_episodes: int, rng: np.random.Generator) -> None:
-        """Start ``n_episodes`` fresh episodes per individual."""
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        """Map observations ``(P, E, n_obs)`` to raw outputs ``(P, E, n_out)``."""
 
 
 @dataclass(frozen=True)
@@ -73,6 +59,8 @@ class TaskSpec:
     rows each), population i on episodes from its own ``rngs[i]``, in one batched run, and
     returns one :class:`Evaluation` per population, each exactly what ``evaluate`` gives it
     alone; ``replication.lockstep`` uses it to step a job's seeds together.
+    ``data_files``: the files the task reads (its task sets); their bytes enter the
+    fingerprint of every trial of the task.
     """
 
     name: str
@@ -83,4 +71,5 @@ class TaskSpec:
     env_id: str | None = None
     description: str = ""
     counters: tuple[str, ...] = ()
+    data_files: tuple[Path, ...] = ()
     evaluate_many: Callable[..., list[Evaluation]] | None = None

@@ -1,0 +1,293 @@
+"""EANT2: Evolutionary Acquisition of Neural Topologies, version 2, as an ask/tell method.
+
+Kassahun, Y. & Sommer, G. (2005), "Efficient reinforcement learning through evolutionary
+acquisition of neural topologies", ESANN 2005 (EANT, the linear genome). Siebel, N. T. &
+Sommer, G. (2007), "Evolutionary reinforcement learning of artificial neural networks", Int. J.
+Hybrid Intelligent Systems 4(3) (EANT2: CMA-ES for the parameters). CMA-ES: Hansen &
+Ostermeier (2001), Evol. Comput. 9(2), through pycma.
+
+The nested loops of Fig. 3: start from minimal networks (``eant2_mutation.minimal_genome``);
+structural exploitation = ``cma_runs`` (2) CMA-ES runs per new individual, started at its
+current weights with per-gene initial steps ``sigma0 / (1 + age^2)`` (newer genes search wider,
+Sec. 3.3.2; the age rule is the Rust reference implementation's, ``pengowen123/eant2``), each
+stopped when the largest standard deviation falls below ``cma_min_std`` (5e-5) or after
+``cma_max_iterations`` (500) iterations, pycma's flat-fitness stops switched off on purpose
+(``tolfun``, ``tolx``, ``tolfunhist``, ``tolfunrel`` 0, ``tolflatfitness``, ``tolstagnation``
+inf); the best
+point of an individual's runs becomes its weights. Then selection (``eant2_selection``) keeps up
+to ``population`` (30) individuals, and structural exploration gives each ``children`` (2)
+mutated copies (``eant2_mutation``), which are optimised in the next generation; parents keep
+their weights (they were optimised already).
+
+One runner "generation" (ask/tell round) = one CMA-ES iteration of every active run of the
+current EANT2 generation: ``ask`` stacks the lambda samples of all runs into one batched
+controller, ``tell`` splits the fitness back per run. EANT2's own (structural) generation is the
+log column ``eant_generation`` (0 = the initial networks being optimised); ``active_runs`` is
+the number of CMA-ES runs still going. Every random number comes from the ``Generator`` of
+``create`` (pycma draws through the CMA-ES baseline's ``GeneratorSampler``, ``seed`` nan), so checkpoints resume bit for bit.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from typing import Any, ClassVar, Mapping
+
+import cma
+import numpy as np
+
+from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
+from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
+from replication.algorithms.eant2.selection import select
+from replication.nets.linear_genome import (Genome, GenomeBatch, compile_genome, free_mask,
+                                            n_neurons, neuron_key, size, structure_key, validate)
+
+DEFAULT_MUTATION_WEIGHTS = {"add_connection": 2.0, "remove_connection": 2.0, "add_neuron": 1.0,
+                            "add_bias": 1.0}  # the Rust reference implementation's example
+DEFAULTS: dict[str, Any] = {"population": 30, "children": 2, "cma_runs": 2, "sigma0": 0.5,
+                            "cma_max_iterations": 500, "cma_min_std": 5e-5, "popsize": None,
+                            "fitness_tolerance": 1e-3, "max_eant_generations": None,
+                            "mutation_weights": DEFAULT_MUTATION_WEIGHTS}
+
+
+class MaxStdBelow:
+    """Stop a CMA-ES run when its largest standard deviation is below ``threshold``."""
+
+    def __init__(self, threshold: float) -> None:
+        self.threshold = threshold
+
+    def __call__(self, es: cma.CMAEvolutionStrategy) -> bool:
+        return bool(np.max(es.stds) < self.threshold)
+
+
+class Eant2(Algorithm):
+    """EANT2 (see the module docstring); generation = one CMA-ES iteration of all active runs."""
+
+    name: ClassVar[str] = "eant2"
+    extra_columns: ClassVar[tuple[str, ...]] = ("eant_generation", "active_runs")
+    params_schema: ClassVar[dict] = {
+        "type": "object", "additionalProperties": False,
+        "properties": {
+            "population": {"type": "integer", "minimum": 1},
+            "children": {"type": "integer", "minimum": 1},
+            "cma_runs": {"type": "integer", "minimum": 1},
+            "sigma0": {"type": "number", "exclusiveMinimum": 0},
+            "cma_max_iterations": {"type": "integer", "minimum": 1},
+            "cma_min_std": {"type": "number", "exclusiveMinimum": 0},
+            "popsize": {"type": ["integer", "null"], "minimum": 2},
+            "fitness_tolerance": {"type": "number", "minimum": 0},
+            "max_eant_generations": {"type": ["integer", "null"], "minimum": 0},
+            "mutation_weights": {
+                "type": "object", "additionalProperties": False,
+                "properties": {k: {"type": "number", "minimum": 0} for k in OPERATORS}},
+        },
+    }
+
+    @classmethod
+    def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
+        """Unknown keys and out-of-range values -> ``ValueError`` naming the key."""
+        for key, val in params.items():
+            if key not in DEFAULTS:
+                raise ValueError(f"eant2: unknown parameter {key!r}")
+            spec = cls.params_schema["properties"][key]
+            if key == "mutation_weights":
+                for op, w in val.items():
+                    if op not in OPERATORS or not (isinstance(w, (int, float)) and w >= 0):
+                        raise ValueError(f"eant2: bad mutation_weights.{op} = {w!r}")
+                if not any(w > 0 for w in val.values()):
+                    raise ValueError("eant2: mutation_weights are all 0")
+                continue
+            if val is None and "null" in str(spec["type"]):
+                continue
+            ok = isinstance(val, (int, float)) and not isinstance(val, bool)
+            if ok and "integer" in str(spec["type"]):
+                ok = float(val).is_integer()
+            lo = spec.get("minimum", spec.get("exclusiveMinimum"))
+            if not ok or val < lo or ("exclusiveMinimum" in spec and val <= lo):
+                raise ValueError(f"eant2: parameter {key!r} out of range: {val!r}")
+
+    # -- construction -----------------------------------------------------------------------
+    def __init__(self, setup: Setup, state: dict) -> None:
+        self.setup = setup
+        self.p = {**DEFAULTS, **dict(setup.params)}
+        self.p["mutation_weights"] = {**DEFAULT_MUTATION_WEIGHTS, **self.p["mutation_weights"]}
+        self.s = state
+        self.rng: np.random.Generator = state["rng"]
+        self._programs: dict[int, Any] = {}
+        self._asked: list | None = None
+
+    @classmethod
+    def create(cls, setup: Setup, rng: np.random.Generator) -> "Eant2":
+        cls.check(setup.params)
+        n = {**DEFAULTS, **dict(setup.params)}["population"]
+        pending = [minimal_genome(setup.n_inputs, setup.n_outputs, rng).to_dict() for _ in range(n)]
+        state = {"rng": rng, "population": [], "pending": pending, "pending_fit": [None] * n,
+                 "runs": [], "eant_generation": 0, "generation": 0, "history": [],
+                 "champion": None, "finished": False}
+        return cls(setup, state)
+
+    @classmethod
+    def from_state(cls, setup: Setup, state: dict) -> "Eant2":
+        return cls(setup, copy.deepcopy(state))
+
+    def state_dict(self) -> dict:
+        return self.s
+
+    @property
+    def generation(self) -> int:  # type: ignore[override]
+        return self.s["generation"]
+
+    @property
+    def finished(self) -> bool:
+        return self.s["finished"]
+
+    # -- the CMA-ES runs of one generation ---------------------------------------------------
+    def _program(self, i: int):
+        if i not in self._programs:
+            g = Genome.from_dict(self.s["pending"][i])
+            validate(g, self.setup.n_inputs, self.setup.n_outputs)
+            self._programs[i] = (compile_genome(g, self.setup.n_inputs), np.array(g.weight),
+                                 free_mask(g))
+        return self._programs[i]
+
+    def _start_runs(self) -> None:
+        opts = {"seed": np.nan, "randn": GeneratorSampler(self.rng),
+                "maxiter": self.p["cma_max_iterations"],
+                "termination_callback": MaxStdBelow(self.p["cma_min_std"]),
+                **FLAT_STOPS_OFF, **QUIET}
+        if self.p["popsize"] is not None:
+            opts["popsize"] = self.p["popsize"]
+        runs = []
+        for i, gd in enumerate(self.s["pending"]):
+            _, w, free = self._program(i)
+            ages = np.array(gd["age"])[free]
+            for _ in range(self.p["cma_runs"]):
+                es = cma.CMAEvolutionStrategy(w[free].tolist(), self.p["sigma0"],
+                                              {**opts, "CMA_stds": (1.0 / (1.0 + ages ** 2)).tolist()})
+                runs.append({"owner": i, "es": es, "best_x": None, "best_f": -np.inf, "done": False})
+        self.s["runs"] = runs
+
+    def ask(self) -> GenomeBatch:
+        while not self.s["runs"]:
+            if self.s["finished"]:
+                raise RuntimeError("eant2: ask() after the run finished")
+            if self.s["pending"]:
+                self._start_runs()
+            else:
+                self._end_generation()
+        groups, asked = [], []
+        for r, run in enumerate(self.s["runs"]):
+            if run["done"]:
+                continue
+            prog, w, free = self._program(run["owner"])
+            X = np.array(run["es"].ask())
+            W = np.tile(w, (len(X), 1))
+            W[:, free] = X
+            if groups and groups[-1][0] is prog:  # the runs of one individual: one group
+                groups[-1] = (prog, np.concatenate([groups[-1][1], W]))
+            else:
+                groups.append((prog, W))
+            asked.append((r, X))
+        self._asked = asked
+        return GenomeBatch(groups)
+
+    def tell(self, fitness: np.ndarray) -> GenerationStats:
+        if self._asked is None:
+            raise RuntimeError("eant2: tell() without ask()")
+        fit = check_fitness(fitness, sum(len(X) for _, X in self._asked))
+        row, best_i, best_w = 0, None, None
+        for r, X in self._asked:
+            run = self.s["runs"][r]
+            f = fit[row:row + len(X)]
+            row += len(X)
+            run["es"].tell(list(X), (-f).tolist())
+            k = int(np.argmax(f))
+            if f[k] > run["best_f"]:
+                run["best_f"], run["best_x"] = float(f[k]), X[k].copy()
+            if best_i is None or f[k] > best_f:
+                best_i, best_f, best_w = run["owner"], float(f[k]), X[k]
+            if run["es"].stop():  # a finished run keeps its best point only (lighter checkpoints)
+                run["done"], run["es"] = True, None
+        self._update_champion(best_i, best_f, best_w)
+        g = Genome.from_dict(self.s["pending"][best_i])
+        stats = GenerationStats(
+            best=best_f, mean=float(fit.mean()), std=float(fit.std()),
+            best_nodes=n_neurons(g), best_connections=size(g),
+            extra={"eant_generation": self.s["eant_generation"],
+                   "active_runs": sum(not r["done"] for r in self.s["runs"])})
+        self._asked = None
+        self.s["generation"] += 1
+        if all(r["done"] for r in self.s["runs"]):
+            self._end_generation()
+        return stats
+
+    def _with_weights(self, i: int, x: np.ndarray) -> dict:
+        gd = copy.deepcopy(self.s["pending"][i])
+        _, w, free = self._program(i)
+        w = w.copy()
+        w[free] = x
+        gd["weight"] = w.tolist()
+        return gd
+
+    def _update_champion(self, i: int, f: float, x: np.ndarray) -> None:
+        ch = self.s["champion"]
+        if ch is None or f > ch["fitness"]:
+            self.s["champion"] = {"fitness": f, "genome": self._with_weights(i, x),
+                                  "eant_generation": self.s["eant_generation"]}
+
+    # -- selection and structural exploration ------------------------------------------------
+    def _end_generation(self) -> None:
+        cands = list(self.s["population"])
+        for i in range(len(self.s["pending"])):
+            runs = [r for r in self.s["runs"] if r["owner"] == i and r["best_x"] is not None]
+            if runs:
+                best = max(runs, key=lambda r: r["best_f"])
+                cands.append({"genome": self._with_weights(i, best["best_x"]),
+                              "fitness": best["best_f"]})
+        genomes = [Genome.from_dict(c["genome"]) for c in cands]
+        keep = select([c["fitness"] for c in cands], [size(g) for g in genomes],
+                      [structure_key(g) for g in genomes], [neuron_key(g) for g in genomes],
+                      self.p["population"], self.p["fitness_tolerance"])
+        self.s["population"] = [cands[k] for k in keep]
+        self.s["history"].append([{"eant_generation": self.s["eant_generation"],
+                                   "fitness": c["fitness"], "size": size(Genome.from_dict(c["genome"])),
+                                   "genome": c["genome"]} for c in self.s["population"]])
+        self.s["eant_generation"] += 1
+        self.s["runs"], self._programs = [], {}
+        mx = self.p["max_eant_generations"]
+        if mx is not None and self.s["eant_generation"] > mx:
+            self.s["finished"], self.s["pending"] = True, []
+            return
+        pending = []
+        for c in self.s["population"]:
+            for _ in range(self.p["children"]):
+                child = Genome.from_dict(c["genome"])
+                child.age = [a + 1 for a in child.age]
+                if mutate(child, self.rng, self.setup.n_inputs, self.p["mutation_weights"]):
+                    pending.append(child.to_dict())
+        self.s["pending"] = pending
+
+    # -- reporting -----------------------------------------------------------------------------
+    def champion(self) -> dict:
+        ch = self.s["champion"]
+        if ch is None:
+            return {"fitness": None, "nodes": None, "connections": None}
+        g = Genome.from_dict(ch["genome"])
+        return {"fitness": ch["fitness"], "nodes": n_neurons(g), "connections": size(g),
+                "eant_generation": ch["eant_generation"], "genome": ch["genome"]}
+
+    def champion_controller(self) -> GenomeBatch:
+        g = Genome.from_dict(self.s["champion"]["genome"])
+        return GenomeBatch([(compile_genome(g, self.setup.n_inputs), np.array([g.weight]))])
+
+    def summary(self) -> dict:
+        pop = self.s["population"]
+        return {"eant_generations": self.s["eant_generation"],
+                "population_size": len(pop),
+                "population_mean_size": float(np.mean([size(Genome.from_dict(c["genome"]))
+                                                       for c in pop])) if pop else None}
+
+    def artifacts(self) -> dict[str, bytes]:
+        """``.networks.json``: every selected individual of every EANT2 generation (Fig 8)."""
+        return {".networks.json": json.dumps(self.s["history"], sort_keys=True).encode()}

@@ -1,0 +1,1 @@
+"""NEAT (Stanley & Miikkulainen 2002) through neat-python 2.0: the ask/tell driver (algorithm), INI\nvalidation and the spawn-count fix (config), exact fast paths of reproduction, mutation, distance\nand speciation, each checked gene by gene against neat-python (fast, fast_*)."""

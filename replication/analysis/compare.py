@@ -1,0 +1,180 @@
+"""Compare a regenerated report folder with the committed ``paper/``: what is byte-identical,
+what differs and by how much; wall-clock outputs shown beside, not compared.
+
+Every study declares (``replication.studies.Study``) its wall-clock outputs (globs relative to
+its folder), the claim ids whose values are timings and the table columns of timings. Those
+cannot be byte-reproducible: they are listed, never counted as differences. A Markdown table with a CSV twin is judged by the CSV.
+"""
+
+from __future__ import annotations
+
+import difflib
+import fnmatch
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from replication.atomic import atomic_write
+from replication.studies import STUDIES, get_study
+
+IGNORED = (".snakemake_timestamp", "COMPARISON.md", "comparison.json")
+PROVENANCE_VOLATILE = ("commit", "dirty", "trial_wall_seconds", "machine", "cpu")
+
+
+def _study_attr(study: str, name: str) -> tuple[str, ...]:
+    """A study's wall-clock declaration ``name``; nothing for a folder that is no study."""
+    return getattr(get_study(study), name) if study in STUDIES else ()
+
+
+def _files(folder: Path) -> set[str]:
+    return {str(p.relative_to(folder)) for p in folder.rglob("*")
+            if p.is_file() and p.name not in IGNORED and not p.name.startswith(".")}
+
+
+def _is_wall_clock(rel: str) -> bool:
+    parts = rel.split("/", 1)
+    if len(parts) < 2:
+        return False
+    return any(fnmatch.fnmatch(parts[1], g) for g in _study_attr(parts[0], "wall_clock"))
+
+
+def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...],
+                    skip_columns: tuple[str, ...] = ()) -> str:
+    """How two tables differ: shape, differing cells, largest numeric difference."""
+    x, y = pd.read_csv(a, keep_default_na=False), pd.read_csv(b, keep_default_na=False)
+    skipped = bool(skip_columns and set(skip_columns) & set(x.columns))
+    x, y = (d.drop(columns=[c for c in skip_columns if c in d.columns]) for d in (x, y))
+    if "claim_id" in x.columns and skip_claims:
+        skipped = skipped or bool(x.claim_id.isin(skip_claims).any())
+        x, y = (d[~d.claim_id.isin(skip_claims)].reset_index(drop=True) for d in (x, y))
+    if list(x.columns) != list(y.columns) or x.shape != y.shape:
+        return f"shape or columns differ: {x.shape} vs {y.shape}"
+    diff = x.astype(str).to_numpy() != y.astype(str).to_numpy()
+    if not diff.any():
+        return "same values apart from timings" if skipped else "same values (formatting differs)"
+    xs = pd.DataFrame(x).apply(pd.to_numeric, errors="coerce").to_numpy(float)
+    ys = pd.DataFrame(y).apply(pd.to_numeric, errors="coerce").to_numpy(float)
+    num = diff & np.isfinite(xs) & np.isfinite(ys)
+    text = f"{int(diff.sum())} of {diff.size} cells differ"
+    if num.any():
+        text += f"; largest numeric difference {np.max(np.abs(xs[num] - ys[num])):.4g}"
+    cols = sorted({str(x.columns[j]) for j in np.nonzero(diff)[1]})
+    return text + f" (columns: {', '.join(cols[:6])})"
+
+
+def _png_difference(a: Path, b: Path) -> str:
+    import matplotlib.image as mpimg
+
+    x, y = mpimg.imread(a), mpimg.imread(b)
+    if x.shape != y.shape:
+        return f"image sizes differ: {x.shape} vs {y.shape}"
+    changed = np.any(np.abs(x - y) > 1e-6, axis=-1) if x.ndim == 3 else np.abs(x - y) > 1e-6
+    return f"{changed.mean():.2%} of pixels differ"
+
+
+def _text_difference(a: Path, b: Path, skip_prefixes: tuple[str, ...]) -> str:
+    la, lb = a.read_text().splitlines(), b.read_text().splitlines()
+    keep = lambda lines: [l for l in lines if not l.startswith(skip_prefixes)]  # noqa: E731
+    ka, kb = keep(la), keep(lb)
+    if ka == kb:
+        return "same apart from timing rows"
+    n = sum(1 for d in difflib.ndiff(kb, ka) if d[:1] in "+-")
+    return f"{n} lines added or removed (of {len(kb)} committed lines)"
+
+
+def compare(new: Path, committed: Path) -> dict:
+    """Compare every file of ``new`` with ``committed``; returns a JSON-able summary."""
+    new, committed = Path(new), Path(committed)
+    a, b = _files(new), _files(committed)
+    studies = sorted({f.split("/", 1)[0] for f in a | b if "/" in f})
+    timing_claims = tuple(c for s in studies for c in _study_attr(s, "wall_clock_claims"))
+    prefixes = tuple(f"| {c} |" for c in timing_claims) + tuple(f"{c}," for c in timing_claims)
+    timing_columns = tuple(c for s in studies for c in _study_attr(s, "wall_clock_columns"))
+    out: dict = {"identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
+                 "only_committed": sorted(b - a), "timing_claims": list(timing_claims)}
+    for rel in sorted(a & b):
+        x, y = new / rel, committed / rel
+        if rel == "PROVENANCE.json":
+            p, q = (json.loads(f.read_text()) for f in (x, y))
+            for k in PROVENANCE_VOLATILE:
+                p.pop(k, None), q.pop(k, None)
+            out["wall_clock"].append(rel)
+            if p != q:
+                out["differ"][rel] = "versions, scale or studies differ: " + ", ".join(
+                    sorted(k for k in p.keys() | q.keys() if p.get(k) != q.get(k)))
+            continue
+        if _is_wall_clock(rel):
+            out["wall_clock"].append(rel)
+            continue
+        if x.read_bytes() == y.read_bytes():
+            out["identical"].append(rel)
+            continue
+        suffix = x.suffix
+        twin = Path(rel).with_suffix(".csv")
+        if suffix == ".md" and (new / twin).is_file() and (committed / twin).is_file():
+            x, y, suffix = new / twin, committed / twin, ".csv"  # a rendering of its CSV twin
+        if suffix == ".csv":
+            how = _csv_difference(x, y, timing_claims, timing_columns)
+        elif suffix == ".png":
+            how = _png_difference(x, y)
+        elif suffix in (".md", ".txt", ".json"):
+            how = _text_difference(x, y, prefixes)
+        else:
+            how = "bytes differ"
+        if how.startswith("same"):
+            out["wall_clock"].append(rel)
+        else:
+            out["differ"][rel] = how
+    return out
+
+
+def markdown(result: dict, new: Path, committed: Path) -> str:
+    """The comparison as a short Markdown page."""
+    lines = [f"# Regenerated `{new}` vs committed `{committed}`\n",
+             f"- byte-identical: {len(result['identical'])} files",
+             f"- differ: {len(result['differ'])} files",
+             f"- wall-clock (shown beside, not compared): {len(result['wall_clock'])} files"
+             + (f"; timing claims: {', '.join(result['timing_claims'])}" if result["timing_claims"] else ""),
+             f"- only in the regenerated folder: {len(result['only_new'])}; only in the committed: "
+             f"{len(result['only_committed'])}\n"]
+    if result["differ"]:
+        lines += ["| file | how it differs |", "|---|---|"]
+        lines += [f"| {f} | {how} |" for f, how in result["differ"].items()]
+        lines.append("")
+    for key, title in (("only_new", "Only in the regenerated folder"),
+                       ("only_committed", "Only in the committed folder"),
+                       ("wall_clock", "Wall-clock outputs (not compared)")):
+        if result[key]:
+            lines += [f"{title}:", ""] + [f"- {f}" for f in result[key]] + [""]
+    return "\n".join(lines) + "\n"
+
+
+def write_comparison(new: Path, committed: Path) -> dict:
+    """Compare, write ``COMPARISON.md`` and ``comparison.json`` into ``new``, print the summary."""
+    result = compare(new, committed)
+    text = markdown(result, new, committed)
+    atomic_write(Path(new) / "comparison.json", json.dumps(result, indent=1) + "\n")
+    atomic_write(Path(new) / "COMPARISON.md", text)
+    print(text)
+    return result
+
+
+def publish(new: Path, committed: Path) -> list[str]:
+    """Replace the committed report folder by the regenerated one (outputs only)."""
+    import shutil
+
+    new, committed = Path(new), Path(committed)
+    if not (new / "replication.md").is_file():
+        raise FileNotFoundError(f"{new}/replication.md missing: run `snakemake` first")
+    staging = committed.with_name(committed.name + ".publishing")
+    shutil.rmtree(staging, ignore_errors=True)
+    shutil.copytree(new, staging, ignore=shutil.ignore_patterns(*IGNORED))
+    old = committed.with_name(committed.name + ".old")
+    shutil.rmtree(old, ignore_errors=True)
+    if committed.exists():
+        committed.rename(old)
+    staging.rename(committed)
+    shutil.rmtree(old, ignore_errors=True)
+    return sorted(_files(committed))

@@ -1,1 +1,0 @@
-"""Learning-free baselines of the studies (what is reachable without evolution)."""

@@ -1,0 +1,9 @@
+"""eant2_servoing: Siebel & Sommer (2007), EANT2 vs NEAT vs the Image Jacobian on eye-in-hand visual
+servoing.
+
+Data and assumptions: ``experiments/eant2_servoing/``."""
+
+from replication.studies import Study
+
+SPEC = Study("eant2_servoing",
+             analysis_inputs=("eant2/test_scores.done", "eant2_long/test_scores.done"))

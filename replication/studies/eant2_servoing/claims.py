@@ -1,0 +1,243 @@
+"""Verdicts of the ``eant2_servoing`` claims (one row per row of ``original.csv``) and the notes.
+
+Numbers: ``stats.verdict_number`` (bootstrap CI of the mean, 25 % tolerance). Ranges ("80-140"):
+replicated if the mean lies in the range, partly if its CI overlaps it. Comparisons: one-sided
+Mann-Whitney (EANT2 > NEAT, each NEAT population size) and exact sign tests against the Jacobian's
+F, Holm-corrected; "not testable at this scale" when the runs are too few for any outcome to
+reach p < 0.05 after the correction, or when no run reached the generation a claim is about.
+Generation-g values come from the ``eant2`` runs that completed g, else from the long run (the
+same EANT2 settings, another generation cap), which the row then names.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from math import comb
+
+import numpy as np
+import pandas as pd
+from scipy.stats import binomtest
+
+from replication.analysis import stats as st
+from replication.analysis.report import claim_row
+
+EANT2, LONG, DENSE = "eant2", "eant2_long", "neat_dense_150"
+NEAT = ("neat_sparse_30", "neat_sparse_150")
+N_OUT = 3
+
+
+def _fmt_ci(x, rng) -> str:
+    x = np.asarray(x, float)
+    if x.size < 2 or np.ptp(x) == 0:
+        return ""
+    lo, hi = st.bootstrap_ci(x, np.mean, rng=rng)
+    return f"[{lo:.4g}, {hi:.4g}]"
+
+
+def number(cid: str, original: float, sample, rng, why_empty: str, original_text: str | None = None,
+           note: str = "") -> dict:
+    x = np.asarray(sample, float)
+    if x.size == 0:
+        v = st._not_testable(cid, "bootstrap 95% CI of the mean", why_empty, "n=0")
+        return claim_row(v, original_text or f"{original:g}", "")
+    if x.size == 1:  # one deterministic value (a baseline, one run): the deviation rule alone
+        verdict, dev = st.number_rule(original, float(x[0]))
+        v = st.Verdict(cid, verdict, "relative deviation of one value (tolerance 25%)", float(x[0]),
+                       math.nan, dev if math.isfinite(dev) else None, "n=1",
+                       f"original {original:.4g} vs replicated {x[0]:.4g}, relative deviation {dev:.0%}.")
+    else:
+        v = st.verdict_number(cid, original, x, rng, statistic="mean")
+    if note:
+        v = st.Verdict(v.claim_id, v.verdict, v.test, v.statistic, v.p, v.effect, v.n, v.detail + " " + note)
+    return claim_row(v, original_text or f"{original:g}", f"{x.mean():.4g}", _fmt_ci(x, rng))
+
+
+def in_range(cid: str, lo: float, hi: float, sample, rng, why_empty: str, text: str) -> dict:
+    x = np.asarray(sample, float)
+    test = "mean within the range / CI overlap"
+    if x.size == 0:
+        return claim_row(st._not_testable(cid, test, why_empty, "n=0"), text, "")
+    m = float(x.mean())
+    clo, chi = st.bootstrap_ci(x, np.mean, rng=rng) if x.size > 1 and np.ptp(x) else (m, m)
+    verdict = "replicated" if lo <= m <= hi else "partly" if clo <= hi and chi >= lo else "not replicated"
+    v = st.Verdict(cid, verdict, test, m, math.nan, None, f"n={x.size}",
+                   f"mean {m:.4g} [95% CI {clo:.4g}, {chi:.4g}] vs the source's range {lo:g} to {hi:g}.")
+    return claim_row(v, text, f"{m:.4g}", _fmt_ci(x, rng))
+
+
+def _min_p_mwu(n1: int, n2: int) -> float:
+    return 1.0 / comb(n1 + n2, n1) if n1 and n2 else 1.0
+
+
+def better_than_neat(final: pd.DataFrame, completed: int = -1) -> dict:
+    """EANT2 vs each NEAT population at equal evaluations; ``completed`` = the last EANT2
+    structural generation any run finished (-1: none, so no structural mutation took part)."""
+    cid = "eant2_better_than_neat"
+    e = final.loc[final.condition == EANT2, "fitness"].to_numpy(float)
+    parts, minp = [], []
+    for c in NEAT:
+        n = final.loc[final.condition == c, "fitness"].to_numpy(float)
+        if len(n) == 0:
+            continue
+        r = st.mann_whitney(e, n, "greater") if len(e) else None
+        parts.append((f"EANT2 > {c} (A12={r.a12:.2f})" if r else c, r.p if r else math.nan,
+                      bool(r and r.a12 > 0.5)))
+        minp.append(_min_p_mwu(len(e), len(n)))
+    rep = ", ".join(f"{c} median {final.loc[final.condition == c, 'fitness'].median():.4g}"
+                    for c in (EANT2, *NEAT) if (final.condition == c).any())
+    if not parts or np.max(st.holm(minp)) >= 0.05:
+        v = st._not_testable(cid, "one-sided Mann-Whitney per NEAT population, Holm",
+                f"runs too few for p < 0.05 after Holm (n = {len(e)} EANT2 runs)", f"n={len(e)}")
+    else:
+        v = st.verdict_from_tests(cid, parts)
+    if completed < 0:  # say what was compared: EANT2 before its first structural step
+        v = dataclasses.replace(v, detail=v.detail + (
+            " At this scale no EANT2 run finished its structural generation 0: the EANT2 runs "
+            "compared here are CMA-ES on EANT2's minimal networks, before any structural "
+            "mutation; the structural part needs the paper scale."))
+    return claim_row(v, "EANT2 > NEAT at equal evaluations", rep + " (final best F, equal budget)")
+
+
+def beat_jacobian(final: pd.DataFrame, jac: float) -> dict:
+    cid = "both_beat_jacobian"
+    groups = {"EANT2": final.loc[final.condition == EANT2, "fitness"].to_numpy(float),
+              "NEAT": final.loc[final.condition.isin(NEAT), "fitness"].to_numpy(float)}
+    parts, minp = [], []
+    for name, x in groups.items():
+        if len(x) == 0:
+            continue
+        k = int((x > jac).sum())
+        p = binomtest(k, len(x), 0.5, alternative="greater").pvalue
+        parts.append((f"{name}: {k}/{len(x)} runs above F_J={jac:.3f} (sign test)", p, k > len(x) / 2))
+        minp.append(0.5 ** len(x))
+    rep = "; ".join(f"{n} mean {x.mean():.4g}" for n, x in groups.items() if len(x))
+    if len(parts) < 2 or np.max(st.holm(minp)) >= 0.05:
+        v = st._not_testable(cid, "exact sign tests vs the Jacobian's F, Holm",
+                "runs too few for p < 0.05 after Holm", ", ".join(str(len(x)) for x in groups.values()))
+    else:
+        v = st.verdict_from_tests(cid, parts)
+    return claim_row(v, "EANT2 and NEAT > -0.61", rep + f" vs Jacobian {jac:.4g}")
+
+
+def _gen_best(gens: pd.DataFrame, cond: str, g: int) -> np.ndarray:
+    d = gens[(gens.condition == cond) & (gens.eant_generation == g) & gens.complete]
+    return d.best.to_numpy(float)
+
+
+def _why_gen(gens: pd.DataFrame, cond: str, g: int) -> str:
+    d = gens[(gens.condition == cond) & gens.complete]
+    last = int(d.eant_generation.max()) if len(d) else -1
+    return (f"no {cond} run completed EANT2 generation {g} within this scale's evaluation budget "
+            f"(last completed: {last if last >= 0 else 'none'})")
+
+
+def _best_sizes(nets: pd.DataFrame, g: int) -> np.ndarray:
+    if nets is None or nets.empty:
+        return np.array([])
+    return nets[(nets.eant_generation == g) & (nets["rank"] == 0)]["size"].to_numpy(float)
+
+
+def _eant2_at(gens: pd.DataFrame, nets: dict, g: int) -> tuple[np.ndarray, np.ndarray, str]:
+    """Best fitness and best size at EANT2 generation ``g``: the ``eant2`` runs that completed
+    it; if none did, the long run (the same method and settings up to its generation cap).
+    The third item is the row's note (which run), or why nothing is there."""
+    for cond in (EANT2, LONG):
+        fit = _gen_best(gens, cond, g)
+        if len(fit):
+            note = "" if cond == EANT2 else (
+                f"No {EANT2} run completed generation {g} at this scale: the value is the long "
+                f"run's ({LONG}, the same EANT2 settings), n={len(fit)}.")
+            return fit, _best_sizes(nets.get(cond), g), note
+    return np.array([]), np.array([]), _why_gen(gens, EANT2, g) + "; " + _why_gen(gens, LONG, g)
+
+
+def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets: dict,
+               scored: pd.DataFrame, base: pd.DataFrame, scale: str) -> tuple[list[dict], str]:
+    rng = np.random.default_rng(2007)
+    tr = base[base.split == "train"].set_index("baseline")
+    jac, still = float(tr.loc["jacobian", "F"]), float(tr.loc["no_move", "F"])
+    calib = "Calibrated: the unknown geometry was chosen to meet this value (README.md)."
+    rows = [number("start_error", -0.85, [still], rng, "", note=calib),
+            number("jacobian_baseline", -0.61, [jac], rng, "", note=calib + (
+                f" Without the badness term {tr.loc['jacobian', 'F_no_badness']:.3f}, per-task median "
+                f"{tr.loc['jacobian', 'median_task_error']:.3f} mm."))]
+    neat = np.sort(final.loc[final.condition.isin(NEAT), "fitness"].to_numpy(float))
+    half = len(neat) // 2
+    gens_note = (f"NEAT generations reached: {int(final.loc[final.condition.isin(NEAT), 'generations'].max())}"
+                 if len(neat) else "")
+    rows += [number("neat_fitness_better_runs", -0.33, neat[len(neat) - half:] if half else [], rng,
+                    "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000)."),
+             number("neat_fitness_worse_runs", -0.38, neat[:half] if half else [], rng,
+                    "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000).")]
+    for cid, g, orig in (("eant2_fitness_gen5", 5, -0.25), ("eant2_fitness_gen15", 15, -0.23)):
+        fit, _, note = _eant2_at(gens, nets, g)
+        rows.append(number(cid, orig, fit, rng, note, note=note if len(fit) else ""))
+    done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
+    completed = int(done.eant_generation.max()) if len(done) else -1
+    rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
+    sparse = final[final.condition.isin(NEAT)]
+    rows += [number("neat_sparse_size", 17, sparse.connections, rng, "no NEAT run"),
+             number("neat_sparse_hidden", 2, sparse.nodes - N_OUT, rng, "no NEAT run")]
+    dense = final[final.condition == DENSE]
+    rows += [in_range("neat_dense_size", 80, 140, dense.connections, rng, "no dense NEAT run", "80-140"),
+             in_range("neat_dense_fitness", -0.68, -0.66, dense.fitness, rng, "no dense NEAT run",
+                      "-0.66 to -0.68")]
+    for cid, g, orig in (("eant2_size_gen5", 5, 41), ("eant2_size_gen15", 15, 59)):
+        _, sizes, note = _eant2_at(gens, nets, g)
+        rows.append(number(cid, orig, sizes, rng, note, note=note if len(sizes) else ""))
+    n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
+    rows.append(number("size17_fitness_neat", -0.346, n17.groupby("seed")["best"].max(), rng,
+                       "no NEAT round whose best network has 17 connections"))
+    fit0, _, note0 = _eant2_at(gens, nets, 0)  # the source's size-17 networks are generation 0's
+    rows.append(number("size17_fitness_eant2", -0.312, fit0, rng, note0, note=note0 if len(fit0) else ""))
+    ln = nets.get(LONG)
+    rows.append(number("long_run_size_gen7", 63, _best_sizes(ln, 7), rng, _why_gen(gens, LONG, 7)))
+    parts = [st.verdict_number("long_run_fitness", o, x, rng) for o, x in
+             ((-0.2288, _gen_best(gens, LONG, 15)), (-0.2256, _gen_best(gens, LONG, 106))) if len(x)]
+    if len(parts) < 2:
+        v = st._not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
+    else:
+        v = st.Verdict("long_run_fitness", st.combine_verdicts([p.verdict for p in parts]),
+                       parts[0].test, math.nan, math.nan, None, parts[0].n,
+                       " / ".join(p.detail for p in parts))
+    rows.append(claim_row(v, "-0.2288 / -0.2256", " / ".join(f"{p.statistic:.4g}" for p in parts)))
+    dev = (100 * (scored.test - scored.train).abs() / scored.train.abs()).to_numpy(float) if len(scored) else np.array([])
+    why = "no EANT2 population file (seed_<s>.networks.json) with a finished generation"
+    run = (f" of {scored.condition.iloc[0]} seed {scored.seed.iloc[0]}"
+           if dev.size and "condition" in scored else "")
+    rows += [number("train_test_max_dev", 2.738, [dev.max()] if dev.size else [], rng, why,
+                    note=f"Over {dev.size} networks{run} (source: 115)."),
+             number("train_test_mean_dev", 0.5527, dev, rng, why)]
+    rows.append(claim_row(st.Verdict("setup", "partly", "configuration review", math.nan, math.nan,
+                                     None, "", "tasks, inputs, outputs, sensor, EANT2 and NEAT settings "
+                                     "as given; camera, markers, pose sampling, badness size, "
+                                     "activations and NEAT's unlisted keys are choices (README.md)"),
+                          "see quantity", "as configured"))
+    rows.append(claim_row(st.Verdict("figures", "not testable at this scale", "visual comparison", math.nan,
+                                     math.nan, None, "", "Figs 6, 7a, 7b, 8 are drawn from this "
+                                     "run's tables (figures/); the source's curves are not tabulated"),
+                          "Figs 6-8", "figures/"))
+    notes = _notes(final, base, gens, dev, scale)
+    return rows, notes
+
+
+def _notes(final: pd.DataFrame, base: pd.DataFrame, gens: pd.DataFrame, dev: np.ndarray,
+           scale: str) -> str:
+    lines = [f"# eant2_servoing: notes ({scale} scale)", "",
+             "Baselines (no learning), F in mm (higher is better):", ""]
+    for r in base.itertuples():
+        lines.append(f"- {r.split} {r.baseline}: F {r.F:.4f}, without badness {r.F_no_badness:.4f}, "
+                     f"per-task median error {r.median_task_error:.4f} mm, tasks with badness "
+                     f"{r.share_tasks_badness:.1%}")
+    lines += ["", "Final best fitness per condition (equal evaluation budget within a budget):", ""]
+    for c, d in final.groupby("condition", sort=False):
+        lines.append(f"- {c}: n={len(d)}, median {d.fitness.median():.4f}, "
+                     f"min {d.fitness.min():.4f}, max {d.fitness.max():.4f}, "
+                     f"evaluations {int(d.evaluations.max())}, median size {d.connections.median():g}")
+    done = gens[gens.complete]
+    lines += ["", f"EANT2 structural generations completed: "
+              f"{int(done.eant_generation.max()) + 1 if len(done) else 0} at most.",
+              f"Train/test deviation over {dev.size} networks: "
+              + (f"max {dev.max():.3f} %, mean {dev.mean():.3f} %." if dev.size else "n/a."), ""]
+    return "\n".join(lines)

@@ -1,0 +1,302 @@
+"""Analysis of ``ga_pso_robot_ball`` (MSc thesis "Particle swarm optimization of artificial neural
+networks for autonomous robots"): Tables 7.1-7.3, Figs 7.3-7.4 and a verdict per source claim.
+
+A trial's score is its champion's fitness (best F ever evaluated, the thesis's "best fitness").
+Cells of Tables 7.1/7.2 are compared by the mean over runs with a bootstrap CI; the absolute
+numbers are only comparable at the paper scale (the thesis's budget), so at other scales those
+two rows are "not testable at this scale" while the tables still show both columns.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from replication.analysis import figures
+from replication.analysis import stats as st
+from replication.atomic import atomic_write
+from replication.analysis.report import claim_row, claims_table, write_table
+
+STUDY = "ga_pso_robot_ball"
+GA_ROWS = [("0.7", "0.01", 4.11, 6.06, 4.87, 3.48), ("0.5", "0.05", 4.79, 5.58, 6.11, 3.60),
+           ("0.5", "0.10", 4.29, 6.10, 5.63, 3.43), ("0.1", "0.20", 4.03, 6.30, 6.16, 3.50),
+           ("0.1", "0.05", 4.01, 6.48, 6.42, 4.69), ("0.1", "1/N^2", 4.30, 5.66, 5.31, 4.38)]  # Table 7.1
+GA_N = (2, 9, 15, 30)
+PSO_ROWS = {("0.5", "0.5"): (4.73, 5.14, 4.20, 5.58), ("0.5", "1.5"): (4.29, 4.20, 4.64, 4.98),
+            ("0.5", "2.0"): (4.07, 3.84, 5.01, 5.04), ("1.5", "0.5"): (4.51, 4.82, 4.00, 5.42),
+            ("1.5", "1.5"): (4.07, 4.26, 3.65, 4.44), ("1.5", "2.0"): (4.57, 4.18, 3.68, 5.20),
+            ("2.0", "0.5"): (3.70, 4.68, 4.20, 4.96), ("2.0", "1.5"): (4.30, 4.09, 4.77, 5.15),
+            ("2.0", "2.0"): (4.20, 4.45, 4.35, 5.15)}  # Table 7.2
+PSO_W = ("0.0", "0.4", "0.9", "decay")
+HIDDEN = (2, 5, 10, 20, 30)
+BANDS = {"small (<100 connections)": (2, 5), "medium (100-500)": (10, 20), "large (>500)": (30,)}
+EQUIV_REL_MARGIN = 0.10  # "no clear winner": equivalent within +-10% of PSO's median
+MIN_RUNS = 10
+PROXY_CLAIMS = ("best_pso_setting", "best_ga_mutation", "pso_small_nets", "ga_medium_nets", "large_nets")
+
+
+def _tag(v: str) -> str:
+    return v.replace("0.", "0").replace("1/N^2", "invn2").replace(".", "")
+
+
+def ga_cell(pc: str, pm: str, n: int) -> str:
+    return f"ga_pc{_tag(pc)}_pm{_tag(pm)}_n{n}"
+
+
+def pso_cell(c1: str, c2: str, w: str) -> str:
+    return f"pso_c{_tag(c1)}_c{_tag(c2)}_w{_tag(w)}"
+
+
+def _fit(results: dict, cond: str) -> np.ndarray:
+    if cond not in results:
+        return np.array([])
+    return results[cond][0]["fitness"].to_numpy(dtype=float)
+
+
+def _ci(x: np.ndarray, rng) -> str:
+    if x.size < 2:
+        return ""
+    lo, hi = st.bootstrap_ci(x, np.mean, rng=rng)
+    return f"[{lo:.3g}, {hi:.3g}]"
+
+
+def table_7_1(results: dict, rng) -> pd.DataFrame:
+    """Table 7.1 cell by cell: original beside the replicated mean best fitness and its CI."""
+    rows = []
+    for pc, pm, *orig in GA_ROWS:
+        for n, o in zip(GA_N, orig):
+            x = _fit(results, ga_cell(pc, pm, n))
+            rows.append({"pc": pc, "pm": pm, "N": n, "original": o, "runs": x.size,
+                         "mean": float(x.mean()) if x.size else np.nan, "ci_95": _ci(x, rng)})
+    return pd.DataFrame(rows)
+
+
+def table_7_2(results: dict, rng) -> pd.DataFrame:
+    """Table 7.2 cell by cell (5 hidden units)."""
+    rows = []
+    for (c1, c2), orig in PSO_ROWS.items():
+        for w, o in zip(PSO_W, orig):
+            x = _fit(results, pso_cell(c1, c2, w))
+            rows.append({"c1": c1, "c2": c2, "w": w, "original": o, "runs": x.size,
+                         "mean": float(x.mean()) if x.size else np.nan, "ci_95": _ci(x, rng)})
+    return pd.DataFrame(rows)
+
+
+def table_7_3(results: dict) -> pd.DataFrame:
+    """The comparison settings as run: the config's method parameters beside the trials' sizes."""
+    from replication.config import read_study
+
+    conds = read_study(STUDY)["conditions"]
+    rows = []
+    for h in HIDDEN:
+        for method in ("ga", "pso"):
+            cond = f"cmp_{method}_h{h}"
+            if cond not in results:
+                continue
+            t, mp = results[cond][0], conds[cond]["method_params"]
+            keys = ("pc", "pm", "elitism") if method == "ga" else ("c1", "c2", "inertia", "w_generations")
+            rows.append({"method": method, "hidden": h, "connections": int(t.connections.iloc[0]),
+                         "pop_size": mp.get("pop_size", 20),
+                         "settings": ", ".join(f"{k}={mp[k]}" for k in keys if k in mp),
+                         "runs": len(t), "generations": int(t.generations.max()),
+                         "evaluations": int(t.evaluations.max())})
+    return pd.DataFrame(rows)
+
+
+def best_so_far(logs: pd.DataFrame) -> pd.DataFrame:
+    """Per trial and generation, the best fitness found so far (running max of ``best``)."""
+    df = logs[["condition", "seed", "generation", "best"]].copy()
+    df["best_so_far"] = df.groupby(["condition", "seed"])["best"].cummax()
+    return df
+
+
+def _band_sample(results: dict, method: str, hs: tuple[int, ...]) -> np.ndarray:
+    return np.concatenate([_fit(results, f"cmp_{method}_h{h}") for h in hs] + [np.array([])])
+
+
+def _at_generation(results: dict, method: str, hs: tuple[int, ...], frac: float) -> np.ndarray:
+    """Best-so-far of each trial at ``frac`` of the generations run."""
+    out = []
+    for h in hs:
+        cond = f"cmp_{method}_h{h}"
+        if cond not in results or results[cond][1].empty:
+            continue
+        b = best_so_far(results[cond][1])
+        g = int(np.floor(frac * b.generation.max()))
+        out.append(b[b.generation == g].best_so_far.to_numpy(float))
+    return np.concatenate(out) if out else np.array([])
+
+
+def _too_few(claim_id: str, test: str, *samples: np.ndarray) -> st.Verdict | None:
+    n = "n=" + " vs ".join(str(s.size) for s in samples)
+    if min(s.size for s in samples) < MIN_RUNS:
+        return st.Verdict(claim_id, "not testable at this scale", test, np.nan, np.nan, None, n,
+                          f"not testable at this scale: fewer than {MIN_RUNS} runs in a compared cell")
+    return None
+
+
+def _table_claim(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], scale: str, rng) -> dict:
+    """One verdict for a whole table: per-cell bootstrap checks at the paper scale only."""
+    done = table.dropna(subset=["mean"])
+    replicated = "; ".join(f"{r.mean:.2f}" for r in done.itertuples())
+    if scale != "paper" or done.empty:
+        v = st.Verdict(claim_id, "not testable at this scale", "bootstrap 95% CI of the mean per cell", np.nan,
+                       np.nan, None, f"{len(done)} cells",
+                       f"not testable at this scale: the {scale} budget is far below the thesis's "
+                       "300 generations x 2000-step snapshots, so absolute fitness is not comparable; "
+                       "cells are tabled beside the originals")
+        return claim_row(v, "see quantity", replicated or "no runs")
+    parts = [st.verdict_number(claim_id, table.original.iloc[i], samples[i], rng, statistic="mean")
+             for i in done.index]
+    verdict = st.combine_verdicts([p.verdict for p in parts])
+    k = sum(p.verdict == "replicated" for p in parts)
+    v = st.Verdict(claim_id, verdict, "bootstrap 95% CI of the mean per cell", float(k), np.nan, None,
+                   f"{len(parts)} cells", f"{k}/{len(parts)} cells replicated (25% tolerance)")
+    return claim_row(v, "see quantity", replicated)
+
+
+def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd.DataFrame]:
+    """Every claim row of original.csv, plus Tables 7.1 and 7.2."""
+    t1, t2 = table_7_1(results, rng), table_7_2(results, rng)
+    ga_s = {(pc, pm, n): _fit(results, ga_cell(pc, pm, n)) for pc, pm, *_ in GA_ROWS for n in GA_N}
+    pso_s = {(c1, c2, w): _fit(results, pso_cell(c1, c2, w)) for c1, c2 in PSO_ROWS for w in PSO_W}
+    rows = [_table_claim("ga_tuning", t1, list(ga_s.values()), scale, rng),
+            _table_claim("pso_tuning", t2, list(pso_s.values()), scale, rng)]
+
+    # best PSO setting: (0.5, 0.5, decay) above the other cells; decay above the constant w
+    best = pso_s[("0.5", "0.5", "decay")]
+    others = np.concatenate([v for k, v in pso_s.items() if k != ("0.5", "0.5", "decay")])
+    decay = np.concatenate([pso_s[(c1, c2, "decay")] for c1, c2 in PSO_ROWS])
+    const = np.concatenate([pso_s[(c1, c2, w)] for c1, c2 in PSO_ROWS for w in PSO_W[:3]])
+    v = _too_few("best_pso_setting", "Mann-Whitney U parts", best, others) or st.verdict_from_tests(
+        "best_pso_setting",
+        [("(0.5,0.5,decay) > other cells", st.mann_whitney(best, others, "greater").p, st.a12(best, others) > 0.5),
+         ("decay > constant w", st.mann_whitney(decay, const, "greater").p, st.a12(decay, const) > 0.5)])
+    means = t2.dropna(subset=["mean"])
+    top = means.loc[means["mean"].idxmax()] if len(means) else None
+    rows.append(claim_row(v, "C1=0.5, C2=0.5, w decaying 1.4 -> 0.4",
+                          f"best cell C1={top.c1}, C2={top.c2}, w={top.w} ({top['mean']:.2f})" if top is not None else "no runs"))
+
+    # best GA Pm = 0.05; small nets prefer larger Pc, large nets Pc = 0.1
+    def ga_pool(pred) -> np.ndarray:
+        return np.concatenate([v for (pc, pm, n), v in ga_s.items() if pred(pc, pm, n)] + [np.array([])])
+    pm05 = ga_pool(lambda pc, pm, n: pm == "0.05")
+    pm_other = ga_pool(lambda pc, pm, n: pm != "0.05")
+    small_hi = ga_pool(lambda pc, pm, n: n == 2 and pc != "0.1")
+    small_lo = ga_pool(lambda pc, pm, n: n == 2 and pc == "0.1")
+    large_lo = ga_pool(lambda pc, pm, n: n == 30 and pc == "0.1")
+    large_hi = ga_pool(lambda pc, pm, n: n == 30 and pc != "0.1")
+    v = _too_few("best_ga_mutation", "Mann-Whitney U parts", pm05, pm_other, small_hi, large_lo) or \
+        st.verdict_from_tests("best_ga_mutation", [
+            ("Pm=0.05 > other Pm", st.mann_whitney(pm05, pm_other, "greater").p, st.a12(pm05, pm_other) > 0.5),
+            ("N=2: Pc>=0.5 > Pc=0.1", st.mann_whitney(small_hi, small_lo, "greater").p, st.a12(small_hi, small_lo) > 0.5),
+            ("N=30: Pc=0.1 > Pc>=0.5", st.mann_whitney(large_lo, large_hi, "greater").p, st.a12(large_lo, large_hi) > 0.5)])
+    rows.append(claim_row(v, "Pm=0.05", f"mean {pm05.mean():.2f} (Pm=0.05) vs {pm_other.mean():.2f}"
+                          if pm05.size and pm_other.size else "no runs"))
+
+    # Fig. 7.3 claims
+    ga_b, pso_b = _band_sample(results, "ga", (2, 5)), _band_sample(results, "pso", (2, 5))
+    v = _too_few("pso_small_nets", "Mann-Whitney U (greater)", pso_b, ga_b) or \
+        st.verdict_difference("pso_small_nets", pso_b, ga_b, "greater")
+    rows.append(claim_row(v, "PSO > GA", _means(pso_b, ga_b, "PSO", "GA")))
+    ga_e, pso_e = _at_generation(results, "ga", (10, 20), 0.25), _at_generation(results, "pso", (10, 20), 0.25)
+    ga_m, pso_m = _band_sample(results, "ga", (10, 20)), _band_sample(results, "pso", (10, 20))
+    v = _too_few("ga_medium_nets", "MWU early + TOST end", ga_e, pso_e, ga_m, pso_m)
+    if v is None:
+        early = st.verdict_difference("ga_medium_nets", ga_e, pso_e, "greater")
+        end = st.verdict_equivalence("ga_medium_nets", pso_m, ga_m, rel_margin=EQUIV_REL_MARGIN)
+        v = st.Verdict("ga_medium_nets", st.combine_verdicts([early.verdict, end.verdict]),
+                       f"{early.test} at 1/4 of the run; {end.test} at the end", np.nan, end.p, early.effect,
+                       early.n, f"early (GA > PSO): {early.verdict}, {early.detail} End (PSO ~ GA, margin "
+                       f"{EQUIV_REL_MARGIN:.0%} of GA's median): {end.verdict}, {end.detail}")
+    rows.append(claim_row(v, "GA faster; PSO equal at end",
+                          f"at 1/4: {_means(ga_e, pso_e, 'GA', 'PSO')}; end: {_means(ga_m, pso_m, 'GA', 'PSO')}"))
+    ga_l, pso_l = _band_sample(results, "ga", (30,)), _band_sample(results, "pso", (30,))
+    v = _too_few("large_nets", "rank TOST", ga_l, pso_l) or \
+        st.verdict_equivalence("large_nets", ga_l, pso_l, rel_margin=EQUIV_REL_MARGIN)
+    rows.append(claim_row(v, "GA ~ PSO", _means(ga_l, pso_l, "GA", "PSO")))
+
+    # XOR
+    solved = {m: results[f"xor_{m}"][0].solved.astype(bool).to_numpy() if f"xor_{m}" in results else np.array([], bool)
+              for m in ("ga", "pso")}
+    n = f"n={solved['ga'].size} vs {solved['pso'].size}"
+    if min(s.size for s in solved.values()) == 0:
+        v = st.Verdict("xor_check", "not testable at this scale", "solved fraction", np.nan, np.nan, None, n, "no XOR runs")
+    else:
+        rate = {m: float(s.mean()) for m, s in solved.items()}
+        verdict = ("replicated" if min(rate.values()) >= 0.9 else
+                   "partly" if min(rate.values()) > 0 else "not replicated")
+        v = st.Verdict("xor_check", verdict, "solved fraction (>= 90% of runs each)", min(rate.values()),
+                       np.nan, None, n, f"GA solved {rate['ga']:.0%}, PSO {rate['pso']:.0%} of runs "
+                       "(every |error| < 0.5 on the four +-1 patterns)")
+    rows.append(claim_row(v, "solved", f"GA {solved['ga'].mean():.0%}, PSO {solved['pso'].mean():.0%}"
+                          if all(s.size for s in solved.values()) else "no runs"))
+    if scale != "paper":  # the orderings are tested, on a budget far below the thesis's
+        for r in rows:
+            if r["claim_id"] in PROXY_CLAIMS and r["verdict"] != "not testable at this scale":
+                r["detail"] += f" ({scale}-scale proxy: short runs, see notes.md)"
+    rows.append(claim_row(st.Verdict(
+        "setup", "partly", "configuration review", np.nan, np.nan, None, "",
+        "Table 7.3 settings as given (population 20, roulette, elitism 2, Pc/Pm per size, C1=C2=0.5, "
+        "w 1.4->0.4, CTRNN ranges, 4 balls, Eqs. 7.1-7.4); the simulator's unstated constants, the "
+        "operators' distributions, n, m and the arena are choices (study README)"),
+        "see quantity", "as configured"))
+    rows.append(claim_row(st.Verdict(
+        "figures", "not testable at this scale", "visual comparison", np.nan, np.nan, None, "",
+        "the source's figure images are lost (captions only); Tables 7.1-7.3 and Figs 7.3-7.4 are "
+        "regenerated in paper/ga_pso_robot_ball/"), "see quantity", "regenerated"))
+    return rows, t1, t2
+
+
+def _means(a: np.ndarray, b: np.ndarray, la: str, lb: str) -> str:
+    if not (a.size and b.size):
+        return "no runs"
+    return f"{la} {a.mean():.2f} vs {lb} {b.mean():.2f}"
+
+
+def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, paper: Path,
+            results_dir: Path | None = None) -> None:
+    """Write tables, figures, claims and notes into ``paper/ga_pso_robot_ball``."""
+    out = Path(paper) / STUDY
+    rng = np.random.default_rng(20261212)  # seeds the bootstrap CIs of the report
+    rows, t1, t2 = claims(results, scale, rng)
+    write_table(t1, out / "tables" / "table7_1_ga_tuning")
+    write_table(t2, out / "tables" / "table7_2_pso_tuning")
+    write_table(table_7_3(results), out / "tables" / "table7_3_settings")
+    final = pd.concat([pd.DataFrame({"method": m, "hidden": h, "fitness": _fit(results, f"cmp_{m}_h{h}")})
+                       for h in HIDDEN for m in ("ga", "pso")])
+    final["group"] = final.method.str.upper() + "\nH=" + final.hidden.astype(str)
+    if len(final):
+        figures.save(figures.distributions(final, "group", "fitness",
+                                           title="Fig. 7.3: best fitness of GA and PSO per network size",
+                                           ylabel="best fitness F"), out / "figures" / "fig7_3_best_fitness")
+    cmp_logs = [results[c][1] for c in results if c.startswith("cmp_") and not results[c][1].empty]
+    if cmp_logs:
+        curves = best_so_far(pd.concat(cmp_logs))
+        curves["method"] = curves.condition.str.split("_").str[1].str.upper()
+        curves["hidden"] = curves.condition.str.extract(r"_h(\d+)$")[0].astype(int)
+        for band, hs in BANDS.items():
+            part = curves[curves.hidden.isin(hs)]
+            if len(part):
+                figures.save(figures.curves(part, "generation", "best_so_far", "method",
+                                            title=f"Fig. 7.4: best fitness during evolution, {band}",
+                                            ylabel="best fitness so far"),
+                             out / "figures" / f"fig7_4_{band.split()[0]}")
+    claims_df = claims_table(STUDY, rows)
+    write_table(claims_df, out / "claims")
+    logged = [c for c in results if "failures" in results[c][0]]
+    nan = (f"{sum(int(f.get('nan_worlds', 0)) for c in logged for f in results[c][0].failures if isinstance(f, dict)):d}"
+           if logged else "not in the trial summaries")
+    runs = {c: len(results[c][0]) for c in results}
+    notes = (f"Scale {scale}: {len(runs)} conditions, {sum(runs.values())} trials (min {min(runs.values(), default=0)} "
+             f"runs per condition). Score of a trial: the best F its method evaluated (a fresh snapshot matrix "
+             f"every generation, so it is an optimistic, noisy maximum). NaN worlds (scored 0): {nan}.\n\n"
+             "Why results can differ from the source: the quick scale runs 10-20 generations with 2 rows "
+             "of 200-step snapshots instead of 300 generations with 4 rows of 2000-step snapshots, so "
+             "absolute fitness is far lower and only orderings are compared; the PSO inertia decays over "
+             "300 generations, so a short run sees w near 1.4; Jarsim's unstated constants (arena, balls, "
+             "IR rays, receivers, touch radius, m) are ARSim defaults or documented choices "
+             "(experiments/ga_pso_robot_ball/README.md).")
+    atomic_write(out / "notes.md", notes + "\n")

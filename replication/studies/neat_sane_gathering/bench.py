@@ -1,0 +1,134 @@
+"""Speed of the gathering task: team episodes per second, the cost split, paper-scale core-hours.
+
+``python -m replication bench neat_sane_gathering``. One population of SANE networks (100
+blueprints, as a generation of either method) plays one episode each, all teams stepped
+together; the time of each step is split between physics (pymunk stepping plus the numpy drive,
+grip and collection code around it), sensors (numpy rays and cones) and networks. The
+paper-scale estimate times a world of the source's size (40 m arena, 20 robots) the same way
+and multiplies by the world-steps of the paper's budget (Jang 2015: 6 tests x 20 runs x 250
+generations x 100 teams x 5 episodes x 10000 steps = 1.5e11). The same population is then
+played with 1 and 2 worker processes (``REPLICATION_WORKERS``, the teams split in blocks).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+from replication.algorithms.base import Setup
+from replication.algorithms.sane import Sane
+from replication.nets.layered import LayeredPopulation
+from replication.tasks.gathering import env as gathering_env, task as gathering
+from replication.workers import ENV_VAR
+
+PAPER_WORLD_STEPS = 6 * 20 * 250 * 100 * 5 * 10_000
+
+
+@contextmanager
+def _timed(clock: dict[str, float]) -> Iterator[None]:
+    """Wrap the rollout's sensor and step functions with timers (restored afterwards)."""
+    observe, advance = gathering_env.observe, gathering_env.advance
+
+    def t_observe(ws):
+        t = time.perf_counter()
+        out = observe(ws)
+        clock["sensors"] += time.perf_counter() - t
+        return out
+
+    def t_advance(ws, outputs):
+        t = time.perf_counter()
+        advance(ws, outputs)
+        clock["physics"] += time.perf_counter() - t
+
+    gathering_env.observe, gathering_env.advance = t_observe, t_advance
+    try:
+        yield
+    finally:
+        gathering_env.observe, gathering_env.advance = observe, advance
+
+
+class _TimedNets:
+    """A batched controller that adds its own time to the clock."""
+
+    def __init__(self, inner, clock: dict[str, float]) -> None:
+        self.inner, self.clock, self.n_individuals = inner, clock, inner.n_individuals
+
+    def reset(self, n_episodes: int, rng: np.random.Generator) -> None:
+        self.inner.reset(n_episodes, rng)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        t = time.perf_counter()
+        out = self.inner(obs)
+        self.clock["networks"] += time.perf_counter() - t
+        return out
+
+
+@contextmanager
+def _workers(n: int) -> Iterator[None]:
+    """``REPLICATION_WORKERS`` set to ``n`` for the block (the previous value restored)."""
+    old = os.environ.get(ENV_VAR)
+    os.environ[ENV_VAR] = str(n)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop(ENV_VAR)
+        else:
+            os.environ[ENV_VAR] = old
+
+
+def _population(n_teams: int) -> LayeredPopulation:
+    """The first ``n_teams`` networks of a Table 4 SANE population (100 blueprints)."""
+    setup = Setup({}, gathering.N_OBS, gathering.N_OUT, Path("."))
+    full = Sane.create(setup, np.random.default_rng(0)).ask()
+    return LayeredPopulation(full.w_in[:n_teams], full.w_out[:n_teams])
+
+
+def episodes_per_s(n_teams: int, max_steps: int, workers: int, **task_params) -> float:
+    """Team-episodes per second of one evaluation with ``workers`` processes."""
+    nets = _population(n_teams)
+    with _workers(workers):
+        t0 = time.perf_counter()
+        gathering.evaluate(nets, np.random.default_rng(1), 1, max_steps=max_steps, **task_params)
+    return n_teams / (time.perf_counter() - t0)
+
+
+def measure(n_teams: int, max_steps: int, **task_params) -> dict[str, float]:
+    """One generation-like evaluation; seconds per part and world-steps."""
+    nets = _population(n_teams)
+    clock = {"sensors": 0.0, "physics": 0.0, "networks": 0.0}
+    t0 = time.perf_counter()
+    with _timed(clock), _workers(1):  # the split is timed in this process
+        ev = gathering.evaluate(_TimedNets(nets, clock), np.random.default_rng(1), 1,
+                                max_steps=max_steps, **task_params)
+    clock["total"] = time.perf_counter() - t0
+    clock["world_steps"] = float(ev.steps)
+    return clock
+
+
+def run(quick: bool = False) -> dict[str, float]:
+    """Measure the figures (``quick``: fewer teams and steps); ``run_benchmark`` prints them."""
+    teams, steps = (20, 50) if quick else (100, 150)
+    out: dict[str, float] = {}
+    for env in (1, 3):
+        m = measure(teams, steps, environment=env)
+        out[f"env{env}_team_episodes_per_s"] = teams / m["total"]
+        out[f"env{env}_us_per_world_step"] = 1e6 * m["total"] / m["world_steps"]
+        for part in ("physics", "sensors", "networks"):
+            out[f"env{env}_share_{part}"] = m[part] / m["total"]
+    out["team_episodes_per_s"] = out["env1_team_episodes_per_s"]
+    out["quick_episode_steps"] = float(steps)
+    p = measure(4 if quick else 8, 20 if quick else 40, environment=2, n_robots=20, arena_size=40.0)
+    per_step = p["total"] / p["world_steps"]
+    out["paper_world_us_per_step"] = 1e6 * per_step
+    out["paper_scale_core_hours"] = PAPER_WORLD_STEPS * per_step / 3600.0
+    rate = {w: episodes_per_s(teams, steps, w, environment=1) for w in (1, 2)}
+    for w, r in rate.items():
+        out[f"env1_team_episodes_per_s_{w}_workers"] = r
+    out["speedup_2_workers"] = rate[2] / rate[1]
+    return out
