@@ -11,6 +11,7 @@ from snakemake.utils import validate
 
 from replication.codehash import code_digest
 from replication.studies import STUDIES
+from replication.versions import startup_line
 
 
 validate(config, "workflow.schema.yaml")
@@ -19,6 +20,8 @@ PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
+if (_versions := startup_line(_prov)) is not None:
+    print(f"Note: {_versions}", file=sys.stderr)
 PY = sys.executable
 
 
@@ -34,9 +37,6 @@ rule all:
 for STUDY in STUDIES:
 
     include: f"experiments/{STUDY}/Snakefile"
-
-
-PY = sys.executable
 
 
 rule report:

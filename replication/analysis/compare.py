@@ -18,6 +18,7 @@ import pandas as pd
 
 from replication.atomic import atomic_write
 from replication.studies import STUDIES, get_study
+from replication.versions import changes, describe, study_packages
 
 IGNORED = (".snakemake_timestamp", "COMPARISON.md", "comparison.json")
 PROVENANCE_VOLATILE = ("commit", "dirty", "trial_wall_seconds", "machine", "cpu")
@@ -92,12 +93,14 @@ def compare(new: Path, committed: Path) -> dict:
     timing_claims = tuple(c for s in studies for c in _study_attr(s, "wall_clock_claims"))
     prefixes = tuple(f"| {c} |" for c in timing_claims) + tuple(f"{c}," for c in timing_claims)
     timing_columns = tuple(c for s in studies for c in _study_attr(s, "wall_clock_columns"))
-    out: dict = {"identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
+    out: dict = {"versions": {}, "identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
                  "only_committed": sorted(b - a), "timing_claims": list(timing_claims)}
     for rel in sorted(a & b):
         x, y = new / rel, committed / rel
         if rel == "PROVENANCE.json":
             p, q = (json.loads(f.read_text()) for f in (x, y))
+            out["versions"] = {k: list(v) for k, v in
+                               changes(q.get("versions", {}), p.get("versions", {})).items()}
             for k in PROVENANCE_VOLATILE:
                 p.pop(k, None), q.pop(k, None)
             out["wall_clock"].append(rel)
@@ -127,18 +130,38 @@ def compare(new: Path, committed: Path) -> dict:
             out["wall_clock"].append(rel)
         else:
             out["differ"][rel] = how
+    out["explained"] = _explained(out)
     return out
+
+
+def _explained(result: dict) -> dict[str, str]:
+    """Per study whose outputs differ: the changed packages that its code imports."""
+    if not result["versions"]:
+        return {}
+    changed = {p: tuple(v) for p, v in result["versions"].items()}
+    found = {}
+    for study in sorted({f.split("/", 1)[0] for f in result["differ"] if "/" in f} & set(STUDIES)):
+        used = study_packages(study) & set(changed)
+        n = sum(1 for f in result["differ"] if f.startswith(study + "/"))
+        found[study] = (f"{study}: {n} outputs differ; " + (
+            "; ".join(f"{p} {changed[p][0]} -> {changed[p][1]} differs and the study's code imports {p}"
+                      for p in sorted(used)) if used else "no changed package is imported by its code"))
+    return found
 
 
 def markdown(result: dict, new: Path, committed: Path) -> str:
     """The comparison as a short Markdown page."""
-    lines = [f"# Regenerated `{new}` vs committed `{committed}`\n",
-             f"- byte-identical: {len(result['identical'])} files",
-             f"- differ: {len(result['differ'])} files",
-             f"- wall-clock (shown beside, not compared): {len(result['wall_clock'])} files"
-             + (f"; timing claims: {', '.join(result['timing_claims'])}" if result["timing_claims"] else ""),
-             f"- only in the regenerated folder: {len(result['only_new'])}; only in the committed: "
-             f"{len(result['only_committed'])}\n"]
+    lines = [f"# Regenerated `{new}` vs committed `{committed}`\n"]
+    if result["versions"]:
+        lines += ["Library versions differ from the committed run's (PROVENANCE.json): "
+                  + describe({p: tuple(v) for p, v in result["versions"].items()}) + ".", ""]
+        lines += [f"- {line}" for line in result["explained"].values()] + [""]
+    lines += [f"- byte-identical: {len(result['identical'])} files",
+              f"- differ: {len(result['differ'])} files",
+              f"- wall-clock (shown beside, not compared): {len(result['wall_clock'])} files"
+              + (f"; timing claims: {', '.join(result['timing_claims'])}" if result["timing_claims"] else ""),
+              f"- only in the regenerated folder: {len(result['only_new'])}; only in the committed: "
+              f"{len(result['only_committed'])}\n"]
     if result["differ"]:
         lines += ["| file | how it differs |", "|---|---|"]
         lines += [f"| {f} | {how} |" for f, how in result["differ"].items()]

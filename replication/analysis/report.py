@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import platform
 import subprocess
-from importlib import metadata
 from pathlib import Path
 from typing import Iterable
 
@@ -20,11 +19,10 @@ import pandas as pd
 
 from replication.config import EXPERIMENTS, ROOT
 from replication.atomic import atomic_write
+from replication.versions import installed
 
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
                  "effect", "verdict", "detail"]
-PACKAGES = ["numpy", "scipy", "pandas", "matplotlib", "neat-python", "gymnasium", "mujoco",
-            "cma", "pymunk", "pybullet", "snakemake", "box2d"]
 
 
 def claim_row(v, original: str, replicated: str, ci: str = "") -> dict:
@@ -106,12 +104,7 @@ def provenance(scale: str, results: Path, studies: list[str]) -> dict:
     for study in studies:
         for f in (Path(results) / study / scale).glob("*/seed_*.timing.csv"):
             wall += float(pd.read_csv(f)["wall_seconds"].sum())
-    versions = {}
-    for p in PACKAGES:
-        try:
-            versions[p] = metadata.version(p)
-        except metadata.PackageNotFoundError:
-            versions[p] = None
+    versions = installed()
     return {
         "commit": _git("rev-parse", "HEAD"),
         # paper/ is this run's own output; any other uncommitted change makes the run "dirty"

@@ -71,8 +71,11 @@ class Study:
         return f"{__name__}.{self.name}.{part}"
 
     def has(self, part: str) -> bool:
-        """Whether the study has the (optional) part."""
-        return importlib.util.find_spec(self.module_name(part)) is not None
+        """Whether the study has the (optional) part (a study without a package has none)."""
+        try:
+            return importlib.util.find_spec(self.module_name(part)) is not None
+        except ModuleNotFoundError:
+            return False
 
     def part(self, part: str) -> ModuleType:
         """The imported module of ``part``."""
