@@ -15,12 +15,13 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
 import os
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from pathlib import Path
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Mapping
 
 import jsonschema
 import yaml
@@ -44,6 +45,57 @@ INPUTS_MODULE = "replication.inputs"  # the same name as trial.INPUTS_MODULE (a 
 
 class StudyConfigError(ValueError):
     """A study config, scale or condition that does not exist or does not validate."""
+
+
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+    """PyYAML's safe loader, but a mapping with a repeated key is an error (PyYAML keeps the
+    last value silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                repeated = key in seen
+            except TypeError:  # an unhashable key: the base class names it
+                break
+            if repeated:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r} (YAML would keep the last value silently)",
+                    key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+def _yaml_error(path: Path, exc: yaml.YAMLError) -> StudyConfigError:
+    """One line naming the file, the line and the problem of a YAML error."""
+    if isinstance(exc, yaml.MarkedYAMLError) and exc.problem_mark is not None:
+        mark = exc.problem_mark
+        return StudyConfigError(f"{path}: line {mark.line + 1}, column {mark.column + 1}: "
+                                f"{exc.problem}")
+    return StudyConfigError(f"{path}: malformed YAML: {exc}".replace("\n", " "))
+
+
+def _non_finite(obj: Any, at: tuple[str, ...] = ()) -> tuple[tuple[str, ...], float] | None:
+    """The path and value of the first non-finite float in ``obj`` (JSON schema's ``number``
+    admits NaN and infinity, and ``minimum``/``maximum`` do not reject NaN)."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return at, obj
+    items = obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, list) else ()
+    for key, value in items:
+        found = _non_finite(value, (*at, str(key)))
+        if found:
+            return found
+    return None
+
+
+def _read_text(path: Path) -> str:
+    """A config file's text; ``StudyConfigError`` naming it if it is not UTF-8."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise StudyConfigError(f"{path}: not UTF-8 text (byte {exc.start}: "
+                               f"{exc.object[exc.start:exc.start + 1]!r})") from None
 
 
 @dataclass(frozen=True)
@@ -144,6 +196,11 @@ def _check_condition(path: Path, name: str, cond: dict) -> None:
     params = cond.get("method_params", {})
     _validate(params, method.params_schema, f"{where}/method_params")
     _validate(cond.get("task_params", {}), task.params_schema, f"{where}/task_params")
+    for data_file in task.data_files:
+        try:
+            _check_data_file(Path(data_file), task.check_data)
+        except ValueError as exc:
+            raise StudyConfigError(f"{where}: task {cond['task']!r}: {exc}") from None
     try:
         method.check(params, path.parent)
         sizes = method.io_sizes(params, path.parent)
@@ -165,6 +222,21 @@ def _check_condition(path: Path, name: str, cond: dict) -> None:
             f"gives {n_in} inputs and task {cond['task']!r} takes {task.n_out} outputs")
 
 
+def _check_data_file(path: Path, check: Callable[[Path], None] | None) -> None:
+    """A task's data file exists and (with the task's ``check_data``) loads; once per file state."""
+    if not path.is_file():
+        raise ValueError(f"data file {path} is missing")
+    stat = path.stat()
+    _checked_data_file(str(path), stat.st_mtime_ns, stat.st_size, check)
+
+
+@lru_cache(maxsize=64)
+def _checked_data_file(path: str, mtime_ns: int, size: int,
+                       check: Callable[[Path], None] | None) -> None:
+    if check is not None:
+        check(Path(path))
+
+
 def _path(study: str, experiments: Path) -> Path:
     path = experiments / study / "config.yaml"
     if not path.is_file():
@@ -179,13 +251,13 @@ def read_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
     For the analysis, which reads a study's conditions as data; :func:`load_study` also runs
     every method's and task's own checks."""
     path = _path(study, experiments)
-    return copy.deepcopy(_read(str(path), path.read_text()))
+    return copy.deepcopy(_read(str(path), _read_text(path)))
 
 
 def load_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
     """Load and validate ``experiments/<study>/config.yaml``; errors name the file and key."""
     path = _path(study, experiments)
-    return copy.deepcopy(_load_validated(str(path), path.read_text(),
+    return copy.deepcopy(_load_validated(str(path), _read_text(path),
                                          _study_files_digest(path.parent)))
 
 
@@ -201,9 +273,12 @@ def _study_files_digest(folder: Path) -> str:
 def _read(path_str: str, text: str) -> dict:
     path = Path(path_str)
     try:
-        raw = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        raw = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as exc:
-        raise StudyConfigError(f"{path}: malformed YAML: {exc}") from exc
+        raise _yaml_error(path, exc) from None
+    found = _non_finite(raw)
+    if found:
+        raise StudyConfigError(f"{path}: at {'/'.join(found[0])}: {found[1]!r} is not a finite number")
     _validate(raw, study_schema(), f"{path}: at")
     if raw["study"] != path.parent.name:
         raise StudyConfigError(f"{path}: study is {raw['study']!r}, expected {path.parent.name!r}")

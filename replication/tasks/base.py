@@ -60,7 +60,9 @@ class TaskSpec:
     returns one :class:`Evaluation` per population, each exactly what ``evaluate`` gives it
     alone; ``replication.lockstep`` uses it to step a job's seeds together.
     ``data_files``: the files the task reads (its task sets); their bytes enter the
-    fingerprint of every trial of the task.
+    fingerprint of every trial of the task. ``check_data(path)`` (optional) reads one of them
+    as the task will and raises ``ValueError`` naming it if it is corrupt: the study config's
+    validation runs it on each, so a bad data file fails ``snakemake -n``.
     """
 
     name: str
@@ -72,4 +74,5 @@ class TaskSpec:
     description: str = ""
     counters: tuple[str, ...] = ()
     data_files: tuple[Path, ...] = ()
+    check_data: Callable[[Path], None] | None = None
     evaluate_many: Callable[..., list[Evaluation]] | None = None

@@ -18,6 +18,8 @@ then at camera coordinates ``(mx_j - tx, my_j - ty, Z)``; a move ``d`` (camera f
 
 from __future__ import annotations
 
+import os
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -36,7 +38,9 @@ START_DEPTH_RATIO = (0.80, 1.55)
 MIN_DEPTH_MM = 50.0  # closer than this the hand touches the object (badness, Sec. 4.1)
 TRAIN_SEED = 20070001
 TEST_SEED = 20070002
-DATA_DIR = Path(__file__).resolve().parents[3] / "experiments" / "eant2_servoing"
+#: the study folder (``REPLICATION_EXPERIMENTS`` points elsewhere, as for the study configs)
+DATA_DIR = Path(os.environ.get("REPLICATION_EXPERIMENTS",
+                               Path(__file__).resolve().parents[3] / "experiments")) / "eant2_servoing"
 
 
 def markers(side: float = SIDE_MM) -> np.ndarray:
@@ -168,6 +172,18 @@ def load_tasks(split: str) -> TaskSet:
     """The committed task set ``split`` ('train' or 'test') from the study folder."""
     with np.load(task_file(split)) as d:
         return TaskSet.from_arrays(d["start"], d["teach"], d["teach_index"])
+
+
+def check_task_file(path: Path) -> None:
+    """Read a task set file as :func:`load_tasks` does (checked when the config is validated);
+    ``ValueError`` naming the file if it is not a readable task set of finite poses."""
+    try:
+        with np.load(path) as d:
+            tasks = TaskSet.from_arrays(d["start"], d["teach"], d["teach_index"])
+    except (OSError, ValueError, KeyError, IndexError, EOFError, zipfile.BadZipFile) as exc:
+        raise ValueError(f"{path}: not a readable task set: {exc}") from None
+    if not all(np.isfinite(a).all() for a in (tasks.start, tasks.goal, tasks.obs)):
+        raise ValueError(f"{path}: the task set has non-finite poses")
 
 
 def write_task_files(out_dir: Path = DATA_DIR, check_reachable: bool = True) -> list[Path]:

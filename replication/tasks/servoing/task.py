@@ -32,8 +32,8 @@ from gymnasium import spaces
 from replication.protocols import BatchController
 from replication.tasks.base import Evaluation, TaskSpec
 from replication.tasks.servoing.data import (FOCAL_MM, MIN_DEPTH_MM, SENSOR_MM, SIDE_MM,
-                                             SPLITS, TaskSet, diagonals, load_tasks, on_sensor,
-                                             project, task_file)
+                                             SPLITS, TaskSet, check_task_file, diagonals,
+                                             load_tasks, on_sensor, project, task_file)
 
 N_OBS = 10
 N_OUT = 3
@@ -183,6 +183,6 @@ PARAMS_SCHEMA = {
 
 TASK = TaskSpec(name="servoing", n_obs=N_OBS, n_out=N_OUT, evaluate=evaluate,
                 params_schema=PARAMS_SCHEMA, env_id=ENV_ID,
-                data_files=tuple(task_file(split) for split in SPLITS),
+                data_files=tuple(task_file(split) for split in SPLITS), check_data=check_task_file,
                 description="eye-in-hand visual servoing in one move, 1023 fixed tasks "
                             "(Siebel & Sommer 2007)")
