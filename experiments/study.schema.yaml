@@ -63,7 +63,11 @@ $defs:
       additionalProperties: false
       required: [runs, max_generations]
       properties:
-        runs: {type: integer, minimum: 1}
+        runs:
+          description: "seeds 0 .. runs-1 (a trial's seed is below 2**63; more runs than this are a typo)"
+          type: integer
+          minimum: 1
+          maximum: 100000
         max_generations: {type: integer, minimum: 1}
         max_evaluations:
           description: "stop once this many fitness evaluations (individuals x episodes) are spent"

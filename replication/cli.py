@@ -1,48 +1,83 @@
 """``python -m replication``: one seeded trial, a chunk of trials, analysis, report, benchmarks.
 
 Snakemake rules call these subcommands (thin wrappers around importable functions). Every
-user error (unknown study, condition or scale, bad config key, malformed INI, negative seed,
-missing file) ends with one line ``error: ...`` naming the problem and exit status 2.
+user error (unknown study, condition or scale, bad config key or value, malformed INI, a seed
+outside [0, 2**63), missing file, unwritable output place) ends with one line ``error: ...``
+naming the problem and exit status 2. Output places are checked writable (a probe file written
+and removed) before any work starts, and the config before that: a failure writes nothing.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 from replication.config import SCALES
 
 
+def check_writable(folder: Path) -> None:
+    """Write and remove a probe file in ``folder`` (made and removed again if it is missing),
+    so that an unwritable output place fails before any work; ``OSError`` naming it if not."""
+    folder = Path(folder)
+    missing, parent = [], folder
+    while not parent.exists() and parent != parent.parent:
+        missing.append(parent)
+        parent = parent.parent
+    try:
+        for d in reversed(missing):
+            d.mkdir()
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".write-probe-")
+        try:
+            os.write(fd, b"0")
+        finally:
+            os.close(fd)
+            os.unlink(probe)
+    except OSError as exc:
+        raise OSError(exc.errno, f"output folder {folder} is not writable: {exc.strerror}") from None
+    finally:
+        for d in missing:
+            if d.is_dir():
+                d.rmdir()
+
+
 def _trial(args: argparse.Namespace) -> None:
     from replication.config import condition
-    from replication.trial import run_trial
+    from replication.trial import SEED_LIMIT, run_trial
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
+    if not 0 <= args.seed < SEED_LIMIT:
+        raise ValueError(f"--seed must be a non-negative integer below 2**63, got {args.seed}")
     cond = condition(args.study, args.condition, args.scale)
     out = Path(args.out or f"results/{args.study}/{args.scale}/{args.condition}")
+    check_writable(out)
     summary = run_trial(cond, args.seed, out)
     keep = {k: v for k, v in summary.items() if k not in ("genome", "test_returns")}
     print(json.dumps(keep, indent=1, sort_keys=True))
 
 
 def _chunk(args: argparse.Namespace) -> None:
+    from replication.config import condition
     from replication.workflow import run_chunk
 
+    condition(args.study, args.condition, args.scale)  # a bad config fails before the probe
+    check_writable(Path(args.out))
     run_chunk(args.study, args.condition, args.scale, args.chunk, Path(args.out))
 
 
 def _analyse(args: argparse.Namespace) -> None:
     from replication.workflow import analyse
 
+    check_writable(Path(args.paper))
     analyse(args.study, args.scale, Path(args.results), Path(args.paper))
 
 
 def _report(args: argparse.Namespace) -> None:
     from replication.analysis.report import write_report
 
+    check_writable(Path(args.paper))
     write_report(args.studies, args.scale, Path(args.paper), Path(args.results))
 
 
@@ -58,6 +93,7 @@ def _pipeline(args: argparse.Namespace) -> None:
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
+    check_writable(Path(args.out).parent)
     df = batched_vs_serial(list(range(args.seeds)))
     atomic_write(Path(args.out), df.to_csv(index=False, lineterminator="\n"))
 
@@ -100,6 +136,7 @@ def _budgets(args: argparse.Namespace) -> None:
 def _settings(args: argparse.Namespace) -> None:
     from replication.studies import write_settings
 
+    check_writable(Path(args.out))
     write_settings(args.study, Path(args.out))
 
 
@@ -177,8 +214,10 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         args.func(args)
-    except (StudyConfigError, ValueError, FileNotFoundError, KeyError) as exc:
+    except (StudyConfigError, ValueError, OSError, KeyError) as exc:
         msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
-        print(f"error: {msg}", file=sys.stderr)
+        if isinstance(exc, OSError) and exc.strerror:  # the file and the reason, no errno
+            msg = f"{exc.filename}: {exc.strerror}" if exc.filename else exc.strerror
+        print(f"error: {msg}".replace("\n", " "), file=sys.stderr)
         return 2
     return 0

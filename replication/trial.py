@@ -75,6 +75,9 @@ KILL_ENV = "REPLICATION_KILL_AFTER_GENERATION"
 CHECKPOINT_ENV = "REPLICATION_CHECKPOINT_SECONDS"
 CHECKPOINT_SECONDS = 10.0
 Evaluator = Callable[[BatchController, np.random.Generator, int], Evaluation]
+#: a trial's seed is an integer in [0, SEED_LIMIT): one word of its SeedSequence, and the
+#: ``seed_<s>`` of its file names stays short
+SEED_LIMIT = 2**63
 
 
 def checkpoint_seconds() -> float:
@@ -93,8 +96,8 @@ def checkpoint_seconds() -> float:
 
 def seed_sequence(study: str, condition: str, seed: int) -> np.random.SeedSequence:
     """The root SeedSequence of a trial; strings enter through a stable hash (not ``hash``)."""
-    if not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < SEED_LIMIT:
+        raise ValueError(f"seed must be a non-negative integer below 2**63, got {seed!r}")
     words = [int.from_bytes(hashlib.sha256(s.encode()).digest()[:8], "little")
              for s in (study, condition)]
     return np.random.SeedSequence([*words, int(seed)])
