@@ -52,18 +52,18 @@ class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: 
     last value silently)."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
-        seen = set()
+        first: dict = {}
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
             try:
-                repeated = key in seen
+                mark = first.get(key)
             except TypeError:  # an unhashable key: the base class names it
                 break
-            if repeated:
+            if mark is not None:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r} (YAML would keep the last value silently)",
-                    key_node.start_mark)
-            seen.add(key)
+                    None, None, f"duplicate key {key!r} (first at line {mark.line + 1}; YAML would "
+                    "keep the last value silently)", key_node.start_mark)
+            first[key] = key_node.start_mark
         return super().construct_mapping(node, deep)
 
 
@@ -237,6 +237,11 @@ def _checked_data_file(path: str, mtime_ns: int, size: int,
         check(Path(path))
 
 
+def _experiments(experiments: Path | None) -> Path:
+    """The study folders: ``experiments``, else :data:`EXPERIMENTS` (read at call time)."""
+    return EXPERIMENTS if experiments is None else Path(experiments)
+
+
 def _path(study: str, experiments: Path) -> Path:
     path = experiments / study / "config.yaml"
     if not path.is_file():
@@ -245,17 +250,19 @@ def _path(study: str, experiments: Path) -> Path:
     return path
 
 
-def read_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
+def read_study(study: str, experiments: Path | None = None) -> dict:
     """The study config checked against the study schema only (imports no method or task).
 
     For the analysis, which reads a study's conditions as data; :func:`load_study` also runs
     every method's and task's own checks."""
+    experiments = _experiments(experiments)
     path = _path(study, experiments)
     return copy.deepcopy(_read(str(path), _read_text(path)))
 
 
-def load_study(study: str, experiments: Path = EXPERIMENTS) -> dict:
+def load_study(study: str, experiments: Path | None = None) -> dict:
     """Load and validate ``experiments/<study>/config.yaml``; errors name the file and key."""
+    experiments = _experiments(experiments)
     path = _path(study, experiments)
     return copy.deepcopy(_load_validated(str(path), _read_text(path),
                                          _study_files_digest(path.parent)))
@@ -298,9 +305,10 @@ def _load_validated(path_str: str, text: str, files_digest: str) -> dict:
     return raw
 
 
-def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS,
+def condition(study: str, name: str, scale: str, experiments: Path | None = None,
               raw: dict | None = None) -> Condition:
     """The frozen :class:`Condition` ``name`` of ``study`` at ``scale`` (``raw``: a loaded config)."""
+    experiments = _experiments(experiments)
     if scale not in SCALES:
         raise StudyConfigError(f"unknown scale {scale!r}; choose one of {', '.join(SCALES)}")
     raw = load_study(study, experiments) if raw is None else raw
@@ -321,8 +329,9 @@ def condition(study: str, name: str, scale: str, experiments: Path = EXPERIMENTS
     )
 
 
-def conditions(study: str, scale: str, experiments: Path = EXPERIMENTS) -> list[Condition]:
+def conditions(study: str, scale: str, experiments: Path | None = None) -> list[Condition]:
     """Every condition of ``study`` at ``scale``, in config order."""
+    experiments = _experiments(experiments)
     raw = load_study(study, experiments)
     return [condition(study, n, scale, experiments, raw) for n in raw["conditions"]]
 
@@ -332,10 +341,11 @@ BUDGET_KEYS = ("runs", "max_generations", "max_evaluations", "episodes", "max_st
 BUDGET_BEGIN, BUDGET_END = "<!-- budgets: generated from config.yaml -->", "<!-- /budgets -->"
 
 
-def budget_table(study: str, experiments: Path = EXPERIMENTS) -> str:
+def budget_table(study: str, experiments: Path | None = None) -> str:
     """The budgets of every scale as a Markdown table (kept in the study README; a test checks it).
 
     One row per budget; a cell lists the keys the budget sets, ``-`` for keys it leaves unset."""
+    experiments = _experiments(experiments)
     raw = read_study(study, experiments)
     used = {n: c["budget"] for n, c in raw["conditions"].items()}
     keys = [k for k in BUDGET_KEYS if any(k in b for s in SCALES for b in raw["budgets"][s].values())]
