@@ -315,5 +315,6 @@ def test_snakemake_missing_configfile_names_it(tmp_path):
     line names the file, and a non-zero exit; nothing of ours can run first."""
     (tmp_path / "work").mkdir()
     res = _snakemake(tmp_path, EXPERIMENTS, "--configfile", str(tmp_path / "nope.yaml"))
+    out = (res.stdout + res.stderr).strip()
     assert res.returncode != 0
-    assert "No such file or directory" in res.stderr and "nope.yaml" in res.stderr.strip().splitlines()[-1]
+    assert "No such file or directory" in out and "nope.yaml" in res.stdout.strip().splitlines()[-1]
