@@ -182,11 +182,15 @@ def study_schema() -> dict:
 
 
 def _validate(instance: Any, schema: dict, where: str) -> None:
+    """``StudyConfigError`` at ``where`` + the failing key's path (``where`` ending in a space:
+    the path follows it, else it follows a ``/``)."""
     try:
         jsonschema.validate(instance, schema)
     except jsonschema.ValidationError as exc:
         at = "/".join(str(p) for p in exc.absolute_path)
-        raise StudyConfigError(f"{where}{'/' + at if at else ''}: {exc.message}") from None
+        sep = "" if where.endswith(" ") else "/"
+        place = f"{where}{sep}{at}" if at else where.rstrip()
+        raise StudyConfigError(f"{place}: {exc.message}") from None
 
 
 def _check_condition(path: Path, name: str, cond: dict) -> None:
@@ -286,7 +290,7 @@ def _read(path_str: str, text: str) -> dict:
     found = _non_finite(raw)
     if found:
         raise StudyConfigError(f"{path}: at {'/'.join(found[0])}: {found[1]!r} is not a finite number")
-    _validate(raw, study_schema(), f"{path}: at")
+    _validate(raw, study_schema(), f"{path}: at ")
     if raw["study"] != path.parent.name:
         raise StudyConfigError(f"{path}: study is {raw['study']!r}, expected {path.parent.name!r}")
     for name, cond in raw["conditions"].items():
