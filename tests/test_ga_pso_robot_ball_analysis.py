@@ -29,7 +29,7 @@ def _fake(conds, runs, gens, effect, rng):
         out[name] = (pd.DataFrame({"study": an.STUDY, "condition": name, "seed": seeds, "scale": "quick",
                                    "solved": solved, "generations": gens, "fitness": fit,
                                    "connections": 45, "nodes": 7, "evaluations": 40 * gens,
-                                   "failures": [{"nan_worlds": 0}] * runs}), logs)
+                                   "failures": [{"nonfinite": 0}] * runs}), logs)
     return out
 
 
@@ -67,7 +67,7 @@ def test_every_claim_gets_a_verdict_and_files_exist(written):
         assert (out / f"{stem}.csv").is_file() and (out / f"{stem}.md").is_file()
     assert (out / "figures" / "fig7_3_best_fitness.png").is_file() or list((out / "figures").glob("fig7_3*"))
     assert len(list((out / "figures").glob("fig7_4_*"))) >= 3
-    assert "NaN worlds (scored 0): 0." in (out / "notes.md").read_text()
+    assert "Non-finite worlds (scored 0): 0." in (out / "notes.md").read_text()
 
 
 def test_planted_effects_are_found(written):

@@ -100,7 +100,7 @@ def test_escape_and_nan_score_the_worst():
     nan = Layout(lay.robots.copy(), lay.boxes.copy(), lay.kinds, np.array([False, True]))
     nan.robots[0, 0] = np.nan
     res = rollout(_constant(0.5), [out, nan], ARENA, 30, 20)
-    assert res["escaped"].tolist() == [1.0, 0.0] and res["nan"].tolist() == [0.0, 1.0]
+    assert res["escaped"].tolist() == [1.0, 0.0] and res["nonfinite"].tolist() == [0.0, 1.0]
     assert res["score"].tolist() == [-100.0, -100.0]  # worst: the trash home, no resource
 
 
@@ -126,7 +126,7 @@ def test_evaluate_shapes_terms_and_determinism():
     b = gathering.evaluate(ctrl, np.random.default_rng(1), 2, max_steps=40, environment=2)
     assert a.fitness.shape == (3,) and a.returns.shape == (3, 2)
     assert np.array_equal(a.returns, b.returns) and a.steps == b.steps == 3 * 2 * 40
-    assert {"efficiency", "time_bonus", "escaped", "nan", "resources_home"} <= set(a.terms)
+    assert {"efficiency", "time_bonus", "escaped", "nonfinite", "resources_home"} <= set(a.terms)
 
 
 def test_gym_env_passes_check_env_and_returns_the_score():

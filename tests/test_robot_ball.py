@@ -144,8 +144,8 @@ class _NanController(LinearController):
 def test_nan_state_scores_worst_and_is_counted():
     ctrl = _NanController(np.zeros((3, 2, 2)), np.full((3, 2), 0.2))
     ev = rb.evaluate(ctrl, np.random.default_rng(0), 2, snapshots=2, max_steps=50)
-    assert ev.fitness[0] == 0.0 and ev.terms["nan_worlds"][0] == 2
-    assert ev.terms["nan_worlds"][1:].sum() == 0 and (ev.fitness[1:] > 0).all()
+    assert ev.fitness[0] == 0.0 and ev.terms["nonfinite"][0] == 2
+    assert ev.terms["nonfinite"][1:].sum() == 0 and (ev.fitness[1:] > 0).all()
 
 
 @pytest.mark.parametrize("key,value", [("n_balls", -1), ("ball_radius", -0.1), ("ir_noise", -1.0),

@@ -1,6 +1,12 @@
 """What every batched task evaluator shares: the result record and the task's declaration.
 
 Tasks score populations given as controllers of ``replication.protocols``.
+
+Non-finite values are never scored silently: every task ends an episode in which a network
+output or the simulator state becomes NaN or infinite (or a score overflows), gives it the
+task's worst return (``TaskSpec.worst_fitness``, documented in the task's module), and counts
+it in the term ``NONFINITE`` (one of every task's ``counters``, so one log column of that name
+in every trial), so a trial goes on with finite fitness values and the failures stay visible.
 """
 
 from __future__ import annotations
@@ -10,6 +16,10 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+
+#: the counter (``Evaluation.terms`` entry and log column) of episodes ended by a non-finite
+#: network output or simulator state, in every task
+NONFINITE = "nonfinite"
 
 
 @dataclass(frozen=True)
@@ -52,8 +62,12 @@ class TaskSpec:
     ``params_schema`` is the JSON schema of the condition's ``task_params`` (an object schema
     with ``additionalProperties: false``), ``env_id`` the gymnasium id of the one-episode env.
     ``counters`` names entries of ``Evaluation.terms`` that count failures per individual
-    (summed over its episodes: NaN states, objects through walls); the runner logs their
-    totals per generation as extra log columns and in the trial summary.
+    (summed over its episodes: non-finite outputs or states, objects through walls); the runner
+    logs their totals per generation as extra log columns and in the trial summary. Every task
+    declares ``NONFINITE`` among them (checked here).
+    ``worst_fitness(**task_params[, max_steps=...])`` (keyword arguments as ``evaluate``'s,
+    without the controller, rng and episodes) is the return an episode with a non-finite
+    output or state gets, so an individual whose every episode failed has this fitness.
     ``evaluate_many(controller, sizes, rngs, n_episodes, **task_params[, max_steps=...])``
     (optional) evaluates several populations stacked in one stateless controller (``sizes[i]``
     rows each), population i on episodes from its own ``rngs[i]``, in one batched run, and
@@ -68,8 +82,13 @@ class TaskSpec:
     n_out: int
     evaluate: Callable[..., Evaluation]
     params_schema: dict
+    worst_fitness: Callable[..., float]
     env_id: str | None = None
     description: str = ""
-    counters: tuple[str, ...] = ()
+    counters: tuple[str, ...] = (NONFINITE,)
     data_files: tuple[Path, ...] = ()
     evaluate_many: Callable[..., list[Evaluation]] | None = None
+
+    def __post_init__(self) -> None:
+        if NONFINITE not in self.counters:
+            raise ValueError(f"task {self.name}: counters {self.counters} lack {NONFINITE!r}")

@@ -287,12 +287,12 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     claims_df = claims_table(STUDY, rows)
     write_table(claims_df, out / "claims")
     logged = [c for c in results if "failures" in results[c][0]]
-    nan = (f"{sum(int(f.get('nan_worlds', 0)) for c in logged for f in results[c][0].failures if isinstance(f, dict)):d}"
+    nan = (f"{sum(int(f.get('nonfinite', 0)) for c in logged for f in results[c][0].failures if isinstance(f, dict)):d}"
            if logged else "not in the trial summaries")
     runs = {c: len(results[c][0]) for c in results}
     notes = (f"Scale {scale}: {len(runs)} conditions, {sum(runs.values())} trials (min {min(runs.values(), default=0)} "
              f"runs per condition). Score of a trial: the best F its method evaluated (a fresh snapshot matrix "
-             f"every generation, so it is an optimistic, noisy maximum). NaN worlds (scored 0): {nan}.\n\n"
+             f"every generation, so it is an optimistic, noisy maximum). Non-finite worlds (scored 0): {nan}.\n\n"
              "Why results can differ from the source: the quick scale runs 10-20 generations with 2 rows "
              "of 200-step snapshots instead of 300 generations with 4 rows of 2000-step snapshots, so "
              "absolute fitness is far lower and only orderings are compared; the PSO inertia decays over "

@@ -10,6 +10,14 @@ observation gymnasium returns; its single output is turned into an action by ``o
 Reward terms (both visible in ``Evaluation.terms``):
     balance  = 1 per step survived, the terminating step included (gymnasium's reward)
     position = -alpha * |x| per step, x the cart position after the step (Ono 2023, Eq. 2)
+    nonfinite = episodes ended by a non-finite network output (count, not mean)
+
+Non-finite outputs: an episode whose network output is NaN or infinite ends at that step and
+returns the worst fitness ``worst_fitness(alpha, max_steps)`` = min(0, max_steps * (1 - 2 alpha
+X_THRESHOLD)) (its terms: balance 0, position that value): 0, no step balanced, for the studies'
+alpha <= 0.1, and below every finite episode for any alpha (an episode earns 1 - alpha |x| on
+each step it lasts, with |x| < 2 X_THRESHOLD). A finite output, however large, is an action
+(output > 0 -> 1); the state cannot become non-finite (the force is +-FORCE_MAG).
 """
 
 from __future__ import annotations
@@ -20,7 +28,7 @@ from typing import Sequence
 import numpy as np
 
 from replication.protocols import BatchController, RowSelectable
-from replication.tasks.base import Evaluation, TaskSpec
+from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 
 GRAVITY = 9.8
 MASSCART = 1.0
@@ -39,6 +47,11 @@ COMPACT_BELOW = 0.85  # ... dropped once at most this fraction of the rows has a
 # independent, so neither constant changes the result of a controller without random draws;
 # an input scheme with random extras draws them for the rows kept, ``tasks/inputs.py``)
 N_OBS = 4
+
+
+def worst_fitness(alpha: float = 0.0, max_steps: int = MAX_STEPS) -> float:
+    """The return of an episode ended by a non-finite output (module docstring)."""
+    return min(0.0, max_steps * (1.0 - 2.0 * alpha * X_THRESHOLD))
 
 
 def reset_states(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
@@ -113,8 +126,9 @@ class _Buffers:
 
 def _simulate(controller: BatchController, initial_states: np.ndarray,
               rng: np.random.Generator | None, alpha: float, max_steps: int
-              ) -> tuple[np.ndarray, np.ndarray]:
-    """Reward terms ``(balance, position)``, each (P, E), of episodes from ``initial_states``.
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Reward terms ``(balance, position)``, each (P, E), of episodes from ``initial_states``,
+    and which episodes a non-finite output ended (P, E) (their terms up to that step).
 
     A finished episode keeps being integrated (cheaper than freezing it) but earns nothing.
     Every operation is elementwise per (individual, episode), so a row's terms do not depend
@@ -132,13 +146,20 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
     alive = np.ones((n_pop, n_ep), dtype=bool)
     balance = np.zeros((n_pop, n_ep))
     position = np.zeros((n_pop, n_ep))
-    full_balance, full_position, rows = balance, position, np.arange(n_pop)
+    failed = np.zeros((n_pop, n_ep), dtype=bool)
+    full_balance, full_position, full_failed = balance, position, failed
+    rows = np.arange(n_pop)
     compact = isinstance(controller, RowSelectable)
     buf = _Buffers((n_pop, n_ep))
     for t in range(max_steps):
         np.copyto(buf.obs32, s, casting="same_kind")  # gymnasium's float32 observation
         np.copyto(buf.obs64, buf.obs32)
-        force = np.where(controller(buf.obs)[..., 0] > 0.0, FORCE_MAG, -FORCE_MAG)
+        out = controller(buf.obs)[..., 0]
+        if not np.isfinite(out).all():  # one check per step; the episodes hit end here
+            bad = ~np.isfinite(out) & alive
+            failed |= bad
+            alive &= ~bad
+        force = np.where(out > 0.0, FORCE_MAG, -FORCE_MAG)
         _advance(s, force, buf.work)
         balance += alive  # reward 1.0 on every step taken, the terminating one included
         if alpha:
@@ -153,22 +174,29 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
             keep = np.flatnonzero(alive.any(axis=1))
             if len(keep) <= COMPACT_BELOW * len(rows):  # the dropped rows' terms are final
                 full_balance[rows], full_position[rows] = balance, position
+                full_failed[rows] = failed
                 rows, s, alive = rows[keep], np.ascontiguousarray(s[:, keep]), alive[keep]
-                balance, position = balance[keep], position[keep]
+                balance, position, failed = balance[keep], position[keep], failed[keep]
                 controller = controller.take(keep)
                 buf = _Buffers((len(rows), n_ep))
     full_balance[rows], full_position[rows] = balance, position
-    return full_balance, full_position
+    full_failed[rows] = failed
+    return full_balance, full_position, full_failed
 
 
-def _evaluation(balance: np.ndarray, position: np.ndarray) -> Evaluation:
-    """The Evaluation of reward terms (P, E); steps simulated = steps balanced, summed (exact)."""
+def _evaluation(balance: np.ndarray, position: np.ndarray, failed: np.ndarray,
+                worst: float) -> Evaluation:
+    """The Evaluation of reward terms (P, E), failed episodes scored ``worst``; steps simulated
+    = steps balanced, summed (exact)."""
+    steps = int(balance.sum())
+    balance, position = np.where(failed, 0.0, balance), np.where(failed, worst, position)
     returns = balance + position
     return Evaluation(
         fitness=returns.mean(axis=1),
         returns=returns,
-        steps=int(balance.sum()),
-        terms={"balance": balance.mean(axis=1), "position": position.mean(axis=1)},
+        steps=steps,
+        terms={"balance": balance.mean(axis=1), "position": position.mean(axis=1),
+               NONFINITE: failed.sum(axis=1).astype(float)},
     )
 
 
@@ -180,7 +208,8 @@ def rollout(
     max_steps: int = MAX_STEPS,
 ) -> Evaluation:
     """Run episodes from ``initial_states`` (P, E, 4) with ``controller``; masked when done."""
-    return _evaluation(*_simulate(controller, initial_states, rng, alpha, max_steps))
+    return _evaluation(*_simulate(controller, initial_states, rng, alpha, max_steps),
+                       worst_fitness(alpha, max_steps))
 
 
 def evaluate(
@@ -208,14 +237,15 @@ def evaluate_many(
     ``evaluate`` gives it alone (same draws; rows are independent). ``controller`` must be
     stateless (its ``reset`` draws nothing), as a concatenation of feed-forward nets is."""
     states = np.concatenate([reset_states(rng, (n, n_episodes)) for n, rng in zip(sizes, rngs)])
-    balance, position = _simulate(controller, states, None, alpha, max_steps)
-    ends = np.cumsum(sizes)
-    return [_evaluation(balance[a:b], position[a:b]) for a, b in zip(ends - sizes, ends)]
+    balance, position, failed = _simulate(controller, states, None, alpha, max_steps)
+    ends, worst = np.cumsum(sizes), worst_fitness(alpha, max_steps)
+    return [_evaluation(balance[a:b], position[a:b], failed[a:b], worst)
+            for a, b in zip(ends - sizes, ends)]
 
 
 TASK = TaskSpec(
     name="cartpole", n_obs=N_OBS, n_out=1, evaluate=evaluate, env_id="CartPole-v1",
-    evaluate_many=evaluate_many,
+    evaluate_many=evaluate_many, worst_fitness=worst_fitness, counters=(NONFINITE,),
     params_schema={"type": "object", "additionalProperties": False,
                    "properties": {"alpha": {"type": "number", "minimum": 0}}},
     description="CartPole-v1, batched; fitness = steps balanced - alpha * sum |x| (Ono 2023, Eq. 2)",

@@ -9,8 +9,9 @@ with V_home the summed signed values of the boxes inside home at the end (trash 
 its negative value), V_res the summed values of the resources (trash excluded), T the step
 limit and t_end the step at which the last resource arrived (the episode stops there).
 Efficiency, the paper's "% of maximum", is the first term (``efficiency``). An episode in
-which a body left the walled arena or a state became non-finite stops and scores the worst
-value a layout allows, ``-100 * |V_trash| / V_res`` (terms ``escaped`` / ``nan``).
+which a body left the walled arena, or a network output or the world's state became NaN or
+infinite, stops and scores the worst value a layout allows, ``-100 * |V_trash| / V_res``
+(terms ``escaped`` / ``nonfinite``). A finite output is clipped to [0, 1] as always.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from replication.tasks.base import NONFINITE
 from replication.tasks.gathering.sensors import N_OBS, observe
 from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Layout, Worlds, random_layout
 
@@ -68,8 +70,8 @@ def rollout(policy: Callable[[np.ndarray], np.ndarray], layouts: list[Layout], a
             wait_steps: int, max_steps: int) -> dict[str, np.ndarray | int]:
     """Run every layout's episode under ``policy`` (obs (W, R, 11) -> outputs (W, R, 2)).
 
-    Returns per world: score, efficiency, time_bonus, resources/trash home, escaped, nan, and
-    the total of world-steps simulated.
+    Returns per world: score, efficiency, time_bonus, resources/trash home, escaped, nonfinite,
+    and the total of world-steps simulated.
     """
     ws = Worlds(layouts, arena, wait_steps)
     n_w = len(layouts)
@@ -80,9 +82,12 @@ def rollout(policy: Callable[[np.ndarray], np.ndarray], layouts: list[Layout], a
     for t in range(max_steps):
         if not ws.active.any():
             break
-        advance(ws, policy(observe(ws)))
+        out = policy(observe(ws))
+        advance(ws, out)
         steps += int(ws.active.sum())
         bad_nan, bad_out = ws.faults()
+        if not np.isfinite(out).all():  # a world with a non-finite output fails as a NaN state
+            bad_nan = bad_nan | ~np.isfinite(out).all(axis=(1, 2))
         nan |= bad_nan & ws.active
         escaped |= bad_out & ws.active
         done = all_resources_home(ws) & ws.active
@@ -95,7 +100,7 @@ def rollout(policy: Callable[[np.ndarray], np.ndarray], layouts: list[Layout], a
             "time_bonus": np.where(failed, 0.0, bonus),
             "resources_home": (ws.collected & ~ws.trash).sum(axis=1),
             "trash_home": (ws.collected & ws.trash).sum(axis=1),
-            "escaped": escaped.astype(float), "nan": nan.astype(float), "steps": steps}
+            "escaped": escaped.astype(float), NONFINITE: nan.astype(float), "steps": steps}
 
 
 class GatheringEnv(gymnasium.Env):
@@ -126,9 +131,11 @@ class GatheringEnv(gymnasium.Env):
 
     def step(self, action):
         ws = self.ws
-        advance(ws, np.asarray(action, dtype=np.float64)[None])
+        action = np.asarray(action, dtype=np.float64)[None]
+        advance(ws, action)
         self.t += 1
         nan, out = ws.faults()
+        nan = nan | ~np.isfinite(action).all(axis=(1, 2))
         done = bool(all_resources_home(ws)[0])
         eff, bonus = score(ws, np.array([self.t]), self.max_steps)
         now = float(eff[0] + bonus[0])
@@ -137,6 +144,6 @@ class GatheringEnv(gymnasium.Env):
         reward, self.last = now - self.last, now
         terminated = done or bool(nan[0] or out[0])
         obs = np.clip(np.nan_to_num(observe(ws)[0]), 0.0, 1.0)
-        info = {"score": now, "escaped": bool(out[0]), "nan": bool(nan[0])}
+        info = {"score": now, "escaped": bool(out[0]), NONFINITE: bool(nan[0])}
         return obs, reward, terminated, self.t >= self.max_steps and not terminated, info
 

@@ -10,7 +10,11 @@ r at column ``e * R + r``), and its sigmoid outputs o drive the wheels as u = 2 
 layouts (common random numbers within a generation; a fresh draw each call). Fitness = mean
 team score over the episodes (``gathering_env``, Eq. (S)); ``terms`` holds the efficiency
 ("% of maximum efficiency"), the time bonus, boxes brought home, and the counts of episodes
-ended by a body pushed through a wall or by a non-finite state (those score the worst).
+ended by a body pushed through a wall (``escaped``) or by a NaN or infinite network output or
+world state (``nonfinite``): those score the worst a layout allows, -100 |V_trash| / V_res
+(``gathering_env``), so an individual whose every episode failed has the mean of that over
+its layouts (``worst_fitness``: the lowest over the task's object mix, -100 * trash / resource
+value, the same for every layout of it).
 With ``REPLICATION_WORKERS`` = n > 1 (``replication.workers``) the individuals are split
 into n contiguous blocks whose episodes run in n processes; the results are the same bytes.
 """
@@ -22,14 +26,15 @@ from typing import Any
 import numpy as np
 
 from replication.protocols import BatchController
-from replication.tasks.base import Evaluation, TaskSpec
-from replication.tasks.gathering.env import ENV_ID, rollout
+from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
+from replication.tasks.gathering.env import ENV_ID, rollout, worst_score
 from replication.tasks.gathering.sensors import N_OBS
-from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Layout, random_layout
+from replication.tasks.gathering.world import (ENVIRONMENTS, Arena, Layout, box_values, object_list,
+                                               random_layout)
 from replication.workers import blocks, map_blocks, take_individuals, workers_from_env
 
 N_OUT = 2
-COUNTERS = ("escaped", "nan")  # episodes caught failing (worst score), summed per individual
+COUNTERS = ("escaped", NONFINITE)  # episodes caught failing (worst score), summed per individual
 DEFAULTS: dict[str, Any] = {"environment": 1, "n_robots": 4, "arena_size": 10.0, "wait_steps": 30,
                             "objects": None}
 MAX_STEPS = 300
@@ -86,6 +91,11 @@ def arena_of(p: dict) -> Arena:
     return Arena(s, 0.5 * s, 0.2 * s)
 
 
+def worst_fitness(max_steps: int = MAX_STEPS, **task_params: Any) -> float:
+    """The score of an episode ended by a non-finite output or state (module docstring)."""
+    return float(worst_score(box_values(*object_list(counts_of(check_params(task_params))))))
+
+
 def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: int = 1,
              max_steps: int = MAX_STEPS, **task_params: Any) -> Evaluation:
     """Score every individual's team on ``n_episodes`` layouts drawn from ``rng`` (see module doc)."""
@@ -130,5 +140,6 @@ TASK = TaskSpec(
     params_schema=PARAMS_SCHEMA,
     env_id=ENV_ID,
     counters=COUNTERS,
+    worst_fitness=worst_fitness,
     description="Collective gathering with 1/2/3-pusher boxes and trash (Jang 2015), pymunk",
 )

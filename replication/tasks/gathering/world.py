@@ -120,7 +120,12 @@ class Layout:
     @property
     def values(self) -> np.ndarray:
         """Signed value per box: resources +1/2/3, trash -(same-size value)."""
-        return np.where(self.trash, -1.0, 1.0) * BOX_VALUE[self.kinds]
+        return box_values(self.kinds, self.trash)
+
+
+def box_values(kinds: np.ndarray, trash: np.ndarray) -> np.ndarray:
+    """Signed value per box of ``kinds`` and ``trash`` flags (see ``Layout.values``)."""
+    return np.where(trash, -1.0, 1.0) * BOX_VALUE[kinds]
 
 
 def object_list(counts: tuple[tuple[int, int], ...]) -> tuple[np.ndarray, np.ndarray]:

@@ -25,6 +25,12 @@ Choices the source leaves open (all constants below):
     Start: the standing configuration (hip 0, thigh 0.9, calf -1.8 rad) with the feet 1 cm
         above the floor, plus uniform noise in [-0.01, 0.01] on every qpos/qvel entry (as
         gymnasium's MuJoCo envs); the trunk quaternion is renormalised.
+    Non-finite values: a robot whose network output or observed state is NaN or infinite (or
+        whose return is) stops there and returns ``worst_fitness`` = -max_steps * (alpha *
+        WORST_SPEED + omega * 4 * N_ACT) (terms: forward_reward that, control_cost 0; counted
+        in the term ``nonfinite``): a trunk running backwards at WORST_SPEED = 10 m/s (three
+        times the A1's top speed) at the largest action change every step, below every finite
+        episode; a finite output is clipped to [-1, 1] as always.
 
 The batched evaluator steps P*E robots with ``mujoco.batch.Batch``: one state row per robot
 (warm start included), bit-identical to a loop over one ``MjData`` per robot at any thread
@@ -49,7 +55,7 @@ from gymnasium import spaces
 from mujoco import batch as mjbatch
 
 from replication.protocols import BatchController
-from replication.tasks.base import Evaluation, LinearController, TaskSpec
+from replication.tasks.base import NONFINITE, Evaluation, LinearController, TaskSpec
 
 ENV_ID = "replication/A1-v0"
 FRAME_SKIP = 5
@@ -61,6 +67,13 @@ FOOT_CLEARANCE = 0.01
 STAND_LEG = (0.0, 0.9, -1.8)  # hip (abduction), thigh, calf [rad]
 MAX_STEPS = 1000
 N_OBS, N_ACT = 37, 12
+WORST_SPEED = 10.0  # m/s backwards, for the worst fitness (module docstring)
+
+
+def worst_fitness(alpha: float = ALPHA, omega: float = OMEGA, max_steps: int = MAX_STEPS,
+                  **_: Any) -> float:
+    """The return of an episode ended by a non-finite output or state (module docstring)."""
+    return -max_steps * (alpha * WORST_SPEED + omega * 4.0 * N_ACT)
 
 
 def urdf_path() -> str:
@@ -241,6 +254,7 @@ def rollout(
     qp[:], qv[:] = qpos.reshape(n, -1), qvel.reshape(n, -1)
     sim.forward()  # as the env's reset
     alive = np.ones(n, dtype=bool)
+    failed = np.zeros(n, dtype=bool)
     fwd_sum, cost_sum = np.zeros(n), np.zeros(n)
     a_prev = np.zeros((n, model.nu))
     steps = 0
@@ -249,7 +263,14 @@ def rollout(
         if ids.size == 0:
             break
         obs = np.concatenate([qp, qv], axis=1)
-        action = np.clip(controller(obs.reshape(n_pop, n_ep, -1)).reshape(n, -1), -1.0, 1.0)
+        out = np.asarray(controller(obs.reshape(n_pop, n_ep, -1))).reshape(n, -1)
+        action = np.clip(out, -1.0, 1.0)
+        if not (np.isfinite(out).all() and np.isfinite(obs).all()):  # those robots end here
+            bad = ~(np.isfinite(out[ids]).all(axis=1) & np.isfinite(obs[ids]).all(axis=1))
+            failed[ids[bad]], alive[ids[bad]] = True, False
+            ids = ids[~bad]
+            if ids.size == 0:
+                break
         ctrl[ids] = action_to_ctrl(action[ids], model.actuator_ctrlrange)
         x_before = qp[ids, 0].copy()
         sim.step(None if ids.size == n else ids, nstep=FRAME_SKIP)
@@ -267,6 +288,9 @@ def rollout(
             trace.append({"obs": obs.reshape(n_pop, n_ep, -1), "alive": alive.reshape(
                 n_pop, n_ep).copy(), **rec})
         alive[ids[is_fallen(qp[ids])]] = False
+    failed |= ~np.isfinite(fwd_sum - cost_sum)
+    worst = worst_fitness(alpha, omega, max_steps)
+    fwd_sum, cost_sum = np.where(failed, worst, fwd_sum), np.where(failed, 0.0, cost_sum)
     returns = (fwd_sum - cost_sum).reshape(n_pop, n_ep)
     return Evaluation(
         fitness=returns.mean(axis=1),
@@ -275,6 +299,7 @@ def rollout(
         terms={
             "forward_reward": fwd_sum.reshape(n_pop, n_ep).mean(axis=1),
             "control_cost": cost_sum.reshape(n_pop, n_ep).mean(axis=1),
+            NONFINITE: failed.reshape(n_pop, n_ep).sum(axis=1).astype(float),
         },
     )
 
@@ -336,6 +361,7 @@ def steps_per_second(n_robots: int = 256, n_steps: int = 200, threads: int = 1) 
 
 TASK = TaskSpec(
     name="a1", n_obs=N_OBS, n_out=N_ACT, evaluate=evaluate, env_id=ENV_ID,
+    worst_fitness=worst_fitness, counters=(NONFINITE,),
     params_schema={"type": "object", "additionalProperties": False,
                    "properties": {"alpha": {"type": "number", "minimum": 0},
                                   "omega": {"type": "number", "minimum": 0}}},

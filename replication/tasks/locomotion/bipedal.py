@@ -19,18 +19,28 @@ against about 5 ms for the seeded ``reset`` (terrain generation) that a pool cou
 Reward terms (gymnasium's ``step``): per step r = Delta shaping - 0.00035 * 80 * sum |a_i|, with
 shaping = 130 x / SCALE - 5 |hull angle|, and r = -100 instead on a fall. ``terms`` reports the
 mean per episode of ``progress`` (Delta shaping), ``torque`` and ``fall``; they sum to fitness.
+
+Non-finite values: an env whose network output (before clipping) or observation is NaN or
+infinite, or whose return is, is not stepped again and returns ``worst_fitness(max_steps)`` =
+-100 - 130 x0 / SCALE - 5 pi - 0.00035 * 80 * 4 * max_steps (-315.1 at 1600 steps; terms:
+fall that, progress and torque 0; counted in the term ``nonfinite``): a fall after walking
+back to the start line x0 with the hull upside down at full torque for the whole budget,
+below every finite episode (Box2D would assert on a NaN action). A finite output, however
+large, is clipped to [-1, 1] as always.
 """
 
 from __future__ import annotations
 
 from typing import Callable
 
+import math
+
 import gymnasium as gym
 import numpy as np
 from gymnasium.envs.box2d import bipedal_walker as _bw
 
 from replication.protocols import BatchController
-from replication.tasks.base import Evaluation, TaskSpec
+from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 
 ENV_ID = "BipedalWalker-v3"
 N_OBS = 24
@@ -39,6 +49,12 @@ MAX_STEPS = 1600
 THRESHOLD = 300.0
 FALL_REWARD = -100.0
 _TORQUE_COST = 0.00035 * _bw.MOTORS_TORQUE  # Eq. torque cost per unit |a_i| per step
+_START_SHAPING = 130.0 * (_bw.TERRAIN_STEP * _bw.TERRAIN_STARTPAD / 2) / _bw.SCALE  # at x0
+
+
+def worst_fitness(max_steps: int = MAX_STEPS) -> float:
+    """The return of an episode ended by a non-finite output or state (module docstring)."""
+    return FALL_REWARD - _START_SHAPING - 5.0 * math.pi - _TORQUE_COST * N_ACT * max_steps
 
 
 def _make_envs(n: int) -> list[gym.Env]:
@@ -72,16 +88,22 @@ def evaluate(
 
     envs = _make_envs(n)
     try:
-        returns, torque, fall, steps = _run(controller, envs, seeds, n_ind, n_episodes, max_steps)
+        returns, torque, fall, failed, steps = _run(controller, envs, seeds, n_ind, n_episodes,
+                                                    max_steps)
     finally:
         for env in envs:
             env.close()
+    failed |= ~np.isfinite(returns)
+    worst = worst_fitness(max_steps)
+    returns, fall = np.where(failed, worst, returns), np.where(failed, worst, fall)
+    torque = np.where(failed, 0.0, torque)
     shape = (n_ind, n_episodes)
     ret = returns.reshape(shape)
     terms = {
         "progress": (returns - torque - fall).reshape(shape).mean(axis=1),
         "torque": torque.reshape(shape).mean(axis=1),
         "fall": fall.reshape(shape).mean(axis=1),
+        NONFINITE: failed.reshape(shape).sum(axis=1).astype(float),
     }
     return Evaluation(fitness=ret.mean(axis=1), returns=ret, steps=steps, terms=terms)
 
@@ -93,8 +115,9 @@ def _run(
     n_ind: int,
     n_episodes: int,
     max_steps: int,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """Step all envs together; return per-env (return, torque term, fall term) and total steps."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """Step all envs together; return per-env (return, torque term, fall term, ended by a
+    non-finite output or observation) and total steps."""
     n = len(envs)
     obs = np.empty((n, N_OBS))
     for i, env in enumerate(envs):
@@ -102,6 +125,7 @@ def _run(
     returns = np.zeros(n)
     torque = np.zeros(n)
     fall = np.zeros(n)
+    failed = np.zeros(n, dtype=bool)
     live = list(range(n))
     steps = 0
     for _ in range(max_steps):
@@ -112,6 +136,10 @@ def _run(
             expected = (n_ind, n_episodes, N_ACT)
             raise ValueError(f"controller must return {expected}, got {out.shape}")
         actions = np.clip(out.reshape(n, N_ACT), -1.0, 1.0)
+        finite = np.isfinite(out.reshape(n, N_ACT)).all(axis=1) & np.isfinite(obs).all(axis=1)
+        if not finite[live].all():  # those envs end here, unstepped
+            failed[[i for i in live if not finite[i]]] = True
+            live = [i for i in live if finite[i]]
         still = []
         for i in live:
             o, r, terminated, _, _ = envs[i].step(actions[i])
@@ -125,7 +153,8 @@ def _run(
                 still.append(i)
         steps += len(live)
         live = still
-    return returns, torque, fall, steps
+    failed |= ~np.isfinite(obs).all(axis=1)  # a state gone non-finite on the last step
+    return returns, torque, fall, failed, steps
 
 
 def evaluate_env_reference(
@@ -152,6 +181,7 @@ def evaluate_env_reference(
 
 TASK = TaskSpec(
     name="bipedal", n_obs=N_OBS, n_out=N_ACT, evaluate=evaluate, env_id=ENV_ID,
+    worst_fitness=worst_fitness, counters=(NONFINITE,),
     params_schema={"type": "object", "additionalProperties": False, "properties": {}},
     description="gymnasium BipedalWalker-v3 (Box2D), fitness = mean return",
 )

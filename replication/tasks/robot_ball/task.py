@@ -11,7 +11,10 @@ Reward terms (``Evaluation.terms``, per individual, means over rows unless said)
     touches     targets touched (the N of Eq. 7.1)
     distance    the exp(-k d) term of the ending snapshot
     collisions  rows ended by a collision; timeouts: rows ended by the step limit
-    nan_worlds  rows whose state became NaN/inf (count, not mean): they score 0, the worst
+    nonfinite   rows ended by a NaN or infinite network output or robot state (count, not
+                mean): they score ``WORST_FITNESS`` = 0, the lowest a row can score (a row
+                that ends without a touch scores exp(-k d) > 0); a finite output is clipped to
+                [-1, 1] as always
 """
 
 from __future__ import annotations
@@ -20,11 +23,17 @@ import numpy as np
 
 from replication.tasks.robot_ball import physics as ph
 from replication.protocols import BatchController, EpisodeResettable
-from replication.tasks.base import Evaluation, TaskSpec
+from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 from replication.tasks.robot_ball.env import ENV_ID
 
 N_OBS, N_OUT = 2, 2
 MAX_STEPS = 2000  # per snapshot (Fig. 7.2)
+WORST_FITNESS = 0.0
+
+
+def worst_fitness(**task_params: object) -> float:
+    """The return of a row ended by a non-finite output or state (module docstring)."""
+    return WORST_FITNESS
 
 PARAMS_SCHEMA = {
     "type": "object",
@@ -128,7 +137,7 @@ def rollout(controller: BatchController, snaps: dict[str, np.ndarray], rng: np.r
                 active &= ~fail
             if not active.any():
                 break
-    returns = np.where(nan, 0.0, touches + distance).reshape(n_pop, n_rows)  # f_i
+    returns = np.where(nan, WORST_FITNESS, touches + distance).reshape(n_pop, n_rows)  # f_i
     per = lambda a: a.reshape(n_pop, n_rows).mean(axis=1)  # noqa: E731
     return Evaluation(
         fitness=returns.mean(axis=1),  # Eq. (7.4)
@@ -136,7 +145,7 @@ def rollout(controller: BatchController, snaps: dict[str, np.ndarray], rng: np.r
         steps=steps,
         terms={"touches": per(np.where(nan, 0.0, touches)), "distance": per(np.where(nan, 0.0, distance)),
                "collisions": per(collisions.astype(float)), "timeouts": per(timeouts.astype(float)),
-               "nan_worlds": nan.reshape(n_pop, n_rows).sum(axis=1).astype(float)},
+               NONFINITE: nan.reshape(n_pop, n_rows).sum(axis=1).astype(float)},
     )
 
 
@@ -166,5 +175,6 @@ TASK = TaskSpec(
     params_schema=PARAMS_SCHEMA,
     env_id=ENV_ID,
     description="Jarsim robot-ball: reach the centre transmitter among 4 bouncing balls (Algorithm 4)",
-    counters=("nan_worlds",),  # rows whose state became NaN/inf (scored 0), logged by the runner
+    worst_fitness=worst_fitness,
+    counters=(NONFINITE,),  # rows ended by a NaN/inf output or state (scored 0), logged by the runner
 )

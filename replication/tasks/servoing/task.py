@@ -11,7 +11,11 @@ study README). Fitness (Eq. 1, the "minus" of the text's "negative RMS")::
     b   = penalty * (markers off the sensor) ; 4 * penalty if the camera comes closer than
           50 mm to the object (touching it; the depth is then clamped at 50 mm)
 
-Terms (``Evaluation.terms``): ``rms`` = -mean remaining RMS error, ``badness`` = -mean b.
+Terms (``Evaluation.terms``): ``rms`` = -mean remaining RMS error, ``badness`` = -mean b,
+``nonfinite`` = episodes with a NaN or infinite output, or an error that overflows (moves beyond
+~1e150 mm): those individuals score ``WORST_FITNESS`` = -1e9 (mm; terms rms = that, badness 0),
+below every move shorter than ~1e10 mm (a task's RMS error is at most about f / 50 mm = 0.08
+times the move plus the sensor's scale); a finite move is scored as it is.
 
 One "episode" is the whole fixed task set (1023 tasks, committed in the study folder), so the
 ``rng`` is unused and ``n_episodes`` repeats the same deterministic set (E = 1023 x n_episodes
@@ -30,7 +34,7 @@ import numpy as np
 from gymnasium import spaces
 
 from replication.protocols import BatchController
-from replication.tasks.base import Evaluation, TaskSpec
+from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 from replication.tasks.servoing.data import (FOCAL_MM, MIN_DEPTH_MM, SENSOR_MM, SIDE_MM,
                                              SPLITS, TaskSet, diagonals, load_tasks, on_sensor,
                                              project, task_file)
@@ -40,6 +44,12 @@ N_OUT = 3
 PENALTY_MM = 0.5
 MOVE_SCALE_MM = 100.0
 ROWS_PER_BLOCK = 32  # individuals scored together: the temporaries stay in cache
+WORST_FITNESS = -1e9
+
+
+def worst_fitness(**task_params: object) -> float:
+    """The fitness of an individual with a non-finite output or error (module docstring)."""
+    return WORST_FITNESS
 
 
 @lru_cache(maxsize=4)
@@ -119,17 +129,25 @@ def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: 
         raise ValueError(f"controller returned shape {out.shape}, need "
                          f"{(controller.n_individuals, n_tasks, N_OUT)}")
     fitness, rms_mean, bad_mean = (np.empty(len(out)) for _ in range(3))
-    for i in range(0, len(out), ROWS_PER_BLOCK):  # rows are independent: blocks change no bits
-        block = out[i:i + ROWS_PER_BLOCK]
-        if not np.isfinite(block).all():  # a diverging network: a huge move, never NaN
-            block = np.nan_to_num(block, nan=0.0, posinf=1e6, neginf=-1e6)
-        rms, badness = task_fitness(tasks, move_scale * block, penalty, sensor)
-        k = slice(i, i + len(block))
-        fitness[k] = (-(rms + badness)).mean(axis=1)
-        rms_mean[k], bad_mean[k] = -rms.mean(axis=1), -badness.mean(axis=1)
+    failed = np.zeros(len(out), dtype=bool)
+    with np.errstate(over="ignore", invalid="ignore"):  # overflows are caught below
+        for i in range(0, len(out), ROWS_PER_BLOCK):  # rows are independent: blocks change no bits
+            block = out[i:i + ROWS_PER_BLOCK]
+            bad = ~np.isfinite(block).all(axis=(1, 2))
+            if bad.any():  # scored WORST_FITNESS below; zero moves keep the arithmetic quiet
+                block = np.where(bad[:, None, None], 0.0, block)
+            rms, badness = task_fitness(tasks, move_scale * block, penalty, sensor)
+            k = slice(i, i + len(block))
+            f = (-(rms + badness)).mean(axis=1)
+            bad |= ~np.isfinite(f)
+            failed[k] = bad
+            fitness[k] = np.where(bad, WORST_FITNESS, f)
+            rms_mean[k] = np.where(bad, WORST_FITNESS, -rms.mean(axis=1))
+            bad_mean[k] = np.where(bad, 0.0, -badness.mean(axis=1))
     returns = np.repeat(fitness[:, None], n_episodes, axis=1)
     return Evaluation(fitness=fitness, returns=returns, steps=n_tasks * n_episodes * len(fitness),
-                      terms={"rms": rms_mean, "badness": bad_mean})
+                      terms={"rms": rms_mean, "badness": bad_mean,
+                             NONFINITE: n_episodes * failed.astype(float)})
 
 
 class ServoingEnv(gymnasium.Env):
@@ -182,6 +200,7 @@ PARAMS_SCHEMA = {
 }
 
 TASK = TaskSpec(name="servoing", n_obs=N_OBS, n_out=N_OUT, evaluate=evaluate,
+                worst_fitness=worst_fitness, counters=(NONFINITE,),
                 params_schema=PARAMS_SCHEMA, env_id=ENV_ID,
                 data_files=tuple(task_file(split) for split in SPLITS),
                 description="eye-in-hand visual servoing in one move, 1023 fixed tasks "
