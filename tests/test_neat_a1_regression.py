@@ -26,12 +26,14 @@ ALPHA = 0.01 / 7  # family-wise 0.01 over the seven two-sample tests below
 FRESH = {"cartpole_plain": range(1000, 1030), "cartpole_discount": range(1000, 1020)}
 
 # sha256 of the smoke trial neat_a1/cartpole_discount seed 0 (regenerate only on a deliberate
-# change). The log and the genome pickle are unchanged since the runner became method-agnostic;
-# the summary is hashed without its fingerprint, which digests the code and so changes with it.
+# change). The genome pickle is unchanged since the runner became method-agnostic; the log and
+# the summary changed only by the task's counter (a column ``nonfinite`` of zeros, a
+# ``failures: {nonfinite: 0}`` entry) when every task came to count non-finite outputs; the
+# summary is hashed without its fingerprint, which digests the code and so changes with it.
 DIGESTS = {
-    "log": "a52deef99f178383be204569515e89f71f82943b30d48eeafd634a8fae67694e",
+    "log": "4ac5f550ca801ce8802c38d00672728d5fffb4eae365d2bd2fdf25f5f9e6da8e",
     "genome": "debedb94c607a34d3d1eba7a3ef3ca077dcd2cb4c18d1bb155188b6cdcdea7cf",
-    "champion": "cce1e16ef620a26ea883ae7afbbd1624e7c5da3ffceec51415b84f3946170905",
+    "champion": "035dff646c7d41350f9975b29c139caa91374724679b343e55fd850c90701f8b",
 }
 
 

@@ -30,10 +30,12 @@ STUDY = "neat_esn_scaling"
 
 # sha256 of seed_0.csv and seed_0.json (without its code fingerprint) of `python -m replication
 # trial neat_esn_scaling random_50_unc --seed 0 --scale smoke`; changed (both) when random
-# extras came to be drawn for live rows only (commit 7e15f81), not since
+# extras came to be drawn for live rows only (commit 7e15f81), and (both) by the task's counter
+# only (a log column ``nonfinite`` of zeros, a ``failures: {nonfinite: 0}`` entry) when every
+# task came to count non-finite outputs
 DIGESTS = {
-    "log": "b8442b3a9028510c36402806ecdb8ed3e655002448df23f016ff88d4ad86a04a",
-    "champion": "529b6c5e23da5ebe7b60d578191fe9056b230ffa89eb23a3c4cc59bc6839239a",
+    "log": "9fea19dfd5afdca7ecb7e266efb50cc78c39d1088c55745824993324ad230e84",
+    "champion": "c5c98c5d7bf64e5252b3293f6d89c19ffa21886df8233b2c6930f8719d29ad22",
 }
 
 
