@@ -4,7 +4,9 @@ and the gymnasium envs of the tasks, registered by id with string entry points.
 One package per task family (``classic_control``, ``locomotion``, ``servoing``, ``robot_ball``,
 ``gathering``, ``supervised``), as gymnasium's ``envs/<family>/``. Adding a task: write its
 module ending with ``TASK = TaskSpec(...)``, add one line to ``TASKS`` and, if it has a
-gymnasium env, one line to ``ENVS``. Modules are imported on first use only.
+gymnasium env, one line to ``ENVS``; its ``TaskSpec`` names the worst fitness that
+non-finite outputs or states get and counts them in ``tasks.base.NONFINITE``
+(``tasks/base.py``). Modules are imported on first use only.
 
 ``import replication`` registers ``ENVS`` (gymnasium 1.x loads no plugin entry points), so
 ``gymnasium.make("replication/A1-v0")`` works after it, and

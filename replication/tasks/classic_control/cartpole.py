@@ -7,7 +7,7 @@ it step for step against ``gymnasium.make("CartPole-v1")``. The network sees the
 observation gymnasium returns; its single output is turned into an action by ``output > 0 -> 1``
 (Ono 2023, Sec. 4.2).
 
-Reward terms (both visible in ``Evaluation.terms``):
+Reward terms (visible in ``Evaluation.terms``):
     balance  = 1 per step survived, the terminating step included (gymnasium's reward)
     position = -alpha * |x| per step, x the cart position after the step (Ono 2023, Eq. 2)
     nonfinite = episodes ended by a non-finite network output (count, not mean)

@@ -29,8 +29,8 @@ Choices the source leaves open (all constants below):
         whose return is) stops there and returns ``worst_fitness`` = -max_steps * (alpha *
         WORST_SPEED + omega * 4 * N_ACT) (terms: forward_reward that, control_cost 0; counted
         in the term ``nonfinite``): a trunk running backwards at WORST_SPEED = 10 m/s (three
-        times the A1's top speed) at the largest action change every step, below every finite
-        episode; a finite output is clipped to [-1, 1] as always.
+        times the A1's top speed) at the largest action change every step, below any episode
+        the robot can walk; a finite output is clipped to [-1, 1] as always.
 
 The batched evaluator steps P*E robots with ``mujoco.batch.Batch``: one state row per robot
 (warm start included), bit-identical to a loop over one ``MjData`` per robot at any thread
