@@ -189,7 +189,8 @@ def _evaluation(balance: np.ndarray, position: np.ndarray, failed: np.ndarray,
     """The Evaluation of reward terms (P, E), failed episodes scored ``worst``; steps simulated
     = steps balanced, summed (exact)."""
     steps = int(balance.sum())
-    balance, position = np.where(failed, 0.0, balance), np.where(failed, worst, position)
+    if failed.any():
+        balance, position = np.where(failed, 0.0, balance), np.where(failed, worst, position)
     returns = balance + position
     return Evaluation(
         fitness=returns.mean(axis=1),
