@@ -159,7 +159,7 @@ def test_bad_parameters_name_the_key(key, value):
 def test_gymnasium_env_passes_check_env():
     from gymnasium.utils.env_checker import check_env
 
-    env = gymnasium.make(rb.robot_ball_env.ENV_ID, max_steps=100, snapshots=2)
+    env = gymnasium.make(rb.ENV_ID, max_steps=100, snapshots=2)
     check_env(env.unwrapped)
     obs, _ = env.reset(seed=0)
     total = 0.0
