@@ -105,6 +105,19 @@ rule neat_sane_gathering:
         f"{PAPER}/neat_sane_gathering/claims.csv",
 
 
+# the report, the comparison and publishing run in the main snakemake process on a cluster too
+localrules:
+    all,
+    neat_a1,
+    neat_esn_scaling,
+    eant2_servoing,
+    ga_pso_robot_ball,
+    neat_sane_gathering,
+    report,
+    compare,
+    publish,
+
+
 rule report:
     input:
         [f"{PAPER}/{s}/claims.csv" for s in STUDIES],

@@ -49,16 +49,22 @@ rule trials:
         # trials themselves are reused: their fingerprint does not include the chunking)
         seeds=lambda w: ",".join(map(str, _BY_NAME[w.condition].chunks[int(w.chunk)])),
     threads: 1
+    # the job's cores (on Slurm `--set-resources <study>_trials:cpus_per_task=n`, locally the
+    # threads) are the gathering task's worker pool: REPLICATION_WORKERS changes speed, never bytes
+    resources:
+        cpus_per_task=lambda wildcards, threads: threads,
     conda:
         "../environment.yaml"
     shell:
-        "{params.py} -m replication chunk {params.study} {wildcards.condition} --scale {params.scale}"
+        "REPLICATION_WORKERS={resources.cpus_per_task}"
+        " {params.py} -m replication chunk {params.study} {wildcards.condition} --scale {params.scale}"
         " --chunk {wildcards.chunk} --out {params.out} 2> {log}"
 
 
 if HAS_SETTINGS:
 
     rule settings:
+        localrule: True
         output:
             directory(f"{RESULTS}/settings"),
         log:
@@ -73,7 +79,9 @@ if HAS_SETTINGS:
             "{params.py} -m replication settings {params.study} --out {output} 2> {log}"
 
 
+# analysis jobs are short: on a cluster they run in the main snakemake process, not as jobs
 rule analyse:
+    localrule: True
     input:
         CHUNKS,
         EXTRA_INPUTS,
