@@ -39,6 +39,14 @@ for STUDY in STUDIES:
     include: f"experiments/{STUDY}/Snakefile"
 
 
+# the report, the comparison and publishing run in the main snakemake process on a cluster too
+localrules:
+    all,
+    report,
+    compare,
+    publish,
+
+
 rule report:
     input:
         [f"{PAPER}/{s}/claims.csv" for s in STUDIES],

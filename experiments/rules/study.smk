@@ -33,6 +33,7 @@ def _seeds(conds):
 rule:
     name:
         STUDY
+    localrule: True
     input:
         f"{PAPER}/{STUDY}/claims.csv",
 
@@ -59,10 +60,15 @@ rule:
         # trials themselves are reused: their fingerprint does not include the chunking)
         seeds=_seeds(CONDITIONS),
     threads: 1
+    # the job's cores (on Slurm `--set-resources <study>_trials:cpus_per_task=n`, locally the
+    # threads) are the gathering task's worker pool: REPLICATION_WORKERS changes speed, never bytes
+    resources:
+        cpus_per_task=lambda wildcards, threads: threads,
     conda:
         "../environment.yaml"
     shell:
-        "{params.py} -m replication chunk {params.study} {wildcards.condition} --scale {params.scale}"
+        "REPLICATION_WORKERS={resources.cpus_per_task}"
+        " {params.py} -m replication chunk {params.study} {wildcards.condition} --scale {params.scale}"
         " --chunk {wildcards.chunk} --out {params.out} 2> {log}"
 
 
@@ -71,6 +77,7 @@ if SPEC.has("settings"):
     rule:
         name:
             f"{STUDY}_settings"
+        localrule: True
         output:
             directory(f"{RESULTS}/settings"),
         log:
@@ -85,9 +92,11 @@ if SPEC.has("settings"):
             "{params.py} -m replication settings {params.study} --out {output} 2> {log}"
 
 
+# analysis jobs are short: on a cluster they run in the main snakemake process, not as jobs
 rule:
     name:
         f"{STUDY}_analyse"
+    localrule: True
     input:
         CHUNKS,
         EXTRA_INPUTS,
