@@ -43,8 +43,9 @@ rule report:
     input:
         [f"{PAPER}/{s}/claims.csv" for s in STUDIES],
     output:
-        f"{PAPER}/replication.md",
-        f"{PAPER}/PROVENANCE.json",
+        # kept (and restored) by Snakemake if the report fails: the previous report stays whole
+        update(f"{PAPER}/replication.md"),
+        update(f"{PAPER}/PROVENANCE.json"),
     log:
         f"results/logs/report_{SCALE}.log",
     params:
@@ -93,5 +94,6 @@ rule publish:
     conda:
         "experiments/environment.yaml"
     shell:
+        # refused (exit 2, the reason shown) unless a complete report at the default scale
         "{params.py} -m replication publish --new {params.new} --committed {params.committed}"
-        " 2> {log}"
+        " 2> {log} || {{ cat {log} >&2; exit 2; }}"

@@ -99,10 +99,11 @@ def _pipeline(args: argparse.Namespace) -> None:
 
 
 def _test_scores(args: argparse.Namespace) -> None:
+    from replication.integrity import manifest
     from replication.studies.eant2_servoing.baselines import write_test_scores
 
-    for path in write_test_scores(Path(args.folder)):
-        print(path)
+    folder = Path(args.folder)
+    print(manifest(write_test_scores(folder), folder), end="")
 
 
 def _compare(args: argparse.Namespace) -> None:
@@ -114,7 +115,7 @@ def _compare(args: argparse.Namespace) -> None:
 def _publish(args: argparse.Namespace) -> None:
     from replication.analysis.compare import publish
 
-    files = publish(Path(args.new), Path(args.committed))
+    files = publish(Path(args.new), Path(args.committed), force=args.force)
     print(f"published {len(files)} files from {args.new} to {args.committed}")
 
 
@@ -203,6 +204,8 @@ def build_parser() -> argparse.ArgumentParser:
     u = sub.add_parser("publish", help="replace the committed paper/ by a regenerated folder")
     u.add_argument("--new", required=True)
     u.add_argument("--committed", default="paper")
+    u.add_argument("--force", action="store_true",
+                   help="publish even a report that is not complete at the default scale")
     u.set_defaults(func=_publish)
     return p
 

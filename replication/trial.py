@@ -55,6 +55,7 @@ import numpy as np
 
 from replication.algorithms.base import Algorithm, Setup
 from replication.atomic import atomic_write
+from replication.integrity import FILES_KEY, IntegrityError, read_json, sealed, sha256_bytes, summary_problem
 from replication.protocols import BatchController
 from replication.tasks.base import Evaluation
 
@@ -64,6 +65,7 @@ if TYPE_CHECKING:
 LOG_COLUMNS = ("generation", "evaluations", "steps", "best", "mean", "std", "best_nodes",
                "best_connections", "n_species")
 CHECKPOINT_VERSION = 2
+CHECKPOINT_KEYS = frozenset({"version", "trial", "algo", "rows", "timing", "totals", "solved"})
 STREAM_METHOD, STREAM_INPUTS, STREAM_EVAL, STREAM_TEST = 0, 1, 2, 3
 INPUTS_MODULE = "replication.inputs"
 #: set to a generation number, the trial kills itself (SIGKILL) right after that generation's
@@ -208,23 +210,17 @@ class Trial:
         self.tag = f"[{cond.study}/{cond.name} seed {seed}]"
         self.summary: dict | None = None
         fingerprint = cond.fingerprint
-        if self.paths.champion.is_file() and self.paths.log.is_file():
-            done = json.loads(self.paths.champion.read_text())
-            if done.get("fingerprint") == fingerprint:
-                self.summary = done
+        if self.paths.champion.is_file():
+            self.summary = self._reusable(fingerprint)
+            if self.summary is not None:
                 return
-            self.log(f"{self.tag} config or code changed since the last run: rerunning")
         self.root = seed_sequence(cond.study, cond.name, seed)
         self.method, self.counters = cond.method_class, cond.task_spec.counters
         self.evaluate = make_evaluator(cond, self.root)
         self._key = (cond.study, cond.name, seed, fingerprint)
         self._checkpointed = time.perf_counter()
         self._every = checkpoint_seconds()
-        path = self.paths.checkpoint
-        ck = pickle.loads(path.read_bytes()) if path.is_file() else None
-        if ck is not None and (ck.get("version") != CHECKPOINT_VERSION or ck.get("trial") != self._key):
-            self.log(f"{self.tag} checkpoint of another config or code: starting afresh")
-            ck = None
+        ck = self._checkpoint()
         if ck is not None:
             self.algo = self.method.from_state(make_setup(cond), ck["algo"])
             self.rows, self.timing, self.totals = ck["rows"], ck["timing"], ck["totals"]
@@ -233,6 +229,44 @@ class Trial:
         else:
             self.algo = self.method.create(make_setup(cond), stream(self.root, STREAM_METHOD))
             self.rows, self.timing, self.totals, self.solved = [], [], [0, 0], False
+
+    def _reusable(self, fingerprint: str) -> dict | None:
+        """The finished trial's summary if it is of this fingerprint and it and every file it
+        records match their digests; else ``None``, and the log says why the trial reruns."""
+        try:
+            done = read_json(self.paths.champion)
+        except IntegrityError as exc:
+            self.log(f"{self.tag} {exc}: rerunning")
+            return None
+        if isinstance(done, dict) and done.get("fingerprint") != fingerprint:
+            self.log(f"{self.tag} config or code changed since the last run: rerunning")
+            return None
+        problem = summary_problem(done, self.paths.out_dir)
+        if problem is not None:
+            self.log(f"{self.tag} {self.paths.champion}: {problem}: rerunning")
+            return None
+        return done
+
+    def _checkpoint(self) -> dict | None:
+        """The trial's checkpoint, or ``None`` (no file; unreadable, of something else, or of
+        another config or code: a warning naming the file, and the trial starts afresh)."""
+        path = self.paths.checkpoint
+        if not path.is_file():
+            return None
+        try:
+            ck = pickle.loads(path.read_bytes())
+        except Exception as exc:  # noqa: BLE001 - random bytes, truncated, a class gone: any error
+            self.log(f"{self.tag} warning: {path} is not a readable checkpoint "
+                     f"({type(exc).__name__}: {exc}): starting afresh")
+            return None
+        if not isinstance(ck, dict) or not CHECKPOINT_KEYS <= ck.keys():
+            self.log(f"{self.tag} warning: {path} holds a {type(ck).__name__}, not a checkpoint "
+                     "of this runner: starting afresh")
+            return None
+        if ck["version"] != CHECKPOINT_VERSION or ck["trial"] != self._key:
+            self.log(f"{self.tag} checkpoint of another config or code: starting afresh")
+            return None
+        return ck
 
     @property
     def running(self) -> bool:
@@ -322,9 +356,13 @@ def _finish(cond: "Condition", seed: int, paths: TrialPaths, algo: Algorithm, ro
         test = evaluate(algo.champion_controller(), stream(root, STREAM_TEST), cond.test_episodes)
         summary["test_mean"] = float(test.returns.mean())
         summary["test_returns"] = [float(r) for r in test.returns[0]]
-    atomic_write(paths.log, _csv(rows, columns))
-    for suffix, data in algo.artifacts().items():
-        atomic_write(paths.with_suffix(suffix), data)
+    # the deterministic files, with their digests recorded in the (self-checking) summary
+    files = {paths.log: _csv(rows, columns).encode()}
+    files.update({paths.with_suffix(suffix): data for suffix, data in algo.artifacts().items()})
+    summary[FILES_KEY] = {p.name: sha256_bytes(data) for p, data in files.items()}
+    summary = sealed(summary)
+    for path, data in files.items():
+        atomic_write(path, data)
     atomic_write(paths.timing, _csv(timing, ("generation", "wall_seconds")))
     atomic_write(paths.champion, json.dumps(summary, indent=1, sort_keys=True) + "\n")
     paths.checkpoint.unlink(missing_ok=True)

@@ -9,14 +9,22 @@ seeds run in lockstep where the task allows it (``replication.lockstep``), with 
 from __future__ import annotations
 
 import json
+import shutil
+import tempfile
 from pathlib import Path
 
 import pandas as pd
 
 from replication.config import Condition, condition, conditions
-from replication.atomic import atomic_write
+from replication.atomic import atomic_write, replace_dir
+from replication.integrity import IntegrityError, read_csv, read_json, summary_problem, verify_manifest
 from replication.lockstep import run_trials
+from replication.trial import TrialPaths
 from replication.studies import get_study
+
+
+#: an analysis input named so is a manifest: ``sha256sum`` lines of the files it vouches for
+MANIFEST_SUFFIX = ".done"
 
 
 def chunk_path(results: Path, cond: Condition, chunk: int) -> Path:
@@ -35,16 +43,35 @@ def run_chunk(study: str, name: str, scale: str, chunk: int, out: Path) -> Path:
     return path
 
 
+def load_chunk(path: Path) -> list[dict]:
+    """The trial summaries of a chunk file, each checked against its digest and the digests of
+    the files it records; ``IntegrityError`` naming the file and how to rerun it otherwise."""
+    if not path.is_file():
+        raise FileNotFoundError(f"missing results file {path} (run its Snakemake job first)")
+    summaries = read_json(path)
+    if not isinstance(summaries, list):
+        raise IntegrityError(f"{path}: not a list of trial summaries")
+    for i, summary in enumerate(summaries):
+        problem = summary_problem(summary, path.parent)
+        if problem is not None:
+            seed = summary.get("seed", f"#{i}") if isinstance(summary, dict) else f"#{i}"
+            raise IntegrityError(f"{path}: seed {seed}: {problem}; delete {path} to rerun its "
+                                 "trials (the damaged ones rerun, the others are reused)")
+    return summaries
+
+
 def load_condition(results: Path, cond: Condition) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """(per-trial summaries, per-generation logs) of a condition, tidy, seeds in order."""
+    """(per-trial summaries, per-generation logs) of a condition, tidy, seeds in order. Every
+    trial's summary and deterministic files must match their digests; its timing file (read by
+    some analyses, not reproducible, so not digested) must parse."""
     trials, logs = [], []
     for k in range(len(cond.chunks)):
-        path = chunk_path(results, cond, k)
-        if not path.is_file():
-            raise FileNotFoundError(f"missing results file {path} (run its Snakemake job first)")
-        trials.extend(json.loads(path.read_text()))
+        trials.extend(load_chunk(chunk_path(results, cond, k)))
     for t in trials:
-        log = pd.read_csv(results / cond.name / f"seed_{t['seed']}.csv")
+        paths = TrialPaths(results / cond.name, t["seed"])
+        if paths.timing.is_file():
+            read_csv(paths.timing)
+        log = read_csv(paths.log)
         log.insert(0, "seed", t["seed"])
         log.insert(0, "condition", cond.name)
         logs.append(log)
@@ -56,6 +83,40 @@ def load_study_results(study: str, scale: str, results: Path) -> dict[str, tuple
     return {c.name: load_condition(results, c) for c in conditions(study, scale)}
 
 
+def check_analysis_inputs(study: str, results: Path) -> None:
+    """The study's extra analysis inputs are intact: a manifest (``*.done``) matches the digests
+    it lists, a CSV parses, every CSV of a folder (``settings/``) parses."""
+    spec = get_study(study)
+    inputs = [Path(results) / name for name in spec.analysis_inputs]
+    if spec.has("settings"):
+        inputs.append(Path(results) / "settings")
+    for path in inputs:
+        if path.suffix == MANIFEST_SUFFIX:
+            verify_manifest(path)
+        elif path.is_dir():
+            for f in sorted(path.glob("*.csv")):
+                read_csv(f)
+        elif path.suffix == ".csv" and path.is_file():
+            read_csv(path)
+
+
 def analyse(study: str, scale: str, results: Path, paper: Path) -> None:
-    """Tables, figures and claim verdicts of a study into ``paper`` (its own folder)."""
-    get_study(study).part("analysis").analyse(load_study_results(study, scale, results), scale, Path(paper), Path(results))
+    """Tables, figures and claim verdicts of a study into ``paper/<study>``, all or nothing.
+
+    The inputs are checked first (digests, decodable files); the analysis writes into a staging
+    folder beside ``paper/<study>``, which replaces it only when the analysis has succeeded: a
+    failed analysis leaves the previous folder whole.
+    """
+    paper, results = Path(paper), Path(results)
+    loaded = load_study_results(study, scale, results)
+    check_analysis_inputs(study, results)
+    paper.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=paper, prefix=f".{study}.staging."))
+    try:
+        get_study(study).part("analysis").analyse(loaded, scale, staging, results)
+        made = staging / study
+        if not made.is_dir():
+            raise RuntimeError(f"the analysis of {study} wrote nothing into {made}")
+        replace_dir(made, paper / study)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)

@@ -26,7 +26,8 @@ def cartpole_ini() -> Path:
 
 def trial_digest(paths, key: str) -> str:
     """sha256 of one output of a trial; the summary JSON without its fingerprint (which
-    digests the code, so it changes with any code change, not with behaviour)."""
+    digests the code, so it changes with any code change, not with behaviour), its own digest
+    (which covers the fingerprint) and its record of the other files' digests (pinned apart)."""
     import hashlib
     import json
 
@@ -34,5 +35,7 @@ def trial_digest(paths, key: str) -> str:
     if key == "champion":
         summary = json.loads(data)
         summary.pop("fingerprint")
+        summary.pop("digest")
+        summary.pop("files")
         data = json.dumps(summary, indent=1, sort_keys=True).encode()
     return hashlib.sha256(data).hexdigest()

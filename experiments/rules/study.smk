@@ -85,6 +85,9 @@ if SPEC.has("settings"):
             "{params.py} -m replication settings {params.study} --out {output} 2> {log}"
 
 
+# The analysis writes into a staging folder and swaps it in whole; `update()` keeps Snakemake
+# from deleting the previous outputs before the job and restores them if it fails, so a failed
+# analysis leaves the previous paper/<study>/ whole (claims.md included).
 rule:
     name:
         f"{STUDY}_analyse"
@@ -92,10 +95,10 @@ rule:
         CHUNKS,
         EXTRA_INPUTS,
     output:
-        claims=f"{PAPER}/{STUDY}/claims.csv",
-        notes=f"{PAPER}/{STUDY}/notes.md",
-        figures=directory(f"{PAPER}/{STUDY}/figures"),
-        tables=directory(f"{PAPER}/{STUDY}/tables"),
+        claims=update(f"{PAPER}/{STUDY}/claims.csv"),
+        notes=update(f"{PAPER}/{STUDY}/notes.md"),
+        figures=update(directory(f"{PAPER}/{STUDY}/figures")),
+        tables=update(directory(f"{PAPER}/{STUDY}/tables")),
     log:
         f"{RESULTS}/logs/analyse.log",
     params:

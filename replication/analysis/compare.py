@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from replication.atomic import atomic_write
+from replication.atomic import atomic_write, replace_dir
+from replication.integrity import IntegrityError, read_csv, read_json
 from replication.studies import STUDIES, get_study
 from replication.versions import changes, describe, study_packages
 
@@ -30,8 +31,11 @@ def _study_attr(study: str, name: str) -> tuple[str, ...]:
 
 
 def _files(folder: Path) -> set[str]:
-    return {str(p.relative_to(folder)) for p in folder.rglob("*")
-            if p.is_file() and p.name not in IGNORED and not p.name.startswith(".")}
+    """The report's files, relative; hidden ones (and those of hidden folders: a killed
+    analysis's staging) and bookkeeping excluded."""
+    rels = (p.relative_to(folder) for p in folder.rglob("*") if p.is_file())
+    return {str(r) for r in rels
+            if r.name not in IGNORED and not any(part.startswith(".") for part in r.parts)}
 
 
 def _is_wall_clock(rel: str) -> bool:
@@ -44,7 +48,7 @@ def _is_wall_clock(rel: str) -> bool:
 def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...],
                     skip_columns: tuple[str, ...] = ()) -> str:
     """How two tables differ: shape, differing cells, largest numeric difference."""
-    x, y = pd.read_csv(a, keep_default_na=False), pd.read_csv(b, keep_default_na=False)
+    x, y = read_csv(a, keep_default_na=False), read_csv(b, keep_default_na=False)
     skipped = bool(skip_columns and set(skip_columns) & set(x.columns))
     x, y = (d.drop(columns=[c for c in skip_columns if c in d.columns]) for d in (x, y))
     if "claim_id" in x.columns and skip_claims:
@@ -98,7 +102,7 @@ def compare(new: Path, committed: Path) -> dict:
     for rel in sorted(a & b):
         x, y = new / rel, committed / rel
         if rel == "PROVENANCE.json":
-            p, q = (json.loads(f.read_text()) for f in (x, y))
+            p, q = (read_json(f) for f in (x, y))
             out["versions"] = {k: list(v) for k, v in
                                changes(q.get("versions", {}), p.get("versions", {})).items()}
             for k in PROVENANCE_VOLATILE:
@@ -184,20 +188,59 @@ def write_comparison(new: Path, committed: Path) -> dict:
     return result
 
 
-def publish(new: Path, committed: Path) -> list[str]:
-    """Replace the committed report folder by the regenerated one (outputs only)."""
+def default_scale() -> str:
+    """The workflow's default scale (``workflow.schema.yaml``): the scale ``paper/`` is kept at."""
+    import yaml
+
+    from replication.config import ROOT
+
+    return yaml.safe_load((ROOT / "workflow.schema.yaml").read_text())["properties"]["scale"]["default"]
+
+
+def publish_problem(new: Path) -> str | None:
+    """Why ``new`` is not a complete report to publish, or ``None``: it must hold
+    ``replication.md`` and a ``PROVENANCE.json`` of the default scale listing every registered
+    study in order, and every study's ``claims.csv``."""
+    new = Path(new)
+    for name in ("replication.md", "PROVENANCE.json"):
+        if not (new / name).is_file():
+            return f"{new / name} is missing (run `snakemake` first)"
+    try:
+        prov = read_json(new / "PROVENANCE.json")
+    except IntegrityError as exc:
+        return str(exc)
+    if not isinstance(prov, dict):
+        return f"{new / 'PROVENANCE.json'} is not a JSON object"
+    scale = default_scale()
+    if prov.get("scale") != scale:
+        return (f"{new / 'PROVENANCE.json'}: scale {prov.get('scale')!r}, but paper/ holds the "
+                f"default scale {scale!r}")
+    if prov.get("studies") != list(STUDIES):
+        return (f"{new / 'PROVENANCE.json'}: studies {prov.get('studies')!r}, but paper/ holds "
+                f"every registered study {list(STUDIES)!r}")
+    missing = [s for s in STUDIES if not (new / s / "claims.csv").is_file()]
+    if missing:
+        return f"{new}: no claims.csv for {', '.join(missing)}"
+    return None
+
+
+def publish(new: Path, committed: Path, force: bool = False) -> list[str]:
+    """Replace the committed report folder by the regenerated one (outputs only).
+
+    Refused (``ValueError`` with the reason) unless ``new`` is a complete report of every study
+    at the default scale (:func:`publish_problem`), or ``force``. The copy is staged beside
+    ``committed`` and swapped in: a failure leaves the committed folder whole.
+    """
     import shutil
 
     new, committed = Path(new), Path(committed)
+    problem = publish_problem(new)
+    if problem is not None and not force:
+        raise ValueError(f"not published: {problem} (--force publishes anyway)")
     if not (new / "replication.md").is_file():
         raise FileNotFoundError(f"{new}/replication.md missing: run `snakemake` first")
-    staging = committed.with_name(committed.name + ".publishing")
+    staging = committed.with_name(f".{committed.name}.publishing")
     shutil.rmtree(staging, ignore_errors=True)
-    shutil.copytree(new, staging, ignore=shutil.ignore_patterns(*IGNORED))
-    old = committed.with_name(committed.name + ".old")
-    shutil.rmtree(old, ignore_errors=True)
-    if committed.exists():
-        committed.rename(old)
-    staging.rename(committed)
-    shutil.rmtree(old, ignore_errors=True)
+    shutil.copytree(new, staging, ignore=shutil.ignore_patterns(*IGNORED, ".*"))
+    replace_dir(staging, committed)
     return sorted(_files(committed))

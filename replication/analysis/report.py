@@ -19,6 +19,7 @@ import pandas as pd
 
 from replication.config import EXPERIMENTS, ROOT
 from replication.atomic import atomic_write
+from replication.integrity import read_csv
 from replication.versions import installed
 
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
@@ -103,7 +104,7 @@ def provenance(scale: str, results: Path, studies: list[str]) -> dict:
     wall = 0.0
     for study in studies:
         for f in (Path(results) / study / scale).glob("*/seed_*.timing.csv"):
-            wall += float(pd.read_csv(f)["wall_seconds"].sum())
+            wall += float(read_csv(f)["wall_seconds"].sum())
     versions = installed()
     return {
         "commit": _git("rev-parse", "HEAD"),
@@ -126,7 +127,7 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
              "`effect` is Vargha-Delaney A12 for two-sample comparisons.\n"]
     tally: dict[str, int] = {}
     for study in studies:
-        claims = pd.read_csv(paper / study / "claims.csv")
+        claims = read_csv(paper / study / "claims.csv")
         for v in claims.verdict:
             tally[v] = tally.get(v, 0) + 1
         notes = paper / study / "notes.md"
@@ -137,5 +138,7 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
         parts.append("Claims as the source states them:\n\n" + "\n".join(
             f"- **{c}**: {q}" for c, q in zip(claims.claim_id, claims.quantity)) + "\n")
     parts.insert(1, "Verdicts over all claims: " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.items())) + ".\n")
+    # both made before either is written: a failure leaves the previous pair whole
+    prov = json.dumps(provenance(scale, results, studies), indent=1) + "\n"
     atomic_write(paper / "replication.md", "\n".join(parts))
-    atomic_write(paper / "PROVENANCE.json", json.dumps(provenance(scale, results, studies), indent=1) + "\n")
+    atomic_write(paper / "PROVENANCE.json", prov)
