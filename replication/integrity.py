@@ -103,13 +103,12 @@ def verify_manifest(path: Path) -> list[Path]:
         digest, sep, name = line.partition("  ")
         if not sep or len(digest) != 64:
             raise IntegrityError(f"{path}: line {i} is not '<sha256>  <file>': {line!r} "
-                                 f"(written by older code? delete {path} to rerun its rule)")
+                                 "(written by older code?)")
         target = path.parent / name
         if not target.is_file():
-            raise IntegrityError(f"{target} (listed in {path}) is missing; delete {path} to "
-                                 "rerun its rule")
+            raise IntegrityError(f"{target} (listed in {path}) is missing")
         if sha256_file(target) != digest:
             raise IntegrityError(f"{target} does not match its sha256 in {path} (truncated or "
-                                 f"edited); delete {path} to rerun its rule")
+                                 "edited)")
         out.append(target)
     return out

@@ -18,7 +18,9 @@ Outputs in ``out_dir`` (written atomically: a temporary file, then ``os.replace`
                           best_connections, n_species, then the method's extra columns
                           (deterministic: same seed, same bytes; empty cells where a method
                           has no such quantity)
-    seed_<s>.json         the trial's summary and its champion             (deterministic)
+    seed_<s>.json         the trial's summary and its champion, the sha256 of each of the
+                          other deterministic files (``files``) and of its own canonical JSON
+                          (``digest``; ``replication.integrity``)           (deterministic)
     seed_<s><suffix>      the method's artifacts, e.g. ``.genome.pkl``     (deterministic)
     seed_<s>.timing.csv   wall seconds per generation: its ask, evaluation and tell (in
                           lockstep, the trial's share of the shared evaluation, by rows);
@@ -28,7 +30,10 @@ Outputs in ``out_dir`` (written atomically: a temporary file, then ``os.replace`
                           when the trial ends
 
 A finished trial is reused only if its recorded fingerprint equals the condition's, which
-covers the budget, the parameters, the method's files and the code of the modules it runs.
+covers the budget, the parameters, the method's files and the code of the modules it runs, and
+its summary and the files it records match their digests; a truncated, edited or missing file
+reruns the trial, and the log names it. An unreadable checkpoint (random bytes, truncated, a
+pickle of something else) is named in a warning and the trial starts afresh.
 
 A generation's bookkeeping (log row, checkpoint, message, fault injection) lives in
 :class:`Trial`; :func:`run_trial` drives one, ``replication.lockstep`` drives a job's seeds

@@ -4,6 +4,11 @@ A chunk file ``chunk_<k>.json`` is the job's declared output: it lists the summa
 seeds and is written (atomically) only when every seed has finished, so a killed job leaves no
 chunk file and Snakemake reruns it; the rerun resumes each seed from its checkpoint. A job's
 seeds run in lockstep where the task allows it (``replication.lockstep``), with the same bytes.
+
+The analysis trusts nothing it reads: every trial summary of a chunk and every file it records
+must match their digests, a manifest (``test_scores.done``) the files it lists, and every file
+that fails to decode is named. It writes into a staging folder that replaces ``paper/<study>``
+only when it has succeeded.
 """
 
 from __future__ import annotations
@@ -43,9 +48,16 @@ def run_chunk(study: str, name: str, scale: str, chunk: int, out: Path) -> Path:
     return path
 
 
+def rerun_hint(study: str, scale: str, path: Path) -> str:
+    """The command that reruns the job of ``path`` and what depends on it. (Deleting the file
+    is not enough: Snakemake recreates a missing intermediate file only when a later output
+    is out of date.)"""
+    return f"snakemake {study} --forcerun {path} --config scale={scale}"
+
+
 def load_chunk(path: Path) -> list[dict]:
     """The trial summaries of a chunk file, each checked against its digest and the digests of
-    the files it records; ``IntegrityError`` naming the file and how to rerun it otherwise."""
+    the files it records; ``IntegrityError`` naming the file otherwise."""
     if not path.is_file():
         raise FileNotFoundError(f"missing results file {path} (run its Snakemake job first)")
     summaries = read_json(path)
@@ -55,8 +67,7 @@ def load_chunk(path: Path) -> list[dict]:
         problem = summary_problem(summary, path.parent)
         if problem is not None:
             seed = summary.get("seed", f"#{i}") if isinstance(summary, dict) else f"#{i}"
-            raise IntegrityError(f"{path}: seed {seed}: {problem}; delete {path} to rerun its "
-                                 "trials (the damaged ones rerun, the others are reused)")
+            raise IntegrityError(f"{path}: seed {seed}: {problem}")
     return summaries
 
 
@@ -66,7 +77,17 @@ def load_condition(results: Path, cond: Condition) -> tuple[pd.DataFrame, pd.Dat
     some analyses, not reproducible, so not digested) must parse."""
     trials, logs = [], []
     for k in range(len(cond.chunks)):
-        trials.extend(load_chunk(chunk_path(results, cond, k)))
+        path = chunk_path(results, cond, k)
+        try:
+            chunk = load_chunk(path)
+            seeds = [t.get("seed") for t in chunk]
+            if seeds != list(cond.chunks[k]):
+                raise IntegrityError(f"{path}: holds seeds {seeds}, job {k} of {cond.name} has "
+                                     f"seeds {list(cond.chunks[k])}")
+            trials.extend(chunk)
+        except IntegrityError as exc:
+            raise IntegrityError(f"{exc}; to rerun the job (damaged trials rerun, intact ones "
+                                 f"are reused): {rerun_hint(cond.study, cond.scale, path)}") from None
     for t in trials:
         paths = TrialPaths(results / cond.name, t["seed"])
         if paths.timing.is_file():
@@ -83,7 +104,7 @@ def load_study_results(study: str, scale: str, results: Path) -> dict[str, tuple
     return {c.name: load_condition(results, c) for c in conditions(study, scale)}
 
 
-def check_analysis_inputs(study: str, results: Path) -> None:
+def check_analysis_inputs(study: str, scale: str, results: Path) -> None:
     """The study's extra analysis inputs are intact: a manifest (``*.done``) matches the digests
     it lists, a CSV parses, every CSV of a folder (``settings/``) parses."""
     spec = get_study(study)
@@ -92,7 +113,11 @@ def check_analysis_inputs(study: str, results: Path) -> None:
         inputs.append(Path(results) / "settings")
     for path in inputs:
         if path.suffix == MANIFEST_SUFFIX:
-            verify_manifest(path)
+            try:
+                verify_manifest(path)
+            except IntegrityError as exc:
+                raise IntegrityError(f"{exc}; to rerun its rule: "
+                                     f"{rerun_hint(study, scale, path)}") from None
         elif path.is_dir():
             for f in sorted(path.glob("*.csv")):
                 read_csv(f)
@@ -109,7 +134,7 @@ def analyse(study: str, scale: str, results: Path, paper: Path) -> None:
     """
     paper, results = Path(paper), Path(results)
     loaded = load_study_results(study, scale, results)
-    check_analysis_inputs(study, results)
+    check_analysis_inputs(study, scale, results)
     paper.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(dir=paper, prefix=f".{study}.staging."))
     try:

@@ -7,6 +7,7 @@ import os
 import pickle
 import shutil
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -111,8 +112,23 @@ def test_the_analysis_refuses_a_damaged_trial_file_by_name(clean, tmp_path, case
     assert workflow.load_chunk(chunk)[0]["seed"] == SEED
     name, damage = DAMAGE[case]
     damage(out / name)
-    with pytest.raises(IntegrityError, match=f"{chunk}: seed 1: .*{name}.*delete {chunk}"):
+    with pytest.raises(IntegrityError, match=f"^{chunk}: seed 1: .*{name}"):
         workflow.load_chunk(chunk)
+
+
+def test_load_condition_names_the_command_that_reruns_a_damaged_job(clean, tmp_path):
+    out = _copy(clean, tmp_path)
+    chunk = _chunk(out)
+    cond = SimpleNamespace(name="trial", chunks=[[SEED]], study="neat_a1", scale="smoke")
+    trials, logs = workflow.load_condition(tmp_path, cond)
+    assert list(trials.seed) == [SEED] and len(logs) == trials.generations[0]
+    other = SimpleNamespace(name="trial", chunks=[[0, 1]], study="neat_a1", scale="smoke")
+    with pytest.raises(IntegrityError, match=r"holds seeds \[1\], job 0 of trial has seeds \[0, 1\]"):
+        workflow.load_condition(tmp_path, other)
+    _truncate(out / "seed_1.csv")
+    hint = f"snakemake neat_a1 --forcerun {chunk} --config scale=smoke"
+    with pytest.raises(IntegrityError, match=f"seed_1.csv does not match.*{hint}$"):
+        workflow.load_condition(tmp_path, cond)
 
 
 def test_the_analysis_refuses_an_edited_summary_in_a_chunk(clean, tmp_path):
@@ -257,7 +273,7 @@ def test_the_analysis_replaces_the_study_folder_all_or_nothing(tmp_path, monkeyp
     paper = tmp_path / "paper"
     before = _previous_study_folder(paper)
     monkeypatch.setattr(workflow, "load_study_results", lambda study, scale, results: {})
-    monkeypatch.setattr(workflow, "check_analysis_inputs", lambda study, results: None)
+    monkeypatch.setattr(workflow, "check_analysis_inputs", lambda study, scale, results: None)
     monkeypatch.setattr(workflow, "get_study", lambda study: _FakeStudy(fail))
     if fail:
         with pytest.raises(ValueError, match="half-way"):
