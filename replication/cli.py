@@ -99,7 +99,7 @@ def _pipeline(args: argparse.Namespace) -> None:
 
 
 def _test_scores(args: argparse.Namespace) -> None:
-    from replication.integrity import manifest
+    from replication.analysis.files import manifest
     from replication.studies.eant2_servoing.baselines import write_test_scores
 
     folder = Path(args.folder)

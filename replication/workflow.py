@@ -22,7 +22,8 @@ import pandas as pd
 
 from replication.config import Condition, condition, conditions
 from replication.atomic import atomic_write, replace_dir
-from replication.integrity import IntegrityError, read_csv, read_json, summary_problem, verify_manifest
+from replication.analysis.files import read_csv, verify_manifest
+from replication.integrity import IntegrityError, read_json, summary_problem
 from replication.lockstep import run_trials
 from replication.trial import TrialPaths
 from replication.studies import get_study

@@ -19,8 +19,8 @@ from replication.analysis.report import write_report
 from replication.atomic import atomic_write
 from replication.cli import main
 from replication.config import condition
-from replication.integrity import (IntegrityError, manifest, read_csv, read_json, sha256_file,
-                                   verify_manifest)
+from replication.analysis.files import manifest, read_csv, verify_manifest
+from replication.integrity import IntegrityError, read_json, sha256_file
 from replication.studies import STUDIES
 from replication.trial import TrialPaths, run_trial
 

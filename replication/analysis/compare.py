@@ -17,7 +17,8 @@ import numpy as np
 import pandas as pd
 
 from replication.atomic import atomic_write, replace_dir
-from replication.integrity import IntegrityError, read_csv, read_json
+from replication.analysis.files import read_csv
+from replication.integrity import IntegrityError, read_json
 from replication.studies import STUDIES, get_study
 from replication.versions import changes, describe, study_packages
 

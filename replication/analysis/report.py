@@ -19,7 +19,7 @@ import pandas as pd
 
 from replication.config import EXPERIMENTS, ROOT
 from replication.atomic import atomic_write
-from replication.integrity import read_csv
+from replication.analysis.files import read_csv
 from replication.versions import installed
 
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
