@@ -51,6 +51,9 @@ def experiments(tmp_path_factory) -> Path:
         for f in (EXPERIMENTS / src_study).iterdir():  # the files its parameters may name
             if f.is_file() and f.suffix not in (".yaml", ".md", ".csv") and f.name != "Snakefile":
                 shutil.copy(f, study / f.name)
+                # and where its task's data files are looked up (TaskSpec.data_files)
+                (root / src_study).mkdir(exist_ok=True)
+                shutil.copy(f, root / src_study / f.name)
         cond = {**cond, "budget": method}
         conditions[method] = cond
         budgets[method] = {**budget, "runs": 2, "seeds_per_job": 2,
