@@ -92,7 +92,10 @@ if SPEC.has("settings"):
             "{params.py} -m replication settings {params.study} --out {output} 2> {log}"
 
 
-# analysis jobs are short: on a cluster they run in the main snakemake process, not as jobs
+# The analysis writes into a staging folder and swaps it in whole; `update()` keeps Snakemake
+# from deleting the previous outputs before the job and restores them if it fails, so a failed
+# analysis leaves the previous paper/<study>/ whole (claims.md included).
+# Analysis jobs are short: on a cluster they run in the main snakemake process, not as jobs
 rule:
     name:
         f"{STUDY}_analyse"
@@ -101,10 +104,10 @@ rule:
         CHUNKS,
         EXTRA_INPUTS,
     output:
-        claims=f"{PAPER}/{STUDY}/claims.csv",
-        notes=f"{PAPER}/{STUDY}/notes.md",
-        figures=directory(f"{PAPER}/{STUDY}/figures"),
-        tables=directory(f"{PAPER}/{STUDY}/tables"),
+        claims=update(f"{PAPER}/{STUDY}/claims.csv"),
+        notes=update(f"{PAPER}/{STUDY}/notes.md"),
+        figures=update(directory(f"{PAPER}/{STUDY}/figures")),
+        tables=update(directory(f"{PAPER}/{STUDY}/tables")),
     log:
         f"{RESULTS}/logs/analyse.log",
     params:
