@@ -15,7 +15,6 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-import os
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from pathlib import Path
@@ -27,15 +26,13 @@ import yaml
 
 from replication.algorithms import METHODS, get_method, method_module
 from replication.codehash import code_digest, files_digest
+from replication.paths import EXPERIMENTS, ROOT  # noqa: F401  (ROOT: re-exported)
 from replication.tasks import TASKS, get_task, task_module
 
 if TYPE_CHECKING:
     from replication.algorithms.base import Algorithm
     from replication.tasks.base import TaskSpec
 
-ROOT = Path(__file__).resolve().parents[1]
-#: the study folders; ``REPLICATION_EXPERIMENTS`` points elsewhere (tests of bad configs do)
-EXPERIMENTS = Path(os.environ.get("REPLICATION_EXPERIMENTS", ROOT / "experiments"))
 SCHEMA = ROOT / "experiments" / "study.schema.yaml"
 SCALES = ("smoke", "quick", "paper")
 RUNNER_MODULE = "replication.trial"

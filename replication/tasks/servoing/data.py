@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from replication.paths import EXPERIMENTS
+
 FOCAL_MM = 4.0
 SIDE_MM = 15.3
 SENSOR_MM = (8.0 / 3.0, 2.0)  # width, height (Sec. 4.1)
@@ -36,7 +38,8 @@ START_DEPTH_RATIO = (0.80, 1.55)
 MIN_DEPTH_MM = 50.0  # closer than this the hand touches the object (badness, Sec. 4.1)
 TRAIN_SEED = 20070001
 TEST_SEED = 20070002
-DATA_DIR = Path(__file__).resolve().parents[3] / "experiments" / "eant2_servoing"
+#: the study folder holding the committed task sets (``REPLICATION_EXPERIMENTS`` moves it)
+DATA_DIR = EXPERIMENTS / "eant2_servoing"
 
 
 def markers(side: float = SIDE_MM) -> np.ndarray:
