@@ -310,7 +310,9 @@ def combine_verdicts(verdicts: Sequence[str]) -> str:
     return "partly" if any(v in ("replicated", "partly") for v in tested) else "not replicated"
 
 
-def _not_testable(claim_id: str, test: str, why: str, n: str = "") -> Verdict:
+def not_testable(claim_id: str, test: str, why: str, n: str = "") -> Verdict:
+    """The verdict "not testable at this scale" of ``test``, saying ``why`` (no runs, too few
+    runs, a constant sample): the claim is reported, not decided."""
     return Verdict(claim_id, "not testable at this scale", test, math.nan, math.nan, None, n, why)
 
 
@@ -360,7 +362,7 @@ def verdict_from_tests(claim_id: str, parts: list[tuple[str, float, bool]],
     test = f"Holm over {len(parts)} parts"
     ps = np.array([p for _, p, _ in parts], dtype=float)
     if not np.isfinite(ps).any():
-        return _not_testable(claim_id, test, "no part yielded a p-value", f"{len(parts)} parts")
+        return not_testable(claim_id, test, "no part yielded a p-value", f"{len(parts)} parts")
     adj = holm(ps)
     ok = [bool(pa < alpha and d) for pa, (_, _, d) in zip(adj, parts)]
     k = sum(ok)
@@ -391,7 +393,7 @@ def verdict_number(claim_id: str, original: float, sample: ArrayLike, rng: Rng,
     test = f"bootstrap 95% CI of the {statistic}"
     x = _sample(sample, allow_empty=True)
     if x.size == 0:
-        return _not_testable(claim_id, test, "the replicated sample is empty", "n=0")
+        return not_testable(claim_id, test, "the replicated sample is empty", "n=0")
     if statistic not in ("median", "mean"):
         raise ValueError(f"statistic must be 'median' or 'mean', got {statistic!r}")
     fn = np.median if statistic == "median" else np.mean
@@ -414,9 +416,9 @@ def verdict_difference(claim_id: str, a: ArrayLike, b: ArrayLike, alternative: s
     x, y = _sample(a, allow_empty=True), _sample(b, allow_empty=True)
     n = f"n={x.size} vs {y.size}"
     if x.size == 0 or y.size == 0:
-        return _not_testable(claim_id, test, "a sample is empty", n)
+        return not_testable(claim_id, test, "a sample is empty", n)
     if np.ptp(np.concatenate([x, y])) == 0:
-        return _not_testable(claim_id, test, _CONST, n)
+        return not_testable(claim_id, test, _CONST, n)
     r = mann_whitney(x, y, alternative)
     side = {"greater": r.a12 > 0.5, "less": r.a12 < 0.5, "two-sided": r.a12 != 0.5}[alternative]
     verdict = _directional(r.p, side, alpha, alternative == "two-sided")
@@ -433,7 +435,7 @@ def verdict_equivalence(claim_id: str, a: ArrayLike, b: ArrayLike, margin: float
     x, y = _sample(a, allow_empty=True), _sample(b, allow_empty=True)
     n = f"n={x.size} vs {y.size}"
     if x.size == 0 or y.size == 0:
-        return _not_testable(claim_id, test, "a sample is empty", n)
+        return not_testable(claim_id, test, "a sample is empty", n)
     t = tost_equivalence(x, y, margin, rel_margin=rel_margin, alpha=alpha)
     mw = mann_whitney(x, y)
     verdict, why = (("replicated", "equivalence shown") if t.equivalent else
@@ -455,9 +457,9 @@ def verdict_trend(claim_id: str, groups: Sequence[ArrayLike], x: Sequence[float]
     n = "n=" + "/".join(str(g.size) for g in gs)
     keep = [i for i, g in enumerate(gs) if g.size]
     if len(keep) < 2:
-        return _not_testable(claim_id, test, "fewer than 2 non-empty groups", n)
+        return not_testable(claim_id, test, "fewer than 2 non-empty groups", n)
     if np.ptp(np.concatenate(gs)) == 0:
-        return _not_testable(claim_id, test, _CONST, n)
+        return not_testable(claim_id, test, _CONST, n)
     r = trend_test([gs[i] for i in keep], [x[i] for i in keep], alternative)
     side = {"increasing": r.tau > 0, "decreasing": r.tau < 0, "two-sided": r.tau != 0}[alternative]
     verdict = _directional(r.p, side, alpha, alternative == "two-sided")

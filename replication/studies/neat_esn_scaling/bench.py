@@ -17,7 +17,7 @@ def run(quick: bool = False) -> dict:
     """Per-generation cost split at 4 and 500 inputs (250 genomes, one 500-step episode each).
 
     Timed directly: ``compile_population``; the input scheme's ``__call__`` (random extras;
-    an ESN with reservoir 10); the batched forward pass; ``cartpole._advance``; and one
+    an ESN with reservoir 10); the batched forward pass; ``cartpole.advance``; and one
     ``Neat.tell`` (neat-python's reproduction and speciation, with the exact shortcuts
     ``load_config`` installs). The same ``tell`` with neat-python's own classes
     (``SpawnFixReproduction``, ``DefaultSpeciesSet``) on a twin population from the same seed
@@ -67,7 +67,7 @@ def run(quick: bool = False) -> dict:
                 c = time.perf_counter()
                 out = net.forward(x)
                 d = time.perf_counter()
-                cartpole._advance(s, np.where(out[..., 0] > 0.0, 10.0, -10.0))
+                cartpole.advance(s, np.where(out[..., 0] > 0.0, 10.0, -10.0))
                 s[:, np.abs(s[0]) > 2.4] = 0.0  # keep failed carts in range; the cost is the step
                 e = time.perf_counter()
                 for k, v in zip(t, (b - a, c - b, d - c, e - d)):

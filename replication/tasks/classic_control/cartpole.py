@@ -46,7 +46,7 @@ def reset_states(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray
     return rng.uniform(low=-0.05, high=0.05, size=(*shape, 4))
 
 
-def _advance(s: np.ndarray, force: np.ndarray, work: np.ndarray | None = None) -> None:
+def advance(s: np.ndarray, force: np.ndarray, work: np.ndarray | None = None) -> None:
     """One Euler step of states ``s`` = (x, x_dot, theta, theta_dot) stacked first, in place.
 
     The same operations in the same order as gymnasium's ``CartPoleEnv.step`` (only ``+`` and
@@ -95,7 +95,7 @@ def _terminated(s: np.ndarray) -> np.ndarray:
 def step(state: np.ndarray, action: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """One step of every cart, states ``(..., 4)``; returns the new states and ``terminated``."""
     s = np.moveaxis(np.array(state, dtype=np.float64), -1, 0).copy()
-    _advance(s, np.where(action == 1, FORCE_MAG, -FORCE_MAG))
+    advance(s, np.where(action == 1, FORCE_MAG, -FORCE_MAG))
     return np.moveaxis(s, 0, -1), _terminated(s)
 
 
@@ -139,7 +139,7 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
         np.copyto(buf.obs32, s, casting="same_kind")  # gymnasium's float32 observation
         np.copyto(buf.obs64, buf.obs32)
         force = np.where(controller(buf.obs)[..., 0] > 0.0, FORCE_MAG, -FORCE_MAG)
-        _advance(s, force, buf.work)
+        advance(s, force, buf.work)
         balance += alive  # reward 1.0 on every step taken, the terminating one included
         if alpha:
             position -= alive * (alpha * np.abs(s[0].astype(np.float32).astype(np.float64)))  # Eq. (2)
