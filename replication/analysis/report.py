@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import platform
+import re
 import subprocess
 from importlib import metadata
 from pathlib import Path
@@ -18,7 +19,7 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
-from replication.config import EXPERIMENTS, ROOT
+from replication.paths import EXPERIMENTS, ROOT
 from replication.atomic import atomic_write
 
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
@@ -60,6 +61,60 @@ def write_table(df: pd.DataFrame, stem: Path) -> None:
 def original_values(study: str) -> pd.DataFrame:
     """The source's reported values of a study (``experiments/<study>/original.csv``)."""
     return pd.read_csv(EXPERIMENTS / study / "original.csv")
+
+
+#: a number as the source writes it; a minus sign only where a number starts ("80-140" is two)
+_NUMBER = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?")
+
+
+def _original_rows(study: str) -> pd.DataFrame:
+    return pd.read_csv(EXPERIMENTS / study / "original.csv", dtype=str,
+                       keep_default_na=False).set_index("claim_id")
+
+
+def original_text(study: str, claim_id: str) -> str:
+    """The ``value`` cell of ``claim_id`` in the study's ``original.csv``, as the source writes it."""
+    rows = _original_rows(study)
+    if claim_id not in rows.index:
+        raise ValueError(f"{EXPERIMENTS / study / 'original.csv'}: no row claim_id={claim_id!r}")
+    return rows.loc[claim_id, "value"]
+
+
+def original_numbers(study: str, claim_id: str) -> list[float]:
+    """The numbers of the ``value`` cell of ``claim_id``, in order (``"80-140"`` -> [80, 140])."""
+    return [float(m) for m in _NUMBER.findall(original_text(study, claim_id))]
+
+
+def original_numbers_table(study: str) -> pd.DataFrame:
+    """``experiments/<study>/original_numbers.csv``: (claim_id, name, value) of the numbers a row
+    of ``original.csv`` writes inside its text (a table's cells); empty if the study has none."""
+    path = EXPERIMENTS / study / "original_numbers.csv"
+    if not path.is_file():
+        return pd.DataFrame({"claim_id": [], "name": [], "value": []})
+    return pd.read_csv(path, dtype={"claim_id": str, "name": str, "value": float})
+
+
+def original_number(study: str, claim_id: str, name: str | None = None) -> float:
+    """One value of the source: the ``value`` cell of ``claim_id`` if it is one number, or (with
+    ``name``) the number ``name`` of ``claim_id`` in ``original_numbers.csv``."""
+    if name is None:
+        found = original_numbers(study, claim_id)
+        if len(found) != 1:
+            raise ValueError(f"{EXPERIMENTS / study / 'original.csv'}: claim_id={claim_id!r} value "
+                             f"{original_text(study, claim_id)!r} is not one number")
+        return found[0]
+    named = original_numbers_table(study)
+    hit = named[(named["claim_id"] == claim_id) & (named["name"] == name)]
+    if len(hit) != 1:
+        raise ValueError(f"{EXPERIMENTS / study / 'original_numbers.csv'}: {len(hit)} rows "
+                         f"claim_id={claim_id!r} name={name!r} (need exactly 1)")
+    return float(hit.value.iloc[0])
+
+
+def original_table(study: str, name: str) -> pd.DataFrame:
+    """A table of the source, ``experiments/<study>/original_<name>.csv``, every cell as text
+    (setting labels such as ``0.10`` stay as written; convert the value columns)."""
+    return pd.read_csv(EXPERIMENTS / study / f"original_{name}.csv", dtype=str, keep_default_na=False)
 
 
 def claims_table(study: str, rows: Iterable[dict]) -> pd.DataFrame:

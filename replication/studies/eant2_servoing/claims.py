@@ -20,8 +20,9 @@ import pandas as pd
 from scipy.stats import binomtest
 
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row
+from replication.analysis.report import claim_row, original_number, original_numbers, original_text
 
+STUDY = "eant2_servoing"
 EANT2, LONG, DENSE = "eant2", "eant2_long", "neat_dense_150"
 NEAT = ("neat_sparse_30", "neat_sparse_150")
 N_OUT = 3
@@ -39,7 +40,7 @@ def number(cid: str, original: float, sample, rng, why_empty: str, original_text
            note: str = "") -> dict:
     x = np.asarray(sample, float)
     if x.size == 0:
-        v = st._not_testable(cid, "bootstrap 95% CI of the mean", why_empty, "n=0")
+        v = st.not_testable(cid, "bootstrap 95% CI of the mean", why_empty, "n=0")
         return claim_row(v, original_text or f"{original:g}", "")
     if x.size == 1:  # one deterministic value (a baseline, one run): the deviation rule alone
         verdict, dev = st.number_rule(original, float(x[0]))
@@ -57,7 +58,7 @@ def in_range(cid: str, lo: float, hi: float, sample, rng, why_empty: str, text: 
     x = np.asarray(sample, float)
     test = "mean within the range / CI overlap"
     if x.size == 0:
-        return claim_row(st._not_testable(cid, test, why_empty, "n=0"), text, "")
+        return claim_row(st.not_testable(cid, test, why_empty, "n=0"), text, "")
     m = float(x.mean())
     clo, chi = st.bootstrap_ci(x, np.mean, rng=rng) if x.size > 1 and np.ptp(x) else (m, m)
     verdict = "replicated" if lo <= m <= hi else "partly" if clo <= hi and chi >= lo else "not replicated"
@@ -87,7 +88,7 @@ def better_than_neat(final: pd.DataFrame, completed: int = -1) -> dict:
     rep = ", ".join(f"{c} median {final.loc[final.condition == c, 'fitness'].median():.4g}"
                     for c in (EANT2, *NEAT) if (final.condition == c).any())
     if not parts or np.max(st.holm(minp)) >= 0.05:
-        v = st._not_testable(cid, "one-sided Mann-Whitney per NEAT population, Holm",
+        v = st.not_testable(cid, "one-sided Mann-Whitney per NEAT population, Holm",
                 f"runs too few for p < 0.05 after Holm (n = {len(e)} EANT2 runs)", f"n={len(e)}")
     else:
         v = st.verdict_from_tests(cid, parts)
@@ -113,11 +114,11 @@ def beat_jacobian(final: pd.DataFrame, jac: float) -> dict:
         minp.append(0.5 ** len(x))
     rep = "; ".join(f"{n} mean {x.mean():.4g}" for n, x in groups.items() if len(x))
     if len(parts) < 2 or np.max(st.holm(minp)) >= 0.05:
-        v = st._not_testable(cid, "exact sign tests vs the Jacobian's F, Holm",
+        v = st.not_testable(cid, "exact sign tests vs the Jacobian's F, Holm",
                 "runs too few for p < 0.05 after Holm", ", ".join(str(len(x)) for x in groups.values()))
     else:
         v = st.verdict_from_tests(cid, parts)
-    return claim_row(v, "EANT2 and NEAT > -0.61", rep + f" vs Jacobian {jac:.4g}")
+    return claim_row(v, original_text(STUDY, cid), rep + f" vs Jacobian {jac:.4g}")
 
 
 def _gen_best(gens: pd.DataFrame, cond: str, g: int) -> np.ndarray:
@@ -158,57 +159,70 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     tr = base[base.split == "train"].set_index("baseline")
     jac, still = float(tr.loc["jacobian", "F"]), float(tr.loc["no_move", "F"])
     calib = "Calibrated: the unknown geometry was chosen to meet this value (README.md)."
-    rows = [number("start_error", -0.85, [still], rng, "", note=calib),
-            number("jacobian_baseline", -0.61, [jac], rng, "", note=calib + (
+    def orig(cid: str, name: str | None = None) -> float:
+        return original_number(STUDY, cid, name)
+
+    rows = [number("start_error", orig("start_error"), [still], rng, "", note=calib),
+            number("jacobian_baseline", orig("jacobian_baseline"), [jac], rng, "", note=calib + (
                 f" Without the badness term {tr.loc['jacobian', 'F_no_badness']:.3f}, per-task median "
                 f"{tr.loc['jacobian', 'median_task_error']:.3f} mm."))]
     neat = np.sort(final.loc[final.condition.isin(NEAT), "fitness"].to_numpy(float))
     half = len(neat) // 2
     gens_note = (f"NEAT generations reached: {int(final.loc[final.condition.isin(NEAT), 'generations'].max())}"
                  if len(neat) else "")
-    rows += [number("neat_fitness_better_runs", -0.33, neat[len(neat) - half:] if half else [], rng,
-                    "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000)."),
-             number("neat_fitness_worse_runs", -0.38, neat[:half] if half else [], rng,
-                    "fewer than 2 NEAT runs", note=gens_note + " (source: ~25000).")]
-    for cid, g, orig in (("eant2_fitness_gen5", 5, -0.25), ("eant2_fitness_gen15", 15, -0.23)):
+    source_gens = f" (source: ~{orig('neat_fitness_better_runs', 'generations'):g})."
+    rows += [number("neat_fitness_better_runs", orig("neat_fitness_better_runs"),
+                    neat[len(neat) - half:] if half else [], rng,
+                    "fewer than 2 NEAT runs", note=gens_note + source_gens),
+             number("neat_fitness_worse_runs", orig("neat_fitness_worse_runs"), neat[:half] if half else [],
+                    rng, "fewer than 2 NEAT runs", note=gens_note + source_gens)]
+    for cid, g in (("eant2_fitness_gen5", 5), ("eant2_fitness_gen15", 15)):
         fit, _, note = _eant2_at(gens, nets, g)
-        rows.append(number(cid, orig, fit, rng, note, note=note if len(fit) else ""))
+        rows.append(number(cid, orig(cid), fit, rng, note, note=note if len(fit) else ""))
     done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
     completed = int(done.eant_generation.max()) if len(done) else -1
     rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
     sparse = final[final.condition.isin(NEAT)]
-    rows += [number("neat_sparse_size", 17, sparse.connections, rng, "no NEAT run"),
-             number("neat_sparse_hidden", 2, sparse.nodes - N_OUT, rng, "no NEAT run")]
+    rows += [number("neat_sparse_size", orig("neat_sparse_size"), sparse.connections, rng, "no NEAT run"),
+             number("neat_sparse_hidden", orig("neat_sparse_hidden"), sparse.nodes - N_OUT, rng,
+                    "no NEAT run")]
     dense = final[final.condition == DENSE]
-    rows += [in_range("neat_dense_size", 80, 140, dense.connections, rng, "no dense NEAT run", "80-140"),
-             in_range("neat_dense_fitness", -0.68, -0.66, dense.fitness, rng, "no dense NEAT run",
-                      "-0.66 to -0.68")]
-    for cid, g, orig in (("eant2_size_gen5", 5, 41), ("eant2_size_gen15", 15, 59)):
+    for cid, sample in (("neat_dense_size", dense.connections), ("neat_dense_fitness", dense.fitness)):
+        bounds = original_numbers(STUDY, cid)  # "80-140", "-0.66 to -0.68"
+        rows.append(in_range(cid, min(bounds), max(bounds), sample, rng, "no dense NEAT run",
+                             original_text(STUDY, cid)))
+    for cid, g in (("eant2_size_gen5", 5), ("eant2_size_gen15", 15)):
         _, sizes, note = _eant2_at(gens, nets, g)
-        rows.append(number(cid, orig, sizes, rng, note, note=note if len(sizes) else ""))
+        rows.append(number(cid, orig(cid), sizes, rng, note, note=note if len(sizes) else ""))
     n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
-    rows.append(number("size17_fitness_neat", -0.346, n17.groupby("seed")["best"].max(), rng,
+    rows.append(number("size17_fitness_neat", orig("size17_fitness_neat"),
+                       n17.groupby("seed")["best"].max(), rng,
                        "no NEAT round whose best network has 17 connections"))
     fit0, _, note0 = _eant2_at(gens, nets, 0)  # the source's size-17 networks are generation 0's
-    rows.append(number("size17_fitness_eant2", -0.312, fit0, rng, note0, note=note0 if len(fit0) else ""))
+    rows.append(number("size17_fitness_eant2", orig("size17_fitness_eant2"), fit0, rng, note0,
+                       note=note0 if len(fit0) else ""))
     ln = nets.get(LONG)
-    rows.append(number("long_run_size_gen7", 63, _best_sizes(ln, 7), rng, _why_gen(gens, LONG, 7)))
+    rows.append(number("long_run_size_gen7", orig("long_run_size_gen7"), _best_sizes(ln, 7), rng,
+                       _why_gen(gens, LONG, 7)))
+    at15, at106 = original_numbers(STUDY, "long_run_fitness")  # "-0.2288 / -0.2256"
     parts = [st.verdict_number("long_run_fitness", o, x, rng) for o, x in
-             ((-0.2288, _gen_best(gens, LONG, 15)), (-0.2256, _gen_best(gens, LONG, 106))) if len(x)]
+             ((at15, _gen_best(gens, LONG, 15)), (at106, _gen_best(gens, LONG, 106))) if len(x)]
     if len(parts) < 2:
-        v = st._not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
+        v = st.not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
     else:
         v = st.Verdict("long_run_fitness", st.combine_verdicts([p.verdict for p in parts]),
                        parts[0].test, math.nan, math.nan, None, parts[0].n,
                        " / ".join(p.detail for p in parts))
-    rows.append(claim_row(v, "-0.2288 / -0.2256", " / ".join(f"{p.statistic:.4g}" for p in parts)))
+    rows.append(claim_row(v, original_text(STUDY, "long_run_fitness"),
+                          " / ".join(f"{p.statistic:.4g}" for p in parts)))
     dev = (100 * (scored.test - scored.train).abs() / scored.train.abs()).to_numpy(float) if len(scored) else np.array([])
     why = "no EANT2 population file (seed_<s>.networks.json) with a finished generation"
     run = (f" of {scored.condition.iloc[0]} seed {scored.seed.iloc[0]}"
            if dev.size and "condition" in scored else "")
-    rows += [number("train_test_max_dev", 2.738, [dev.max()] if dev.size else [], rng, why,
-                    note=f"Over {dev.size} networks{run} (source: 115)."),
-             number("train_test_mean_dev", 0.5527, dev, rng, why)]
+    rows += [number("train_test_max_dev", orig("train_test_max_dev"), [dev.max()] if dev.size else [],
+                    rng, why, note=f"Over {dev.size} networks{run} "
+                                   f"(source: {orig('train_test_max_dev', 'networks'):g})."),
+             number("train_test_mean_dev", orig("train_test_mean_dev"), dev, rng, why)]
     rows.append(claim_row(st.Verdict("setup", "partly", "configuration review", math.nan, math.nan,
                                      None, "", "tasks, inputs, outputs, sensor, EANT2 and NEAT settings "
                                      "as given; camera, markers, pose sampling, badness size, "

@@ -17,19 +17,26 @@ import pandas as pd
 from replication.analysis import figures
 from replication.analysis import stats as st
 from replication.atomic import atomic_write
-from replication.analysis.report import claim_row, claims_table, write_table
+from replication.analysis.report import claim_row, claims_table, original_table, original_text, write_table
 
 STUDY = "ga_pso_robot_ball"
-GA_ROWS = [("0.7", "0.01", 4.11, 6.06, 4.87, 3.48), ("0.5", "0.05", 4.79, 5.58, 6.11, 3.60),
-           ("0.5", "0.10", 4.29, 6.10, 5.63, 3.43), ("0.1", "0.20", 4.03, 6.30, 6.16, 3.50),
-           ("0.1", "0.05", 4.01, 6.48, 6.42, 4.69), ("0.1", "1/N^2", 4.30, 5.66, 5.31, 4.38)]  # Table 7.1
-GA_N = (2, 9, 15, 30)
-PSO_ROWS = {("0.5", "0.5"): (4.73, 5.14, 4.20, 5.58), ("0.5", "1.5"): (4.29, 4.20, 4.64, 4.98),
-            ("0.5", "2.0"): (4.07, 3.84, 5.01, 5.04), ("1.5", "0.5"): (4.51, 4.82, 4.00, 5.42),
-            ("1.5", "1.5"): (4.07, 4.26, 3.65, 4.44), ("1.5", "2.0"): (4.57, 4.18, 3.68, 5.20),
-            ("2.0", "0.5"): (3.70, 4.68, 4.20, 4.96), ("2.0", "1.5"): (4.30, 4.09, 4.77, 5.15),
-            ("2.0", "2.0"): (4.20, 4.45, 4.35, 5.15)}  # Table 7.2
-PSO_W = ("0.0", "0.4", "0.9", "decay")
+
+
+def _source_table(name: str) -> tuple[list[tuple[str, ...]], list[str]]:
+    """A tuning table of the thesis (``experiments/ga_pso_robot_ball/original_<name>.csv``): its
+    rows (two setting labels, as written, then the cells as floats) and its column labels."""
+    table = original_table(STUDY, name)
+    return ([(a, b, *map(float, cells)) for a, b, *cells in table.itertuples(index=False)],
+            list(table.columns[2:]))
+
+
+#: Table 7.1: rows (Pc, Pm, best fitness at N = GA_N), as in the thesis
+GA_ROWS, _ga_columns = _source_table("table7_1")
+GA_N = tuple(int(n) for n in _ga_columns)
+#: Table 7.2: (C1, C2) -> best fitness at w = PSO_W, as in the thesis
+_pso_rows, _pso_columns = _source_table("table7_2")
+PSO_ROWS = {(c1, c2): tuple(cells) for c1, c2, *cells in _pso_rows}
+PSO_W = tuple(_pso_columns)
 HIDDEN = (2, 5, 10, 20, 30)
 BANDS = {"small (<100 connections)": (2, 5), "medium (100-500)": (10, 20), "large (>500)": (30,)}
 EQUIV_REL_MARGIN = 0.10  # "no clear winner": equivalent within +-10% of PSO's median
@@ -176,7 +183,7 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
          ("decay > constant w", st.mann_whitney(decay, const, "greater").p, st.a12(decay, const) > 0.5)])
     means = t2.dropna(subset=["mean"])
     top = means.loc[means["mean"].idxmax()] if len(means) else None
-    rows.append(claim_row(v, "C1=0.5, C2=0.5, w decaying 1.4 -> 0.4",
+    rows.append(claim_row(v, original_text(STUDY, "best_pso_setting"),
                           f"best cell C1={top.c1}, C2={top.c2}, w={top.w} ({top['mean']:.2f})" if top is not None else "no runs"))
 
     # best GA Pm = 0.05; small nets prefer larger Pc, large nets Pc = 0.1
@@ -193,14 +200,15 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
             ("Pm=0.05 > other Pm", st.mann_whitney(pm05, pm_other, "greater").p, st.a12(pm05, pm_other) > 0.5),
             ("N=2: Pc>=0.5 > Pc=0.1", st.mann_whitney(small_hi, small_lo, "greater").p, st.a12(small_hi, small_lo) > 0.5),
             ("N=30: Pc=0.1 > Pc>=0.5", st.mann_whitney(large_lo, large_hi, "greater").p, st.a12(large_lo, large_hi) > 0.5)])
-    rows.append(claim_row(v, "Pm=0.05", f"mean {pm05.mean():.2f} (Pm=0.05) vs {pm_other.mean():.2f}"
+    rows.append(claim_row(v, original_text(STUDY, "best_ga_mutation"),
+                          f"mean {pm05.mean():.2f} (Pm=0.05) vs {pm_other.mean():.2f}"
                           if pm05.size and pm_other.size else "no runs"))
 
     # Fig. 7.3 claims
     ga_b, pso_b = _band_sample(results, "ga", (2, 5)), _band_sample(results, "pso", (2, 5))
     v = _too_few("pso_small_nets", "Mann-Whitney U (greater)", pso_b, ga_b) or \
         st.verdict_difference("pso_small_nets", pso_b, ga_b, "greater")
-    rows.append(claim_row(v, "PSO > GA", _means(pso_b, ga_b, "PSO", "GA")))
+    rows.append(claim_row(v, original_text(STUDY, "pso_small_nets"), _means(pso_b, ga_b, "PSO", "GA")))
     ga_e, pso_e = _at_generation(results, "ga", (10, 20), 0.25), _at_generation(results, "pso", (10, 20), 0.25)
     ga_m, pso_m = _band_sample(results, "ga", (10, 20)), _band_sample(results, "pso", (10, 20))
     v = _too_few("ga_medium_nets", "MWU early + TOST end", ga_e, pso_e, ga_m, pso_m)
@@ -211,12 +219,12 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
                        f"{early.test} at 1/4 of the run; {end.test} at the end", np.nan, end.p, early.effect,
                        early.n, f"early (GA > PSO): {early.verdict}, {early.detail} End (PSO ~ GA, margin "
                        f"{EQUIV_REL_MARGIN:.0%} of GA's median): {end.verdict}, {end.detail}")
-    rows.append(claim_row(v, "GA faster; PSO equal at end",
+    rows.append(claim_row(v, original_text(STUDY, "ga_medium_nets"),
                           f"at 1/4: {_means(ga_e, pso_e, 'GA', 'PSO')}; end: {_means(ga_m, pso_m, 'GA', 'PSO')}"))
     ga_l, pso_l = _band_sample(results, "ga", (30,)), _band_sample(results, "pso", (30,))
     v = _too_few("large_nets", "rank TOST", ga_l, pso_l) or \
         st.verdict_equivalence("large_nets", ga_l, pso_l, rel_margin=EQUIV_REL_MARGIN)
-    rows.append(claim_row(v, "GA ~ PSO", _means(ga_l, pso_l, "GA", "PSO")))
+    rows.append(claim_row(v, original_text(STUDY, "large_nets"), _means(ga_l, pso_l, "GA", "PSO")))
 
     # XOR
     solved = {m: results[f"xor_{m}"][0].solved.astype(bool).to_numpy() if f"xor_{m}" in results else np.array([], bool)
@@ -231,7 +239,8 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
         v = st.Verdict("xor_check", verdict, "solved fraction (>= 90% of runs each)", min(rate.values()),
                        np.nan, None, n, f"GA solved {rate['ga']:.0%}, PSO {rate['pso']:.0%} of runs "
                        "(every |error| < 0.5 on the four +-1 patterns)")
-    rows.append(claim_row(v, "solved", f"GA {solved['ga'].mean():.0%}, PSO {solved['pso'].mean():.0%}"
+    rows.append(claim_row(v, original_text(STUDY, "xor_check"),
+                          f"GA {solved['ga'].mean():.0%}, PSO {solved['pso'].mean():.0%}"
                           if all(s.size for s in solved.values()) else "no runs"))
     if scale != "paper":  # the orderings are tested, on a budget far below the thesis's
         for r in rows:

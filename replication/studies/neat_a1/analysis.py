@@ -10,16 +10,24 @@ from scipy import stats as sps
 
 from replication.analysis import figures
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row, claims_table, write_table
+from replication.analysis.report import claim_row, claims_table, original_number, write_table
 from replication.atomic import atomic_write
 from replication.config import EXPERIMENTS, read_study
 
 STUDY = "neat_a1"
 A1_CONDITIONS = ("a1_conservative", "a1_radical")
-#: the source's best A1 networks have more than 30 hidden nodes (Sec. 5.4)
-A1_HIDDEN_CLAIMED = 30
 INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "pole angular velocity"}
 DESCRIBE = ["count", "mean", "std", "min", "25%", "50%", "75%", "max"]
+
+
+def source(claim_id: str, name: str) -> float:
+    """A number the source gives in a row of original.csv (``original_numbers.csv``)."""
+    return original_number(STUDY, claim_id, name)
+
+
+def a1_hidden_claimed() -> int:
+    """The source's best A1 networks have more than this many hidden nodes (Sec. 5.4)."""
+    return int(source("a1_outcome", "hidden_more_than"))
 
 
 def _output_bias(genome: dict) -> float:
@@ -67,8 +75,8 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                     rng: np.random.Generator) -> list[dict]:
     """Verdicts of the CartPole rows of the source."""
     rows = []
-    for cid, df, orig in (("cartpole_plain", plain, (10.01, 1.37, 3.03)),
-                          ("cartpole_discount", disc, (211.75, 2.01, 5.43))):
+    for cid, df in (("cartpole_plain", plain), ("cartpole_discount", disc)):
+        orig = tuple(source(cid, f"{col}_mean") for col in ("generations", "num_n", "num_c"))
         parts = [st.verdict_number(cid, o, df[col], rng, statistic="mean")
                  for o, col in zip(orig, ("generations", "num_n", "num_c"))]
         parts = [st.Verdict(p.claim_id, p.verdict, f"{col} mean: " + p.test, p.statistic, p.p,
@@ -87,7 +95,9 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
     # position is used by few winners (10 of 150)
     used = plain_used = int(w_plain.loc[w_plain.input == -1, "seed"].nunique())
     n = len(plain)
-    bt = sps.binomtest(used, n, 10 / 150)
+    src_used = int(source("cartpole_plain_weights", "winners_using_cart_position"))
+    src_n = int(source("cartpole_plain_weights", "winners"))
+    bt = sps.binomtest(used, n, src_used / src_n)
     ci = bt.proportion_ci()
     means = w_plain.groupby("input").weight.mean()
     order_ok = bool(min(means.get(-4, np.nan), means.get(-3, np.nan)) >
@@ -96,8 +106,10 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                "partly" if (bt.pvalue >= 0.05 or order_ok) else "not replicated")
     detail = (f"mean input weights: " + ", ".join(f"{INPUT_NAMES[k]} {means.get(k, np.nan):.2f}" for k in (-4, -3, -2, -1))
               + f"; pole inputs above cart inputs: {order_ok}; share of winners using cart position "
-              f"{used}/{n} vs 10/150 (binomial test p={bt.pvalue:.3g})")
-    rows.append({"claim_id": "cartpole_plain_weights", "original": "1.21, 1.19, 0.12, -0.49; cart position 10/150",
+              f"{used}/{n} vs {src_used}/{src_n} (binomial test p={bt.pvalue:.3g})")
+    src_w = ", ".join(str(source("cartpole_plain_weights", f"weight_{k}")) for k in
+                      ("pole_angular_velocity", "pole_angle", "cart_velocity", "cart_position"))
+    rows.append({"claim_id": "cartpole_plain_weights", "original": f"{src_w}; cart position {src_used}/{src_n}",
                  "replicated": f"{means.get(-4, np.nan):.2f}, {means.get(-3, np.nan):.2f}, {means.get(-2, np.nan):.2f}, "
                                f"{means.get(-1, np.nan):.2f}; cart position {plain_used}/{n}",
                  "ci_95": f"share [{ci.low:.3f}, {ci.high:.3f}]", "n": str(n), "test": "exact binomial test",
@@ -110,7 +122,9 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                        v.detail + f" Effect below a large one (A12 {v.effect:.2f} < 0.71): "
                        "harder, but not 'far more generations'.")
     ratio = disc.generations.median() / plain.generations.median()
-    rows.append(claim_row(v, "discount >> plain (212 vs 10 generations, ratio 21)",
+    src_d, src_p = source("cartpole_discount", "generations_mean"), source("cartpole_plain", "generations_mean")
+    rows.append(claim_row(v, f"discount >> plain ({src_d:.0f} vs {src_p:.0f} generations, "
+                             f"ratio {src_d / src_p:.0f})",
                      f"median {disc.generations.median():.3g} vs {plain.generations.median():.3g} (ratio {ratio:.2g})"))
     # minimal nets: most winners have no hidden node; cart position is the least used input
     no_hidden = int((plain.num_n == 1).sum())
@@ -146,9 +160,10 @@ def a1_generations_needed() -> tuple[int, str]:
     raw = read_study(STUDY)["conditions"]
     stag = max(_ini_int(raw[c]["method_params"]["ini"], "DefaultStagnation", "max_stagnation")
                for c in A1_CONDITIONS)
-    need = max(stag + 1, A1_HIDDEN_CLAIMED + 1)
+    hidden = a1_hidden_claimed()
+    need = max(stag + 1, hidden + 1)
     return need, (f"extinction needs > max_stagnation = {stag} generations without improvement, and "
-                  f"> {A1_HIDDEN_CLAIMED} hidden nodes need > {A1_HIDDEN_CLAIMED} generations (at most "
+                  f"> {hidden} hidden nodes need > {hidden} generations (at most "
                   f"one new node per generation of descent)")
 
 
@@ -183,14 +198,16 @@ def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -
     cons, rad = trials["a1_conservative"], trials["a1_radical"]
     better = st.verdict_difference("a1_outcome", rad.fitness, cons.fitness, "greater")
     bigger = st.verdict_difference("a1_outcome", rad.hidden, cons.hidden, "greater")
-    size_ok = bool((rad.hidden > 30).any() and (rad.connections >= 200).any())
+    hidden = a1_hidden_claimed()
+    c_lo, c_hi = (int(source("a1_outcome", f"connections_{k}")) for k in ("low", "high"))
+    size_ok = bool((rad.hidden > hidden).any() and (rad.connections >= c_lo).any())
     parts = [better, bigger]
     verdict = _combine("a1_outcome", parts).verdict
     if verdict == "replicated" and not size_ok:
         verdict = "partly"
     detail = (f"best fitness radical vs conservative: {better.verdict} (p={better.p:.3g}, A12={better.effect}); "
               f"hidden nodes radical vs conservative: {bigger.verdict} (p={bigger.p:.3g}); "
-              f"best nets >30 hidden and >=200 connections reached: {size_ok} "
+              f"best nets >{hidden} hidden and >={c_lo} connections reached: {size_ok} "
               f"(max hidden {int(rad.hidden.max())}, max connections {int(rad.connections.max())}; "
               f"{int(logs.generation.max()) + 1} generations at scale {scale}); "
               f"extinctions conservative {int(cons.extinctions.sum())}, radical {int(rad.extinctions.sum())}")
@@ -201,7 +218,8 @@ def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -
                   f"the paper scale's core-hours in tables/a1_cost. At this scale the test gave: {verdict}; "
                   + detail)
         verdict = "not testable at this scale"
-    return [{"claim_id": "a1_outcome", "original": "conservative fails; radical improves slowly; >30 hidden, ~200-254 connections",
+    return [{"claim_id": "a1_outcome",
+             "original": f"conservative fails; radical improves slowly; >{hidden} hidden, ~{c_lo}-{c_hi} connections",
              "replicated": f"best fitness median {rad.fitness.median():.3g} (radical) vs {cons.fitness.median():.3g} "
                            f"(conservative); hidden median {rad.hidden.median():.3g} vs {cons.hidden.median():.3g}",
              "ci_95": "", "n": f"{len(rad)} vs {len(cons)}", "test": "one-sided Mann-Whitney U (fitness; hidden nodes)",
@@ -260,7 +278,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     both = pd.concat([plain.assign(condition="plain"), disc.assign(condition="discount"),
                       disc_small.assign(condition="discount (alpha/10)")])
     figures.save(figures.distributions(both, "condition", "generations", log=True,
-                                       reference={"plain": 10.01, "discount": 211.75},
+                                       reference={k: source(f"cartpole_{k}", "generations_mean")
+                                                  for k in ("plain", "discount")},
                                        title="CartPole: generations to solve (source means as diamonds)"),
                  out / "figures" / "cartpole_generations")
     a1_trials = {k: results[k][0] for k in ("a1_conservative", "a1_radical")}

@@ -17,7 +17,7 @@ import pandas as pd
 from replication.analysis import figures
 from replication.analysis import stats as st
 from replication.config import EXPERIMENTS, read_study
-from replication.analysis.report import claims_table, write_table
+from replication.analysis.report import claims_table, original_number, write_table
 
 STUDY = "neat_esn_scaling"
 N_OBS = {"cartpole": 4, "bipedal": 24}
@@ -129,11 +129,19 @@ def winners_table(runs: pd.DataFrame) -> pd.DataFrame:
     return out.join(w).reset_index()
 
 
+#: the schemes and input counts of the text's seconds per generation (original_numbers.csv)
+TIMED_SCHEMES, TIMED_INPUTS = ("random", "esn_combined", "esn_only"), (4, 100, 500)
+
+
+def text_seconds() -> dict[tuple[str, int], float]:
+    """The text's seconds per generation by (scheme, inputs): ``generation_times`` of original.csv."""
+    return {(scheme, n): original_number(STUDY, "generation_times", f"{scheme}_{n}")
+            for scheme in TIMED_SCHEMES for n in TIMED_INPUTS}
+
+
 def timing_table(runs: pd.DataFrame) -> pd.DataFrame:
     """Median over runs of the mean wall seconds per generation, beside the text's values."""
-    text = {("random", 4): 1.0, ("random", 100): 1.2, ("random", 500): 3.5,
-            ("esn_combined", 4): 1.0, ("esn_combined", 100): 1.2, ("esn_combined", 500): 5.3,
-            ("esn_only", 4): 0.8, ("esn_only", 100): 1.8, ("esn_only", 500): 5.2}
+    text = text_seconds()
     rows = []
     for scheme in ("random", "esn_combined", "esn_only"):
         for n in INPUT_COUNTS:

@@ -18,15 +18,17 @@ import pandas as pd
 from scipy import stats as sps
 
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row
-from replication.studies.neat_esn_scaling.analysis import (IC_ORDER, INPUT_COUNTS, at_common_cap, cell,
-                                                  reservoir_counts, timing_cell)
+from replication.analysis.report import claim_row, original_number, original_text
+from replication.studies.neat_esn_scaling.analysis import (IC_ORDER, INPUT_COUNTS, STUDY, at_common_cap,
+                                                           cell, reservoir_counts, text_seconds,
+                                                           timing_cell)
 
 #: equivalence margin of "comparable to 4 inputs": half the 4-input median, at least 1 generation
 REL_MARGIN, MIN_MARGIN = 0.5, 1.0
-#: the text's seconds per generation at 500 / 4 inputs
-TEXT_RATIO = {"random": 3.5 / 1.0, "esn_combined": 5.3 / 1.0, "esn_only": 5.2 / 0.8}
 RATIO_TOL = 0.25
+#: original_numbers.csv's name of the winners' connections the text gives per start
+CONNECTIONS_NAME = {"unconnected": "connections_unconnected", "partial 0.5": "connections_partial",
+                    "full": "connections_full"}
 
 
 def _combine(claim_id: str, parts: list[tuple[str, st.Verdict]], test: str) -> st.Verdict:
@@ -63,7 +65,7 @@ def _parts_from(claim_id: str, parts: list[tuple[str, st.Verdict, bool, dict]],
             shown.append(f"{d}: {v.test}, {v.n} (p_holm={pa:.3g}{'' if ok else ', wrong direction'})")
     test = f"Holm over {len(kept)} parts"
     if not counted:
-        return st._not_testable(claim_id, test, "no part could show the claim: " + "; ".join(dropped),
+        return st.not_testable(claim_id, test, "no part could show the claim: " + "; ".join(dropped),
                                 f"{len(parts)} parts")
     k = sum(counted)
     verdict = "replicated" if k == len(counted) else "partly" if k else "not replicated"
@@ -152,7 +154,7 @@ def combined_recovers(runs: pd.DataFrame) -> dict:
                 v = st.verdict_equivalence(cid, a, b, margin=_margin(b))
                 v = st.power_gate(v, _cells(combined=comb, four_inputs=base), always=True)
             else:
-                v = st._not_testable(cid, "rank TOST", "a cell has no runs")
+                v = st.not_testable(cid, "rank TOST", "a cell has no runs")
             parts.append((f"{ic} {n}", v))
             rep.append(f"{ic} {n}: {_med(comb)} vs 4 inputs {_med(base)} (random {_med(rnd)})")
     v = _combine(cid, parts, f"rank TOST per start and input count, margin max({REL_MARGIN} x 4-input "
@@ -163,7 +165,8 @@ def combined_recovers(runs: pd.DataFrame) -> dict:
 def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
     """Connections of winners with 500 combined inputs: 3 (unconnected), 250 (partial), 500 (full)."""
     cid, parts, rep, cis = "esn_combined_unconnected_small", [], [], []
-    for ic, original in zip(IC_ORDER, (3, 250, 500)):
+    text = {ic: int(original_number(STUDY, cid, CONNECTIONS_NAME[ic])) for ic in IC_ORDER}
+    for ic, original in text.items():
         c = cell(runs, "esn_combined", 500, ic)
         w = c[c.solved].connections
         v = st.verdict_number(cid, original, w, rng, statistic="mean")
@@ -173,7 +176,9 @@ def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
         rep.append(f"{ic} {w.mean():.1f} ({len(w)} winners of {len(c)})")
         cis.append(f"[{lo:.3g}, {hi:.3g}]")
     v = _combine(cid, parts, "bootstrap 95% CI of the mean connections of winners, per start")
-    return claim_row(v, "3 (unconnected); 250 partial, 500 full", "mean connections " + "; ".join(rep), "; ".join(cis))
+    u, p, f = (text[ic] for ic in IC_ORDER)
+    return claim_row(v, f"{u} (unconnected); {p} partial, {f} full", "mean connections " + "; ".join(rep),
+                     "; ".join(cis))
 
 
 def esn_only_trend(runs: pd.DataFrame) -> dict:
@@ -221,7 +226,7 @@ def bipedal_order(runs: pd.DataFrame, scale: str) -> dict:
         eq = st.verdict_equivalence(cid, f["esn_combined"].fitness, f["plain"].fitness, margin=0.5 * sd)
         eq = st.power_gate(eq, _n_only(plain=f["plain"], combined=f["esn_combined"]), always=True)
     else:
-        eq = st._not_testable(cid, "rank TOST", "fewer than 2 plain runs or no spread: no margin")
+        eq = st.not_testable(cid, "rank TOST", "fewer than 2 plain runs or no spread: no margin")
     simpler = st.power_gate(st.verdict_difference(cid, f["plain"].connections, f["esn_combined"].connections,
                                                   "less"), _n_only(plain=f["plain"], combined=f["esn_combined"]))
     v = _combine(cid, [("order random < ESN-only < plain+combined (JT)", order),
@@ -243,23 +248,25 @@ def reduction_fails(runs: pd.DataFrame) -> dict:
     """ESN reduction (100 -> reservoir 70 -> 20): more than 100 generations (one-sided sign test)."""
     cid = "esn_reduction_fails"
     red = cell(runs, "esn_reduction")
-    test = "one-sided sign test: share of runs needing > 100 generations above 1/2"
-    if not len(red) or red.cap.min() <= 100:
-        v = st._not_testable(cid, test, f"generation cap {red.cap.min() if len(red) else '-'} does not exceed 100")
-        return claim_row(v, "> 100 generations", f"median {_med(red)}")
-    k, n = int((red.generations > 100).sum()), len(red)
+    limit = int(original_number(STUDY, cid, "generations_more_than"))
+    test = f"one-sided sign test: share of runs needing > {limit} generations above 1/2"
+    if not len(red) or red.cap.min() <= limit:
+        cap = red.cap.min() if len(red) else "-"
+        v = st.not_testable(cid, test, f"generation cap {cap} does not exceed {limit}")
+        return claim_row(v, original_text(STUDY, cid), f"median {_med(red)}")
+    k, n = int((red.generations > limit).sum()), len(red)
     bt = sps.binomtest(k, n, 0.5, alternative="greater")
     verdict = "replicated" if bt.pvalue < 0.05 else "partly" if 2 * k > n else "not replicated"
     if verdict != "replicated" and n < st.MIN_RUNS:  # stats.power_gate's rule: too few runs to show it
         verdict = "not testable at this scale"
     ctx = "; ".join(f"{ic}: {_med(cell(red, 'esn_reduction', None, ic))} vs random 100 "
                     f"{_med(cell(runs, 'random', 100, ic))}" for ic in IC_ORDER)
-    detail = (f"{k} of {n} runs needed more than 100 generations (censored runs at cap {int(red.cap.min())} "
-              f"count as > 100), p={bt.pvalue:.3g}; per start, median generations {ctx}.")
+    detail = (f"{k} of {n} runs needed more than {limit} generations (censored runs at cap {int(red.cap.min())} "
+              f"count as > {limit}), p={bt.pvalue:.3g}; per start, median generations {ctx}.")
     if verdict == "not testable at this scale":
         detail = f"{n} runs, fewer than the {st.MIN_RUNS} a sign test needs to show it: " + detail
     v = st.Verdict(cid, verdict, test, float(k), float(bt.pvalue), k / n, f"n={n}", detail)
-    return claim_row(v, "> 100 generations", f"{k}/{n} runs > 100 generations; median {_med(red)}")
+    return claim_row(v, original_text(STUDY, cid), f"{k}/{n} runs > {limit} generations; median {_med(red)}")
 
 
 def _log_ratio(a: pd.Series, b: pd.Series) -> tuple[float, tuple[float, float], bool]:
@@ -272,13 +279,15 @@ def _log_ratio(a: pd.Series, b: pd.Series) -> tuple[float, tuple[float, float], 
 def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     """500- to 4-input cost ratio per scheme and start vs the text's (3.5 / 5.3 / 6.5)."""
     cid, parts, rows = "generation_times", [], []
-    for scheme, text in TEXT_RATIO.items():
+    secs = text_seconds()
+    text_ratio = {s: secs[s, 500] / secs[s, 4] for s in ("random", "esn_combined", "esn_only")}
+    for scheme, text in text_ratio.items():
         for ic in IC_ORDER:
             a = timing_cell(runs, scheme, 500, ic).s_per_generation.dropna()
             b = timing_cell(runs, scheme, 4, ic).s_per_generation.dropna()
             name = f"{scheme} {ic}"
             if not len(a) or not len(b):
-                parts.append((name, st._not_testable(cid, "ratio", "no timing files")))
+                parts.append((name, st.not_testable(cid, "ratio", "no timing files")))
                 continue
             r, (lo, hi), informative = _log_ratio(a, b)
             dev = abs(text - r) / r
@@ -302,7 +311,9 @@ def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     tab = pd.DataFrame(rows)
     rep = "; ".join(f"{r.scheme} {r.initial_connection}: {r.s_per_gen_4:.3g} -> {r.s_per_gen_500:.3g} s "
                     f"(x{r.ratio_500_to_4:.3g})" for r in tab.itertuples())
-    return claim_row(v, "random 1.0/1.2/3.5 s; combined 1.0/1.2/5.3; ESN-only 0.8/1.8/5.2 (other hardware)", rep), tab
+    given = {s: "/".join(str(secs[s, n]) for n in (4, 100, 500)) for s in text_ratio}
+    return claim_row(v, f"random {given['random']} s; combined {given['esn_combined']}; ESN-only "
+                        f"{given['esn_only']} (other hardware)", rep), tab
 
 
 def claim_rows(runs: pd.DataFrame, scale: str) -> tuple[list[dict], dict[str, pd.DataFrame]]:

@@ -24,12 +24,13 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row
+from replication.analysis.report import claim_row, original_number
 
+STUDY = "neat_sane_gathering"
 MIN_RUNS = 10
 REL_TOL = 0.25
-ORIGINAL = {("neat", 1): 94.0, ("sane", 1): 61.0, ("neat", 2): 76.0, ("sane", 2): 44.0,
-            ("neat", 3): 58.0, ("sane", 3): 13.0}
+#: the best-team efficiencies of the source (original.csv), by (method, environment)
+NUMBER_CLAIMS = tuple((m, e) for e in (1, 2, 3) for m in ("neat", "sane"))
 NOT_TESTABLE = "not testable at this scale"
 
 
@@ -46,17 +47,22 @@ def _too_few(*samples: np.ndarray) -> str | None:
     return None
 
 
-SOURCE_GENERATIONS = 250  # the source's runs: an end-of-run value needs runs this long
+def source_generations() -> int:
+    """The generations of the source's runs (original.csv's setup): an end-of-run value needs
+    runs this long."""
+    return int(original_number(STUDY, "setup", "generations"))
 
 
 def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.random.Generator,
-                 generations: int = SOURCE_GENERATIONS) -> st.Verdict:
+                 generations: int | None = None) -> st.Verdict:
     """The source's best-of-runs value vs our maximum over runs and its bootstrap CI.
 
     The source's value is reached after 250 generations: runs of fewer generations measure
     an earlier point of the curve, so the verdict is "not testable at this scale" (the value
     and its CI are still reported)."""
     test = "bootstrap 95% CI of the maximum over runs"
+    source = source_generations()
+    generations = source if generations is None else generations
     why = _too_few(sample)
     if why:
         return st.Verdict(claim_id, NOT_TESTABLE, test, math.nan, math.nan, None, f"n={len(sample)}", why)
@@ -66,10 +72,10 @@ def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.ran
     detail = (f"original {original:g}% vs replicated maximum {est:.3g}% [95% CI {lo:.3g}, {hi:.3g}], "
               f"median {np.median(sample):.3g}%; relative deviation "
               f"{'inf' if not math.isfinite(dev) else f'{dev:.0%}'} (tolerance {REL_TOL:.0%}).")
-    if generations < SOURCE_GENERATIONS:
+    if generations < source:
         tested, verdict = verdict, NOT_TESTABLE
         detail = (f"not testable at this scale: runs of {generations} generations (the source's value "
-                  f"is after {SOURCE_GENERATIONS}, with longer episodes); would be '{tested}' "
+                  f"is after {source}, with longer episodes); would be '{tested}' "
                   f"by the rule. " + detail)
     return st.Verdict(claim_id, verdict, test, est, math.nan, dev if math.isfinite(dev) else None,
                       f"n={len(sample)}", detail)
@@ -103,7 +109,8 @@ def number_claims(runs: pd.DataFrame, rng: np.random.Generator) -> list[dict]:
     """The six best-team efficiencies beside the source's."""
     rows = []
     gens = int(runs.generations.max()) if len(runs) else 0
-    for (method, env), orig in ORIGINAL.items():
+    for method, env in NUMBER_CLAIMS:
+        orig = original_number(STUDY, f"{method}_env{env}")
         x = _sample(runs, method, env, "efficiency")
         v = best_of_runs(f"{method}_env{env}", orig, x, rng, gens)
         rep = f"max {np.max(x):.3g}%, median {np.median(x):.3g}% over {len(x)} runs" if len(x) else "no runs"
@@ -136,7 +143,7 @@ def relation_claims(runs: pd.DataFrame) -> list[dict]:
                                          "less") for e in (1, 2, 3)])
     cm = "; ".join(f"env{e} {np.median(conv['neat', e]):.2f} vs {np.median(conv['sane', e]):.2f}"
                    for e in (1, 2, 3) if len(conv["neat", e]) and len(conv["sane", e]))
-    rows.append(claim_row(v, "NEAT converges rapidly, SANE not by generation 250",
+    rows.append(claim_row(v, f"NEAT converges rapidly, SANE not by generation {source_generations()}",
                           f"median fraction of the run to reach 90% of the final best, NEAT vs SANE: {cm}"))
     rows.append(difficulty_claim(runs))
     return rows
@@ -181,8 +188,9 @@ def setup_rows(scale: str, runs: pd.DataFrame) -> list[dict]:
         {"claim_id": "figures", "original": "Fig 10, Fig 11, Tables 1-4", "replicated":
          "fig10_convergence_env1, fig11_best, fig11_final_mean, tables table1-table4",
          "ci_95": "", "n": "", "test": "produced", "p": float("nan"), "effect": None, "verdict": "partly",
-         "detail": f"produced at scale {scale} ({gens} generations per run, not 250); Fig. 10 shows the "
-                   "median and IQR over runs (the source does not say whether its curves are one run or a mean)"},
+         "detail": f"produced at scale {scale} ({gens} generations per run, not {source_generations()}); "
+                   "Fig. 10 shows the median and IQR over runs (the source does not say whether its "
+                   "curves are one run or a mean)"},
     ]
 
 
