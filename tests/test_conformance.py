@@ -20,6 +20,7 @@ import yaml
 
 from replication.algorithms import METHODS
 from replication.config import read_study
+from replication.tasks import get_task
 from replication.trial import KILL_ENV, TrialPaths
 
 from conftest import EXPERIMENTS, ROOT
@@ -51,6 +52,9 @@ def experiments(tmp_path_factory) -> Path:
         for f in (EXPERIMENTS / src_study).iterdir():  # the files its parameters may name
             if f.is_file() and f.suffix not in (".yaml", ".md", ".csv") and f.name != "Snakefile":
                 shutil.copy(f, study / f.name)
+        for f in get_task(cond["task"]).data_files:  # task sets, read from their study's folder
+            (root / f.relative_to(EXPERIMENTS)).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(f, root / f.relative_to(EXPERIMENTS))
         cond = {**cond, "budget": method}
         conditions[method] = cond
         budgets[method] = {**budget, "runs": 2, "seeds_per_job": 2,

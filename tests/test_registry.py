@@ -18,7 +18,7 @@ import pytest
 from replication import config as cfg
 from replication import trial
 from replication.algorithms import METHODS, get_method
-from replication.codehash import code_digest, module_closure
+from replication.codehash import code_digest, module_closure, module_file
 from replication.tasks import TASKS, get_task
 
 from conftest import EXPERIMENTS, ROOT
@@ -113,8 +113,7 @@ def test_trials_never_run_analysis_code():
     for c in _all_conditions():
         mods = module_closure(c.code_modules)
         assert not [m for m in mods if m.split(".")[1] in
-                    ("studies", "figures", "report", "stats", "workflow", "config", "compare",
-                     "benchmarks", "cli")], mods
+                    ("studies", "analysis", "workflow", "config", "cli")], mods
 
 
 def test_a_module_change_reruns_exactly_the_trials_that_run_it(tmp_path):
@@ -124,19 +123,20 @@ def test_a_module_change_reruns_exactly_the_trials_that_run_it(tmp_path):
     shutil.copytree(ROOT / "replication", tree / "replication",
                     ignore=shutil.ignore_patterns("__pycache__"))
 
-    def changed(edit: str) -> set[str]:
-        (tree / "replication" / edit).write_text((tree / "replication" / edit).read_text() + "\n# x\n")
+    def changed(edit: str, text: str = "\n_EDITED = 1\n") -> set[str]:
+        (tree / "replication" / edit).write_text((tree / "replication" / edit).read_text() + text)
         after = {c.name: code_digest(c.code_modules, tree) for c in conds}
         (tree / "replication" / edit).write_text((ROOT / "replication" / edit).read_text())
         return {n for n in before if after[n] != before[n]}
 
     assert {c.name for c in conds} == set(before)
-    assert changed("studies/neat_a1.py") == set() and changed("figures.py") == set()
-    assert changed("stats.py") == set() and changed("report.py") == set()
+    assert changed("trial.py", "\n# a comment changes no code\n") == set()
+    assert changed("studies/neat_a1/analysis.py") == set() and changed("analysis/figures.py") == set()
+    assert changed("analysis/stats.py") == set() and changed("analysis/report.py") == set()
     assert changed("algorithms/cmaes.py") == {"cartpole_cmaes"}
-    assert changed("tasks/a1.py") == {"a1_conservative", "a1_radical"}
+    assert changed("tasks/locomotion/a1.py") == {"a1_conservative", "a1_radical"}
     with_inputs = {c.name for c in conds if c.inputs}  # the input pipeline imports the ESN
-    assert changed("nets/esn.py") == with_inputs and changed("tasks/inputs.py") == with_inputs
+    assert changed("nets/esn.py") == with_inputs and changed("inputs.py") == with_inputs
     assert with_inputs and "cartpole_plain" not in with_inputs
     neat = {c.name for c in conds if c.method == "neat"}
     assert changed("nets/neat_compile.py") == neat
@@ -172,15 +172,39 @@ def test_max_evaluations_stops_the_trial(tmp_path):
 
 
 # -- analysis reads tables -------------------------------------------------------------------
-def test_study_analyses_import_no_task_method_or_network_module():
-    forbidden = ("replication.tasks.", "replication.algorithms.", "replication.nets.",
-                 "replication.trial", "replication.benchmarks")
-    for path in sorted((ROOT / "replication" / "studies").glob("*.py")):
+def _closure_stopping_at(names: list[str], leaves: set[str]) -> set[str]:
+    """The ``replication`` modules ``names`` import, statically, not looking into ``leaves``:
+    the config reader is one (it validates methods and tasks when a study is loaded, which
+    reading a study's tables with ``read_study`` does not do)."""
+    seen, todo = set(), list(names)
+    while todo:
+        name = todo.pop()
+        path = module_file(name)
+        if name in seen or not path.is_file():
+            continue
+        seen.add(name)
+        if name in leaves:
+            continue
         for node in ast.walk(ast.parse(path.read_text())):
-            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
-                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
-            bad = [n for n in names if n.startswith(forbidden)]
-            assert not bad, f"{path.name} imports {bad}"
+            if isinstance(node, ast.Import):
+                todo += [a.name for a in node.names if a.name.startswith("replication")]
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("replication"):
+                todo += [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+    return seen
+
+
+def test_study_analyses_import_no_task_method_or_network_module():
+    """A study's analysis (and claims) read tables: their import closure holds no task, method,
+    network or runner module (settings, bench and baselines may: they compute, not analyse)."""
+    forbidden = ("replication.tasks.", "replication.algorithms.", "replication.nets.", "replication.trial",
+                 "replication.lockstep", "replication.workers")
+    paths = sorted((ROOT / "replication" / "studies").glob("*/analysis.py"))
+    paths += sorted((ROOT / "replication" / "studies").glob("*/claims.py"))
+    assert len(paths) >= 5
+    for path in paths:
+        name = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+        bad = sorted(m for m in _closure_stopping_at([name], {"replication.config"}) if m.startswith(forbidden))
+        assert not bad, f"{path.relative_to(ROOT)} imports {bad}"
 
 
 # -- a fresh clone ----------------------------------------------------------------------------
