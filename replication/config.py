@@ -28,15 +28,13 @@ import yaml
 
 from replication.algorithms import METHODS, get_method, method_module
 from replication.codehash import code_digest, files_digest
+from replication.paths import EXPERIMENTS, ROOT  # noqa: F401  (ROOT: re-exported)
 from replication.tasks import TASKS, get_task, task_module
 
 if TYPE_CHECKING:
     from replication.algorithms.base import Algorithm
     from replication.tasks.base import TaskSpec
 
-ROOT = Path(__file__).resolve().parents[1]
-#: the study folders; ``REPLICATION_EXPERIMENTS`` points elsewhere (tests of bad configs do)
-EXPERIMENTS = Path(os.environ.get("REPLICATION_EXPERIMENTS", ROOT / "experiments"))
 SCHEMA = ROOT / "experiments" / "study.schema.yaml"
 SCALES = ("smoke", "quick", "paper")
 RUNNER_MODULE = "replication.trial"

@@ -18,12 +18,13 @@ then at camera coordinates ``(mx_j - tx, my_j - ty, Z)``; a move ``d`` (camera f
 
 from __future__ import annotations
 
-import os
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from replication.paths import EXPERIMENTS
 
 FOCAL_MM = 4.0
 SIDE_MM = 15.3
@@ -38,9 +39,8 @@ START_DEPTH_RATIO = (0.80, 1.55)
 MIN_DEPTH_MM = 50.0  # closer than this the hand touches the object (badness, Sec. 4.1)
 TRAIN_SEED = 20070001
 TEST_SEED = 20070002
-#: the study folder (``REPLICATION_EXPERIMENTS`` points elsewhere, as for the study configs)
-DATA_DIR = Path(os.environ.get("REPLICATION_EXPERIMENTS",
-                               Path(__file__).resolve().parents[3] / "experiments")) / "eant2_servoing"
+#: the study folder holding the committed task sets (``REPLICATION_EXPERIMENTS`` moves it)
+DATA_DIR = EXPERIMENTS / "eant2_servoing"
 
 
 def markers(side: float = SIDE_MM) -> np.ndarray:
