@@ -88,8 +88,8 @@ def _bench(args: argparse.Namespace) -> None:
 
 
 def _pipeline(args: argparse.Namespace) -> None:
-    from replication.studies.neat_a1.bench import batched_vs_serial
     from replication.atomic import atomic_write
+    from replication.studies.neat_a1.bench import batched_vs_serial
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")

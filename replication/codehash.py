@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import ast
 import hashlib
-from functools import lru_cache
+from collections.abc import Iterable
+from functools import cache
 from pathlib import Path
-from typing import Iterable
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent  # the folder holding ``replication/``
 REGISTRIES = frozenset({"replication", "replication.algorithms", "replication.tasks"})
@@ -80,7 +80,7 @@ def _imports(name: str, source: str) -> set[str]:
     return found
 
 
-@lru_cache(maxsize=None)
+@cache
 def _closure(names: tuple[str, ...], root: Path) -> tuple[str, ...]:
     seen: set[str] = set()
     todo = list(names)

@@ -16,12 +16,12 @@ import copy
 import hashlib
 import json
 import math
-import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from pathlib import Path
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Callable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import jsonschema
 import yaml
@@ -120,8 +120,8 @@ class Condition:
     max_steps: int | None
     seeds_per_job: int
     test_episodes: int
-    method_class: "type[Algorithm]" = field(repr=False, compare=False)
-    task_spec: "TaskSpec" = field(repr=False, compare=False)
+    method_class: type[Algorithm] = field(repr=False, compare=False)
+    task_spec: TaskSpec = field(repr=False, compare=False)
 
     @property
     def code_modules(self) -> list[str]:

@@ -78,7 +78,7 @@ class InputScheme:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self._check(obs)
 
-    def take(self, rows: np.ndarray) -> "InputScheme":
+    def take(self, rows: np.ndarray) -> InputScheme:
         """This scheme for the individuals ``rows`` only (a copy; the episode stream shared)."""
         return copy.copy(self)
 
@@ -108,7 +108,7 @@ class EsnInputs(InputScheme):
         super().reset(batch_shape, rng)
         self.esn.reset(tuple(batch_shape))  # x(0) = 0 at every episode start
 
-    def take(self, rows: np.ndarray) -> "EsnInputs":
+    def take(self, rows: np.ndarray) -> EsnInputs:
         new = copy.copy(self)
         new.esn = self.esn.take(rows)
         return new
@@ -130,7 +130,7 @@ class EsnReductionInputs(InputScheme):
         super().reset(batch_shape, rng)
         self.esn.reset(tuple(batch_shape))
 
-    def take(self, rows: np.ndarray) -> "EsnReductionInputs":
+    def take(self, rows: np.ndarray) -> EsnReductionInputs:
         new = copy.copy(self)
         new.esn = self.esn.take(rows)
         return new
@@ -242,7 +242,7 @@ class RowInputPipeline(InputPipeline):
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.network(self.scheme(obs))
 
-    def take(self, rows: np.ndarray) -> "RowInputPipeline":
+    def take(self, rows: np.ndarray) -> RowInputPipeline:
         """The individuals ``rows`` only: the scheme's state and the networks of those rows
         (a compiled population's rows through its flat plan, ``replication.nets.concat``)."""
         from replication.nets.concat import StackedPopulation

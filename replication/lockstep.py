@@ -19,8 +19,9 @@ exactly, each population of the step is evaluated on its own.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, Sequence
+from typing import TYPE_CHECKING
 
 from replication.nets.concat import concat_controllers
 from replication.trial import Trial, run_trial, task_kwargs
@@ -29,12 +30,12 @@ if TYPE_CHECKING:
     from replication.config import Condition
 
 
-def lockstep_capable(cond: "Condition") -> bool:
+def lockstep_capable(cond: Condition) -> bool:
     """The condition's trials can share an evaluation: the task is row-separable, no input scheme."""
     return cond.task_spec.evaluate_many is not None and not cond.inputs
 
 
-def _step(cond: "Condition", trials: Sequence[Trial]) -> None:
+def _step(cond: Condition, trials: Sequence[Trial]) -> None:
     """One generation of each trial, their populations evaluated in one batched call."""
     controllers = [t.ask() for t in trials]
     t0 = time.perf_counter()
@@ -56,7 +57,7 @@ def _step(cond: "Condition", trials: Sequence[Trial]) -> None:
         t.tell(ev, sec)
 
 
-def run_trials_lockstep(cond: "Condition", seeds: Sequence[int], out_dir: Path,
+def run_trials_lockstep(cond: Condition, seeds: Sequence[int], out_dir: Path,
                         log: Callable[[str], None] | None = None) -> list[dict]:
     """Run (resume, or reuse) the trials of ``seeds`` in lockstep; their summaries in order."""
     trials = [Trial(cond, seed, out_dir, log) for seed in seeds]
@@ -71,7 +72,7 @@ def run_trials_lockstep(cond: "Condition", seeds: Sequence[int], out_dir: Path,
     return [t.finish() for t in trials]
 
 
-def run_trials(cond: "Condition", seeds: Sequence[int], out_dir: Path,
+def run_trials(cond: Condition, seeds: Sequence[int], out_dir: Path,
                log: Callable[[str], None] | None = None) -> list[dict]:
     """The trials of ``seeds``: in lockstep where the condition allows it, else one by one."""
     if len(seeds) > 1 and lockstep_capable(cond):

@@ -40,7 +40,7 @@ class RowSelectable(BatchController, Protocol):
     """A controller that can drop individuals: row ``i`` of ``take(rows)`` is individual
     ``rows[i]``, with the same outputs (and state) it would have had in the whole population."""
 
-    def take(self, rows: np.ndarray) -> "RowSelectable":
+    def take(self, rows: np.ndarray) -> RowSelectable:
         """The controller of the individuals ``rows`` only."""
 
 

@@ -52,9 +52,10 @@ import pickle
 import signal
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -115,12 +116,12 @@ def stream(root: np.random.SeedSequence, *key: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(root.entropy, spawn_key=tuple(key)))
 
 
-def n_controller_inputs(cond: "Condition") -> int:
+def n_controller_inputs(cond: Condition) -> int:
     """Inputs the method's networks get: the input scheme's width, else the task's observation."""
     return int(cond.inputs["n_inputs"]) if cond.inputs else cond.task_spec.n_obs
 
 
-def task_kwargs(cond: "Condition") -> dict:
+def task_kwargs(cond: Condition) -> dict:
     """Keyword arguments of the task's evaluate: its parameters, ``max_steps`` if the budget sets it."""
     kwargs = dict(cond.task_params)
     if cond.max_steps is not None:
@@ -128,7 +129,7 @@ def task_kwargs(cond: "Condition") -> dict:
     return kwargs
 
 
-def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator:
+def make_evaluator(cond: Condition, root: np.random.SeedSequence) -> Evaluator:
     """``evaluate(controller, rng, n_episodes) -> Evaluation`` for the condition's task and inputs."""
     task = cond.task_spec
     kwargs = task_kwargs(cond)
@@ -147,7 +148,7 @@ def make_evaluator(cond: "Condition", root: np.random.SeedSequence) -> Evaluator
     return lambda ctrl, rng, n_episodes: run(inputs.pipeline(scheme, ctrl), rng, n_episodes)
 
 
-def make_setup(cond: "Condition") -> Setup:
+def make_setup(cond: Condition) -> Setup:
     """The :class:`Setup` of the condition's method."""
     return Setup(params=cond.method_params, n_inputs=n_controller_inputs(cond),
                  n_outputs=cond.task_spec.n_out, base_dir=Path(cond.base_dir),
@@ -181,7 +182,7 @@ def _csv(rows: list[tuple], header: tuple[str, ...]) -> str:
     return buf.getvalue()
 
 
-def log_columns(cond: "Condition") -> tuple[str, ...]:
+def log_columns(cond: Condition) -> tuple[str, ...]:
     """The columns of a trial's log: common ones, the method's extras, the task's counters."""
     return LOG_COLUMNS + cond.method_class.extra_columns + cond.task_spec.counters
 
@@ -207,7 +208,7 @@ class Trial:
     message, fault injection), so a trial's files do not depend on who drives it.
     """
 
-    def __init__(self, cond: "Condition", seed: int, out_dir: Path,
+    def __init__(self, cond: Condition, seed: int, out_dir: Path,
                  log: Callable[[str], None] | None = None) -> None:
         """Open the trial: ``summary`` is set if it finished already, else it is (re)started."""
         self.cond, self.seed, self.paths = cond, seed, TrialPaths(Path(out_dir), seed)
@@ -328,7 +329,7 @@ class Trial:
         return self.summary
 
 
-def run_trial(cond: "Condition", seed: int, out_dir: Path, log: Callable[[str], None] | None = None
+def run_trial(cond: Condition, seed: int, out_dir: Path, log: Callable[[str], None] | None = None
               ) -> dict:
     """Run (or resume, or skip if finished) one trial; returns the trial's summary."""
     trial = Trial(cond, seed, out_dir, log)
@@ -340,7 +341,7 @@ def run_trial(cond: "Condition", seed: int, out_dir: Path, log: Callable[[str], 
     return trial.finish()
 
 
-def _finish(cond: "Condition", seed: int, paths: TrialPaths, algo: Algorithm, rows: list,
+def _finish(cond: Condition, seed: int, paths: TrialPaths, algo: Algorithm, rows: list,
             timing: list, solved: bool, evaluate: Evaluator, root: np.random.SeedSequence) -> dict:
     if not rows:
         raise RuntimeError(f"{cond.study}/{cond.name} seed {seed}: the budget allows no generation")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import ast
 import json
-from functools import lru_cache
+from functools import cache
 from importlib import metadata
 from pathlib import Path
 
@@ -66,7 +66,7 @@ def startup_line(committed: Path) -> str | None:
             f"committed report (pip install -e \".[test]\" -c constraints.txt installs its versions)")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _third_party(path: Path) -> frozenset[str]:
     """Top-level names of the non-``replication`` modules a source file imports."""
     names: set[str] = set()

@@ -20,14 +20,13 @@ from pathlib import Path
 
 import pandas as pd
 
-from replication.config import Condition, condition, conditions
-from replication.atomic import atomic_write, replace_dir
 from replication.analysis.files import read_csv, verify_manifest
+from replication.atomic import atomic_write, replace_dir
+from replication.config import Condition, condition, conditions
 from replication.integrity import IntegrityError, read_json, summary_problem
 from replication.lockstep import run_trials
-from replication.trial import TrialPaths
 from replication.studies import get_study
-
+from replication.trial import TrialPaths
 
 #: an analysis input named so is a manifest: ``sha256sum`` lines of the files it vouches for
 MANIFEST_SUFFIX = ".done"

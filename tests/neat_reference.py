@@ -124,8 +124,17 @@ def forward_ref(a: dict, x: np.ndarray) -> np.ndarray:
 
 def simulate_ref(a: dict, states: np.ndarray, alpha: float, max_steps: int = 500):
     """The former CartPole ``_simulate`` (no compaction: rows are independent), on arrays ``a``."""
-    from replication.tasks.classic_control.cartpole import (FORCE_MAG, GRAVITY, LENGTH, MASSPOLE, POLEMASS_LENGTH,
-                                            TAU, THETA_THRESHOLD, TOTAL_MASS, X_THRESHOLD)
+    from replication.tasks.classic_control.cartpole import (
+        FORCE_MAG,
+        GRAVITY,
+        LENGTH,
+        MASSPOLE,
+        POLEMASS_LENGTH,
+        TAU,
+        THETA_THRESHOLD,
+        TOTAL_MASS,
+        X_THRESHOLD,
+    )
     s = np.moveaxis(states.astype(np.float64), -1, 0).copy()
     alive = np.ones(states.shape[:2], dtype=bool)
     balance, position = np.zeros(alive.shape), np.zeros(alive.shape)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from replication.tasks.locomotion import a1
 from replication.tasks.base import LinearController
+from replication.tasks.locomotion import a1
 
 
 @pytest.fixture(scope="module")

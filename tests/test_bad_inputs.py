@@ -15,16 +15,15 @@ import re
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import pytest
+from conftest import EXPERIMENTS, ROOT
 
 import replication.config
 from replication.cli import main
-
-from conftest import EXPERIMENTS, ROOT
 
 CARTPOLE_INI = "neat_a1/neat-cartpole.ini"
 NEAT_A1 = "neat_a1/config.yaml"

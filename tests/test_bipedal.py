@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from replication.tasks.locomotion import bipedal
-from replication.tasks.base import LinearController
 from replication.inputs import InputPipeline, make_input_scheme
+from replication.tasks.base import LinearController
+from replication.tasks.locomotion import bipedal
 
 MAX_STEPS = 200
 

@@ -3,8 +3,8 @@
 import gymnasium as gym
 import numpy as np
 
-from replication.tasks.classic_control import cartpole
 from replication.tasks.base import LinearController
+from replication.tasks.classic_control import cartpole
 
 
 def test_step_for_step_against_gymnasium():

@@ -7,10 +7,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import EXPERIMENTS, ROOT
 
 from replication.cli import main
-
-from conftest import EXPERIMENTS, ROOT
 
 
 def _study_copy(tmp_path: Path, edit_config=None, edit_ini=None) -> Path:

@@ -3,11 +3,10 @@
 import shutil
 
 import pandas as pd
+from conftest import ROOT
 
 from replication.analysis.compare import compare, publish
 from replication.analysis.report import write_table
-
-from conftest import ROOT
 
 
 def _paper(tmp_path, name):

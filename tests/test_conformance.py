@@ -17,13 +17,12 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import EXPERIMENTS, ROOT
 
 from replication.algorithms import METHODS
 from replication.config import read_study
 from replication.tasks import get_task
 from replication.trial import KILL_ENV, TrialPaths
-
-from conftest import EXPERIMENTS, ROOT
 
 GENERATIONS = 4
 

@@ -13,9 +13,21 @@ from replication.algorithms.base import Setup
 from replication.algorithms.eant2.algorithm import Eant2
 from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
 from replication.algorithms.eant2.selection import select
-from replication.nets.linear_genome import (BIAS, INPUT, JF, JR, NEURON, Genome, GenomeBatch,
-                                            compile_genome, evaluate_plain, neuron_key, size,
-                                            structure_key, validate)
+from replication.nets.linear_genome import (
+    BIAS,
+    INPUT,
+    JF,
+    JR,
+    NEURON,
+    Genome,
+    GenomeBatch,
+    compile_genome,
+    evaluate_plain,
+    neuron_key,
+    size,
+    structure_key,
+    validate,
+)
 from replication.tasks.servoing import task as servoing
 
 N_IN, N_OUT = 4, 2

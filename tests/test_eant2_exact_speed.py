@@ -7,8 +7,8 @@ import numpy as np
 from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS
 from replication.algorithms.eant2.mutation import minimal_genome, mutate
 from replication.nets.linear_genome import GenomeBatch, Program, compile_genome
-from replication.tasks.servoing import task as servoing
 from replication.tasks.base import LinearController
+from replication.tasks.servoing import task as servoing
 
 
 def _einsum_pass(prog: Program, w: np.ndarray, obs: np.ndarray) -> np.ndarray:

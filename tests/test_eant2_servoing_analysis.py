@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 from replication.algorithms.eant2.mutation import minimal_genome
-from replication.studies.eant2_servoing.baselines import write_test_scores
 from replication.nets.linear_genome import size
 from replication.studies.eant2_servoing import analysis as study
+from replication.studies.eant2_servoing.baselines import write_test_scores
 
 CONDS = {"eant2": -0.15, "eant2_long": -0.14, "neat_sparse_30": -0.30, "neat_sparse_150": -0.28,
          "neat_dense_150": -0.6, "cmaes_linear": -0.17}

@@ -15,10 +15,10 @@ import pytest
 import yaml
 from scipy.stats import binomtest
 
-from replication.analysis import stats as st
 from replication.algorithms.base import Setup
 from replication.algorithms.eant2.algorithm import Eant2
 from replication.algorithms.neat.algorithm import Neat
+from replication.analysis import stats as st
 from replication.studies.eant2_servoing.baselines import jacobian_moves, summarise
 from replication.tasks.servoing import task as servoing
 from replication.trial import STREAM_METHOD, seed_sequence, stream

@@ -4,22 +4,21 @@ or a comment), and the study rules that run code outside a trial carry that code
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import re
 import shutil
 import subprocess
 import sys
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import EXPERIMENTS, ROOT
 
 from replication import config as cfg
 from replication.codehash import code_digest, module_closure
 from replication.studies import STUDIES
-
-from conftest import EXPERIMENTS, ROOT
 
 FINGERPRINTS = ("import json\nfrom replication.config import conditions\nfrom replication.studies import STUDIES\n"
                 "print(json.dumps({f'{s}/{c.name}': [c.task, c.fingerprint] for s in STUDIES "

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from replication.tasks.gathering import task as gathering
 from replication.tasks.base import LinearController
+from replication.tasks.gathering import task as gathering
 from replication.tasks.gathering.env import ENV_ID, GatheringEnv, advance, rollout
 from replication.tasks.gathering.world import BOX_SIZE, ROBOT_RADIUS, Arena, Layout, Worlds
 

@@ -12,18 +12,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import EXPERIMENTS
 
 from replication.algorithms.base import Setup
 from replication.algorithms.neat.algorithm import Neat
 from replication.algorithms.sane import Sane
 from replication.config import condition
 from replication.nets.layered import LayeredPopulation
-from replication.tasks.gathering import task as gathering
 from replication.tasks.base import LinearController
-from replication.workers import PaddedSlice, blocks, map_blocks, take_individuals, workers_from_env
+from replication.tasks.gathering import task as gathering
 from replication.trial import TrialPaths, run_trial
-
-from conftest import EXPERIMENTS
+from replication.workers import PaddedSlice, blocks, map_blocks, take_individuals, workers_from_env
 
 STUDY = EXPERIMENTS / "neat_sane_gathering"
 TASK = {"environment": 1, "arena_size": 8.0, "n_robots": 4}

@@ -167,10 +167,10 @@ def test_pipeline_is_a_batch_controller() -> None:
 
 def _neat_population(n_inputs: int, start: str, generations: int = 3):
     """Compiled NEAT populations of a few generations (study INI), with random fitness."""
+    from conftest import EXPERIMENTS
+
     from replication.algorithms.neat.algorithm import NeatPopulation, load_config
     from replication.nets.neat_compile import compile_population
-
-    from conftest import EXPERIMENTS
 
     config = load_config(EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini",
                          {"DefaultGenome": {"num_inputs": n_inputs, "initial_connection": start}})
@@ -188,8 +188,8 @@ def test_dropping_finished_individuals_changes_no_episode_of_a_deterministic_sch
         name: str, n_inputs: int, start: str) -> None:
     """CartPole drops individuals whose episodes are over (``take``); a scheme without random
     draws gives every episode the same bits as without dropping."""
-    from replication.tasks.classic_control import cartpole
     from replication.inputs import RowInputPipeline, pipeline
+    from replication.tasks.classic_control import cartpole
 
     net = _neat_population(n_inputs, start)
     scheme = make_input_scheme(name, N_OBS, n_inputs, np.random.default_rng(1))

@@ -10,21 +10,19 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
-import pandas as pd
 import pytest
+from conftest import ROOT
 
 from replication import workflow
 from replication.analysis.compare import publish
+from replication.analysis.files import manifest, read_csv, verify_manifest
 from replication.analysis.report import write_report
 from replication.atomic import atomic_write
 from replication.cli import main
 from replication.config import condition
-from replication.analysis.files import manifest, read_csv, verify_manifest
 from replication.integrity import IntegrityError, read_json, sha256_file
 from replication.studies import STUDIES
 from replication.trial import TrialPaths, run_trial
-
-from conftest import ROOT
 
 COND = ("neat_a1", "cartpole_discount", "smoke")
 SEED = 1

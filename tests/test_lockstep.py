@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import ROOT
 
 from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.config import condition
@@ -19,8 +20,6 @@ from replication.nets.concat import concat_controllers
 from replication.nets.neat_compile import compile_population
 from replication.tasks.classic_control import cartpole
 from replication.trial import KILL_ENV, TrialPaths, run_trial
-
-from conftest import ROOT
 
 OUTPUTS = ("log", "champion", "genome")
 SEEDS = [0, 1, 2, 3]

@@ -8,18 +8,16 @@ tolerance. The seven two-sample tests are one family at alpha = 0.01, Bonferroni
 chance on unchanged code.
 """
 
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import EXPERIMENTS, ROOT, trial_digest
 from scipy import stats
 
 from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.config import condition
 from replication.trial import TrialPaths, run_trial
-
-from conftest import EXPERIMENTS, ROOT, trial_digest
 
 REFERENCE = ROOT / "paper" / "neat_a1" / "tables" / "cartpole_trials.csv"
 ALPHA = 0.01 / 7  # family-wise 0.01 over the seven two-sample tests below

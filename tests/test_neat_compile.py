@@ -5,11 +5,10 @@ import random
 import neat
 import numpy as np
 import pytest
+from conftest import EXPERIMENTS
 
 from replication.algorithms.neat.algorithm import load_config
 from replication.nets.neat_compile import compile_population
-
-from conftest import EXPERIMENTS
 
 
 def _mutated_population(ini, n_genomes: int, n_mutations: int, seed: int):

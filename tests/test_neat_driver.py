@@ -8,8 +8,13 @@ import neat
 import numpy as np
 import pytest
 
-from replication.algorithms.neat.algorithm import (ConfigError, NeatPopulation, SpawnFixReproduction, load_config,
-                                         validate_ini)
+from replication.algorithms.neat.algorithm import (
+    ConfigError,
+    NeatPopulation,
+    SpawnFixReproduction,
+    load_config,
+    validate_ini,
+)
 
 
 def _write(tmp_path, text, name="bad.ini"):

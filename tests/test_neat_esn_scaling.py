@@ -12,19 +12,17 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import trial_digest
 
 from replication.analysis import stats as st
 from replication.config import condition
 from replication.studies.neat_esn_scaling.analysis import at_common_cap
 from replication.studies.neat_esn_scaling.claims import _margin
 from replication.trial import TrialPaths, run_trial
-
-from conftest import trial_digest
 
 STUDY = "neat_esn_scaling"
 
@@ -135,8 +133,14 @@ def test_esn_reduction_is_slower_than_four_inputs(trials):
 def _first_generation_fitness(name: str, seed: int, max_steps: int) -> np.ndarray:
     """Fitness of every genome of generation 0 of a trial, evaluated as ``run_trial`` does."""
     from replication.algorithms.neat.algorithm import Neat
-    from replication.trial import (STREAM_EVAL, STREAM_METHOD, make_evaluator, make_setup,
-                                   seed_sequence, stream)
+    from replication.trial import (
+        STREAM_EVAL,
+        STREAM_METHOD,
+        make_evaluator,
+        make_setup,
+        seed_sequence,
+        stream,
+    )
 
     cond = dataclasses.replace(condition(STUDY, name, "smoke"), max_steps=max_steps)
     root = seed_sequence(cond.study, cond.name, seed)
@@ -157,8 +161,8 @@ def test_bipedal_random_inputs_make_worse_best_walkers():
 def test_generation_cost_grows_with_inputs():
     """generation_times: one step of inputs + network costs more at 500 than at 4 inputs."""
     from replication.algorithms.neat.algorithm import NeatPopulation, load_config
-    from replication.nets.neat_compile import compile_population
     from replication.inputs import make_input_scheme
+    from replication.nets.neat_compile import compile_population
 
     cond = condition(STUDY, "random_500_unc", "smoke")
     ini = cond.base_dir / cond.method_params["ini"]

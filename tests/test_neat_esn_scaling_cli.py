@@ -9,7 +9,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import EXPERIMENTS
 
 STUDY = "neat_esn_scaling"

@@ -6,15 +6,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
+from conftest import EXPERIMENTS
 from neat_reference import FIELDS, compile_ref, concat_ref, forward_ref, simulate_ref
+
 from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.nets.concat import concat_controllers
 from replication.nets.neat_compile import compile_population
 from replication.nets.neat_plan import CompileCache
 from replication.tasks.classic_control import cartpole
-
-from conftest import EXPERIMENTS
 
 SCALING_INI = EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini"
 

@@ -12,14 +12,13 @@ import pickle
 import neat
 import numpy as np
 import pytest
+from conftest import EXPERIMENTS
 
-from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.algorithms.neat import fast_species as neat_fast_species
+from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.algorithms.neat.config import SpawnFixReproduction
 from replication.algorithms.neat.fast import FastReproduction
 from replication.algorithms.neat.fast_species import FastSpeciesSet
-
-from conftest import EXPERIMENTS
 
 SCALING_INI = EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini"
 

@@ -48,7 +48,7 @@ TRIALS = {
 class _Linear(LinearController):
     """A linear controller that can drop rows (so CartPole compacts it)."""
 
-    def take(self, rows: np.ndarray) -> "_Linear":
+    def take(self, rows: np.ndarray) -> _Linear:
         return _Linear(self.weights[rows], self.bias[rows])
 
 
@@ -67,7 +67,7 @@ class Spoiled:
             out[row] = value
         return out
 
-    def take(self, rows: np.ndarray) -> "Spoiled":
+    def take(self, rows: np.ndarray) -> Spoiled:
         new = {i: self.bad[r] for i, r in enumerate(rows.tolist()) if r in self.bad}
         return Spoiled(self.base.take(rows), new)
 
@@ -139,14 +139,14 @@ class Fixed(Algorithm):
     params_schema = {"type": "object"}
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Fixed":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Fixed:
         algo = cls()
         algo.generation, algo.best = 0, (-np.inf, 0)
         algo.weights = rng.normal(0.0, 0.3, (P, setup.n_outputs, setup.n_inputs))
         return algo
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Fixed":
+    def from_state(cls, setup: Setup, state: dict) -> Fixed:
         algo = cls()
         algo.__dict__.update(state)
         return algo

@@ -14,14 +14,13 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pytest
+from conftest import EXPERIMENTS, ROOT
 
 from replication import config as cfg
 from replication import trial
 from replication.algorithms import METHODS, get_method
 from replication.codehash import code_digest, module_closure, module_file
 from replication.tasks import TASKS, get_task
-
-from conftest import EXPERIMENTS, ROOT
 
 
 @pytest.mark.parametrize("name", sorted(TASKS))

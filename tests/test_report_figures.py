@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 
 from replication.analysis import figures
-from replication.config import StudyConfigError, condition
 from replication.analysis.report import claims_table, markdown, original_values
+from replication.config import StudyConfigError, condition
 from replication.workflow import run_chunk
 
 

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from replication.nets import ctrnn
-from replication.tasks.robot_ball import task as rb
-from replication.tasks.robot_ball import physics as ph
 from replication.tasks.base import LinearController
+from replication.tasks.robot_ball import physics as ph
+from replication.tasks.robot_ball import task as rb
 
 
 def test_motor_torque_hand_computed():

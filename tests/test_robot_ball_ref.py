@@ -4,9 +4,9 @@ import numpy as np
 from scipy import stats
 
 from replication.nets import ctrnn
-from replication.tasks.robot_ball import task as rb
-from replication.tasks.robot_ball import physics as ph
 from replication.references import robot_ball_pymunk as ref
+from replication.tasks.robot_ball import physics as ph
+from replication.tasks.robot_ball import task as rb
 
 W = ph.World(ir_noise=0.0)  # noise off: both simulators see the same inputs
 LAY = ctrnn.layout("ctrnn", 5, 2, 2)

@@ -8,15 +8,26 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import pandas as pd
-
-from replication.studies.eant2_servoing.baselines import (baselines_frame, best_translation,
-                                            jacobian_moves, pose_after, summarise)
-from replication.tasks.servoing import task as servoing
+from replication.studies.eant2_servoing.baselines import (
+    baselines_frame,
+    best_translation,
+    jacobian_moves,
+    pose_after,
+    summarise,
+)
 from replication.tasks.base import LinearController
+from replication.tasks.servoing import task as servoing
 from replication.tasks.servoing.arm import Arm, pose_to_world
-from replication.tasks.servoing.data import (DATA_DIR, TEST_SEED, TRAIN_SEED, TaskSet,
-                                             interaction_matrix, on_sensor, project, sample_tasks)
+from replication.tasks.servoing.data import (
+    DATA_DIR,
+    TEST_SEED,
+    TRAIN_SEED,
+    TaskSet,
+    interaction_matrix,
+    on_sensor,
+    project,
+    sample_tasks,
+)
 
 TRAIN = servoing.task_set("train")
 

@@ -15,11 +15,10 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import EXPERIMENTS, ROOT
 
 from replication.analysis.report import original_numbers_table, original_values
 from replication.studies import PARTS, STUDIES, Study, get_study
-
-from conftest import EXPERIMENTS, ROOT
 
 PACKAGE = ROOT / "replication"
 

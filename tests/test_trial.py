@@ -8,14 +8,11 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
+from conftest import ROOT
 
 from replication.config import condition
-from replication.trial import (CHECKPOINT_ENV, TrialPaths, checkpoint_seconds, run_trial,
-                              seed_sequence, stream)
-
-from conftest import ROOT
+from replication.trial import CHECKPOINT_ENV, TrialPaths, checkpoint_seconds, run_trial, seed_sequence, stream
 
 OUTPUTS = ("log", "champion", "genome")
 

@@ -22,7 +22,7 @@ METHODS: dict[str, str] = {
 }
 
 
-def get_method(name: str) -> "type[Algorithm]":
+def get_method(name: str) -> type[Algorithm]:
     """The registered method class ``name``; ``ValueError`` naming the known ones otherwise."""
     if name not in METHODS:
         raise ValueError(f"unknown method {name!r}; known: {', '.join(sorted(METHODS))}")

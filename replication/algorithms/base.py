@@ -21,9 +21,10 @@ CMA-ES iterations), and it must say so in its docstring.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar, Mapping
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -67,7 +68,7 @@ class Algorithm(ABC):
 
     generation: int
 
-    @classmethod
+    @classmethod  # noqa: B027  (an optional hook: methods without extra checks inherit it)
     def check(cls, params: Mapping[str, Any], base_dir: Path) -> None:
         """Checks beyond the schema (files, value combinations); raise ``ValueError`` naming the key."""
 
@@ -83,12 +84,12 @@ class Algorithm(ABC):
 
     @classmethod
     @abstractmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Algorithm":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Algorithm:
         """A fresh run whose randomness all comes from ``rng``."""
 
     @classmethod
     @abstractmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Algorithm":
+    def from_state(cls, setup: Setup, state: dict) -> Algorithm:
         """Rebuild from :meth:`state_dict`; the run continues bit for bit."""
 
     @abstractmethod

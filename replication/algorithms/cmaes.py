@@ -19,8 +19,6 @@ from __future__ import annotations
 
 import math
 import pickle
-from pathlib import Path
-from typing import Any, Mapping
 
 import cma
 import numpy as np
@@ -73,7 +71,7 @@ class CmaEs(Algorithm):
                              self.p["output_activation"])
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "CmaEs":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> CmaEs:
         """x0 = zeros (or N(0, 1) weights from ``rng``), step size ``sigma0``."""
         p = {**cls.DEFAULTS, **dict(setup.params)}
         dim = n_params(setup.n_inputs, p["hidden"], setup.n_outputs)
@@ -85,7 +83,7 @@ class CmaEs(Algorithm):
         return cls(setup, cma.CMAEvolutionStrategy(x0, p["sigma0"], opts))
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "CmaEs":
+    def from_state(cls, setup: Setup, state: dict) -> CmaEs:
         """The pickled ES (its sampler's Generator included) continues bit for bit."""
         return cls(setup, pickle.loads(state["es"]), state["generation"], state["best"])
 

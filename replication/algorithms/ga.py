@@ -19,7 +19,8 @@ One generation = one ask/tell round: ``ask`` returns the population as a batched
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -67,7 +68,7 @@ class Ga(Algorithm):
         self.lower, self.upper = self.layout.lower, self.layout.upper
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Ga":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Ga:
         self = cls.__new__(cls)
         self._configure(setup)
         self.rng = rng
@@ -77,7 +78,7 @@ class Ga(Algorithm):
         return self
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Ga":
+    def from_state(cls, setup: Setup, state: dict) -> Ga:
         self = cls.__new__(cls)
         self._configure(setup)
         self.rng = ctrnn.generator_from(state["rng"])

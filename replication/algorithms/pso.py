@@ -19,7 +19,8 @@ runs. Initial positions uniform in the bounds, velocities zero.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -79,7 +80,7 @@ class Pso(Algorithm):
         return self.w_start - (self.w_start - self.w_end) * frac
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Pso":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Pso:
         self = cls.__new__(cls)
         self._configure(setup)
         self.rng = rng
@@ -90,7 +91,7 @@ class Pso(Algorithm):
         return self
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Pso":
+    def from_state(cls, setup: Setup, state: dict) -> Pso:
         self = cls.__new__(cls)
         self._configure(setup)
         self.rng = ctrnn.generator_from(state["rng"])

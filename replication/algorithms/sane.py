@@ -24,8 +24,9 @@ them, with the study's code where the text is silent (study README):
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -106,7 +107,7 @@ class Sane(Algorithm):
         cls.params(params)
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Sane":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Sane:
         """Random neurons (unique labels, weights U(-1, 1)) and blueprints (distinct pointers)."""
         p = cls.params(setup.params, setup.n_inputs + setup.n_outputs)
         n_io = setup.n_inputs + setup.n_outputs
@@ -117,7 +118,7 @@ class Sane(Algorithm):
                            "generation": 0, "best": None})
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Sane":
+    def from_state(cls, setup: Setup, state: dict) -> Sane:
         return cls(setup, {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in state.items()})
 
     def state_dict(self) -> dict:

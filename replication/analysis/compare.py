@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from replication.atomic import atomic_write, replace_dir
 from replication.analysis.files import read_csv
+from replication.atomic import atomic_write, replace_dir
 from replication.integrity import IntegrityError, read_json
 from replication.studies import STUDIES, get_study
 from replication.versions import changes, describe, study_packages
@@ -82,7 +82,7 @@ def _png_difference(a: Path, b: Path) -> str:
 
 def _text_difference(a: Path, b: Path, skip_prefixes: tuple[str, ...]) -> str:
     la, lb = a.read_text().splitlines(), b.read_text().splitlines()
-    keep = lambda lines: [l for l in lines if not l.startswith(skip_prefixes)]  # noqa: E731
+    keep = lambda lines: [line for line in lines if not line.startswith(skip_prefixes)]
     ka, kb = keep(la), keep(lb)
     if ka == kb:
         return "same apart from timing rows"

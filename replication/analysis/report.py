@@ -12,15 +12,15 @@ import json
 import platform
 import re
 import subprocess
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 import pandas as pd
 
-from replication.paths import EXPERIMENTS, ROOT
-from replication.atomic import atomic_write
 from replication.analysis.files import read_csv
+from replication.atomic import atomic_write
+from replication.paths import EXPERIMENTS, ROOT
 from replication.versions import installed
 
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",

@@ -15,8 +15,8 @@ terms in the same order.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, replace
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -78,7 +78,7 @@ class StackedPopulation:
         """Raw outputs (``BatchController`` protocol); row i's do not depend on the others."""
         return self.net.forward(obs)
 
-    def take(self, rows: np.ndarray) -> "StackedRows":
+    def take(self, rows: np.ndarray) -> StackedRows:
         """The rows ``rows`` only (ascending), their outputs unchanged."""
         rows = np.asarray(rows)
         return StackedRows(self.net, rows, {e: plan.take(rows) for e, plan
@@ -110,7 +110,7 @@ class StackedRows:
             self.plans[n_ep] = take_compiled(self.net, self.rows)._plan(n_ep)
         return self.plans[n_ep].forward(obs)
 
-    def take(self, rows: np.ndarray) -> "StackedRows":
+    def take(self, rows: np.ndarray) -> StackedRows:
         """The rows ``rows`` (ascending) of these."""
         rows = np.asarray(rows)
         return StackedRows(self.net, self.rows[rows],

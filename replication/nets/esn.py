@@ -118,7 +118,7 @@ class EchoStateNetwork:
         else:
             self.state = np.array(np.broadcast_to(np.asarray(initial_state, float), full))
 
-    def take(self, rows: np.ndarray) -> "EchoStateNetwork":
+    def take(self, rows: np.ndarray) -> EchoStateNetwork:
         """The same reservoir with the states of batch rows ``rows`` (axis 0) only (a copy)."""
         new = copy.copy(self)
         new.state = None if self.state is None else self.state[rows]

@@ -42,7 +42,7 @@ class Genome:
     def __len__(self) -> int:
         return len(self.kind)
 
-    def copy(self) -> "Genome":
+    def copy(self) -> Genome:
         return Genome(list(self.kind), list(self.ref), list(self.arity), list(self.weight),
                       list(self.age), self.next_id)
 
@@ -52,7 +52,7 @@ class Genome:
                 "next_id": self.next_id}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Genome":
+    def from_dict(cls, d: dict) -> Genome:
         return cls(list(d["kind"]), list(d["ref"]), list(d["arity"]),
                    [float(w) for w in d["weight"]], list(d["age"]), int(d["next_id"]))
 

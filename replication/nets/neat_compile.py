@@ -18,9 +18,9 @@ node value ``act(bias + response * sum(w * x))`` with neat-python's own activati
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from itertools import chain
-from typing import Callable, Sequence
 
 import numpy as np
 

@@ -13,7 +13,7 @@ pin) order), then ``from_inputs + (the source slots' terms in ascending slot ord
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -88,7 +88,7 @@ class FlatPlan:
             src = self._in_src[pins_first] = src
         return src
 
-    def take(self, rows: np.ndarray) -> "FlatPlan":
+    def take(self, rows: np.ndarray) -> FlatPlan:
         """The plan of genomes ``rows`` only (ascending, unique), derived from this one: every
         kept row keeps its terms in the same order, so its outputs are the same bits."""
         keep_g = np.zeros(self.n_pop, dtype=bool)

@@ -13,9 +13,10 @@ genome's plan is usually a cache lookup plus reading its node and connection val
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from itertools import islice
-from typing import Callable, NamedTuple, Sequence
+from typing import NamedTuple
 
 
 def layers(inputs: set, outputs: list, connections: list) -> tuple[list[set], set]:

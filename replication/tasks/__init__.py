@@ -49,7 +49,7 @@ def register_envs() -> None:
             gymnasium.register(id=env_id, entry_point=entry_point)
 
 
-def get_task(name: str) -> "TaskSpec":
+def get_task(name: str) -> TaskSpec:
     """The registered task ``name``; ``ValueError`` naming the known ones otherwise."""
     if name not in TASKS:
         raise ValueError(f"unknown task {name!r}; known: {', '.join(sorted(TASKS))}")

@@ -11,9 +11,9 @@ in every trial), so a trial goes on with finite fitness values and the failures 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 

@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import copy
 import json
-from typing import Any, ClassVar, Mapping
+from collections.abc import Mapping
+from typing import Any, ClassVar
 
 import cma
 import numpy as np
@@ -40,8 +41,17 @@ from replication.algorithms.base import Algorithm, GenerationStats, Setup, check
 from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
 from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
 from replication.algorithms.eant2.selection import select
-from replication.nets.linear_genome import (Genome, GenomeBatch, compile_genome, free_mask,
-                                            n_neurons, neuron_key, size, structure_key, validate)
+from replication.nets.linear_genome import (
+    Genome,
+    GenomeBatch,
+    compile_genome,
+    free_mask,
+    n_neurons,
+    neuron_key,
+    size,
+    structure_key,
+    validate,
+)
 
 DEFAULT_MUTATION_WEIGHTS = {"add_connection": 2.0, "remove_connection": 2.0, "add_neuron": 1.0,
                             "add_bias": 1.0}  # the Rust reference implementation's example
@@ -118,7 +128,7 @@ class Eant2(Algorithm):
         self._asked: list | None = None
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Eant2":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Eant2:
         cls.check(setup.params)
         n = {**DEFAULTS, **dict(setup.params)}["population"]
         pending = [minimal_genome(setup.n_inputs, setup.n_outputs, rng).to_dict() for _ in range(n)]
@@ -128,7 +138,7 @@ class Eant2(Algorithm):
         return cls(setup, state)
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Eant2":
+    def from_state(cls, setup: Setup, state: dict) -> Eant2:
         return cls(setup, copy.deepcopy(state))
 
     def state_dict(self) -> dict:
@@ -205,7 +215,7 @@ class Eant2(Algorithm):
             k = int(np.argmax(f))
             if f[k] > run["best_f"]:
                 run["best_f"], run["best_x"] = float(f[k]), X[k].copy()
-            if best_i is None or f[k] > best_f:
+            if best_i is None or f[k] > best_f:  # noqa: F821  (bound with best_i)
                 best_i, best_f, best_w = run["owner"], float(f[k]), X[k]
             if run["es"].stop():  # a finished run keeps its best point only (lighter checkpoints)
                 run["done"], run["es"] = True, None

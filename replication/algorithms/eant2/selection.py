@@ -11,7 +11,7 @@ the result is deterministic.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 
 def select(fitness: Sequence[float], sizes: Sequence[int], structure_keys: Sequence[tuple],

@@ -30,17 +30,17 @@ import contextlib
 import gc
 import random
 import re
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from itertools import count
 from pathlib import Path
-from typing import Any, Iterator, Mapping, Sequence
+from typing import Any
 
 import neat
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.neat.config import (ConfigError, SpawnFixReproduction, load_config,
-                                                validate_ini)
+from replication.algorithms.neat.config import ConfigError, SpawnFixReproduction, load_config, validate_ini
 from replication.nets.neat_compile import CompileCache, CompiledPopulation, compile_population
 
 __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "genome_from_dict",
@@ -154,7 +154,7 @@ class NeatPopulation:
         }
 
     @classmethod
-    def from_state(cls, config: neat.Config, state: dict) -> "NeatPopulation":
+    def from_state(cls, config: neat.Config, state: dict) -> NeatPopulation:
         """Rebuild a driver from :meth:`state_dict` on a config freshly loaded from the INI."""
         obj = cls.__new__(cls)
         obj.config, obj.seed = config, state["seed"]
@@ -272,13 +272,13 @@ class Neat(Algorithm):
         return config
 
     @classmethod
-    def create(cls, setup: Setup, rng: np.random.Generator) -> "Neat":
+    def create(cls, setup: Setup, rng: np.random.Generator) -> Neat:
         """A new population; neat-python's ``random`` is seeded from ``rng``."""
         config = cls._checked_config(setup)
         return cls(setup, NeatPopulation(config, int(rng.integers(2**63))))
 
     @classmethod
-    def from_state(cls, setup: Setup, state: dict) -> "Neat":
+    def from_state(cls, setup: Setup, state: dict) -> Neat:
         """Continue a run on a config rebuilt from the INI (never unpickled, see module doc)."""
         return cls(setup, NeatPopulation.from_state(cls._checked_config(setup), state))
 

@@ -183,7 +183,7 @@ def configure_crossover(child: neat.DefaultGenome, genome1: neat.DefaultGenome,
             if cg2 is not None:
                 warnings.warn(
                     f"Innovation number collision: innovation {innovation_num} assigned to both "
-                    f"{cg1.key} and {cg2.key}. Treating as disjoint genes.", RuntimeWarning)
+                    f"{cg1.key} and {cg2.key}. Treating as disjoint genes.", RuntimeWarning, stacklevel=2)
             new.weight = cg1.weight
             new.enabled = cg1.enabled
         if check:

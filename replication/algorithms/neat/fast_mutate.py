@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import math
 import random
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import neat
 from neat.genes import DefaultConnectionGene, DefaultNodeGene

@@ -34,7 +34,6 @@ from neat.species import Species
 from replication.algorithms.neat.fast import supports
 from replication.algorithms.neat.fast_distance import genome_distance, genome_distances
 
-
 _MIN_GENES = 40  # mean connection genes per genome below which neat-python's loop is faster
 _NONE = np.iinfo(np.int64).min  # no gene id: ids are counters (connections) or node keys >= 0
 
@@ -219,7 +218,7 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
             genomes = [population[gid] for gid in unspeciated]
             new_rep = None
             for d, g in zip(distances_from(rep, genomes), genomes):
-                if new_rep is None or d < best:
+                if new_rep is None or d < best:  # noqa: F821  (bound with new_rep)
                     best, new_rep = d, g
             if new_rep is None:
                 raise ValueError("min() arg is an empty sequence")  # as neat-python's min

@@ -20,8 +20,8 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import figures
-from replication.atomic import atomic_write
 from replication.analysis.report import claims_table, write_table
+from replication.atomic import atomic_write
 from replication.studies.eant2_servoing.claims import all_claims
 
 STUDY = "eant2_servoing"

@@ -23,9 +23,8 @@ import pandas as pd
 from scipy.optimize import least_squares
 
 from replication.atomic import atomic_write
+from replication.tasks.servoing.data import TaskSet, interaction_matrix, load_tasks, project
 from replication.tasks.servoing.task import MOVE_SCALE_MM, PENALTY_MM, task_fitness
-from replication.tasks.servoing.data import (DATA_DIR, TaskSet, interaction_matrix, load_tasks,
-                                             project)
 
 
 def jacobian_moves(tasks: TaskSet, damping: float = 1.0) -> np.ndarray:
@@ -48,7 +47,7 @@ def best_translation(tasks: TaskSet) -> np.ndarray:
     out = np.empty_like(tasks.start)
     for i, (s, g) in enumerate(zip(tasks.start, tasks.goal)):
         target = project(g)
-        res = least_squares(lambda m: project(pose_after(s, m)) - target, np.zeros(3),
+        res = least_squares(lambda m: project(pose_after(s, m)) - target, np.zeros(3),  # noqa: B023
                             xtol=1e-12, ftol=1e-12, gtol=1e-12)
         out[i] = res.x
     return out

@@ -19,8 +19,8 @@ import numpy as np
 from replication.algorithms.base import Setup
 from replication.algorithms.eant2.algorithm import Eant2
 from replication.algorithms.eant2.mutation import minimal_genome, mutate
-from replication.studies.eant2_servoing.baselines import pose_after
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
+from replication.studies.eant2_servoing.baselines import pose_after
 from replication.tasks.servoing import task as servoing
 from replication.tasks.servoing.data import project
 
@@ -64,9 +64,9 @@ def run(quick: bool = False) -> dict[str, float]:
         g = genome_of_size(target)
         net = GenomeBatch([(compile_genome(g, 10), np.array([g.weight]))])
         out[f"network_{size(g)}genes_1023_tasks_ms"] = _median_ms(
-            lambda: servoing.evaluate(net, None, 1), reps)
+            lambda: servoing.evaluate(net, None, 1), reps)  # noqa: B023  (called here)
         out[f"network_{size(g)}genes_plain_loop_ms"] = _median_ms(
-            lambda: plain_fitness(g, tasks), 1 if quick else 3)
+            lambda: plain_fitness(g, tasks), 1 if quick else 3)  # noqa: B023  (called here)
     k41 = next(k for k in out if k.startswith("network_4") and k.endswith("_1023_tasks_ms"))
     out["network_1023_tasks_ms"] = out[k41]  # the text's generation-5 size (41 genes)
     out["plain_loop_1023_tasks_ms"] = out[k41.replace("_1023_tasks_ms", "_plain_loop_ms")]

@@ -16,8 +16,8 @@ import pandas as pd
 
 from replication.analysis import figures
 from replication.analysis import stats as st
-from replication.atomic import atomic_write
 from replication.analysis.report import claim_row, claims_table, original_table, original_text, write_table
+from replication.atomic import atomic_write
 
 STUDY = "ga_pso_robot_ball"
 

@@ -16,8 +16,8 @@ import time
 import numpy as np
 
 from replication.nets import ctrnn
-from replication.tasks.robot_ball import physics as ph
 from replication.references import robot_ball_pymunk as ref
+from replication.tasks.robot_ball import physics as ph
 
 # paper scale: (Table 7.1 24 cells + Table 7.2 36 cells) x 10 runs + Fig 7.3 10 conditions x 50 runs
 PAPER_RUNS = (24 + 36) * 10 + 10 * 50

@@ -104,7 +104,7 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
                     max(means.get(-2, np.nan), means.get(-1, np.nan)))
     verdict = ("replicated" if bt.pvalue >= 0.05 and order_ok else
                "partly" if (bt.pvalue >= 0.05 or order_ok) else "not replicated")
-    detail = (f"mean input weights: " + ", ".join(f"{INPUT_NAMES[k]} {means.get(k, np.nan):.2f}" for k in (-4, -3, -2, -1))
+    detail = ("mean input weights: " + ", ".join(f"{INPUT_NAMES[k]} {means.get(k, np.nan):.2f}" for k in (-4, -3, -2, -1))
               + f"; pole inputs above cart inputs: {order_ok}; share of winners using cart position "
               f"{used}/{n} vs {src_used}/{src_n} (binomial test p={bt.pvalue:.3g})")
     src_w = ", ".join(str(source("cartpole_plain_weights", f"weight_{k}")) for k in

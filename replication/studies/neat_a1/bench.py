@@ -33,6 +33,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from replication.config import EXPERIMENTS
 
@@ -163,7 +164,7 @@ def _time_job(n_seeds: int) -> dict:
     from replication.lockstep import run_trials
 
     cond = condition("neat_a1", "cartpole_plain", "quick")
-    cond.fingerprint  # imports the condition's modules and digests their code: not the job's
+    _ = cond.fingerprint  # imports the condition's modules and digests their code: not the job's
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         done = run_trials(cond, list(range(n_seeds)), Path(tmp), log=lambda m: None)
@@ -198,11 +199,9 @@ def run(quick: bool = False) -> dict:
     return res
 
 
-def batched_vs_serial(seeds: list[int], max_generations: int = 1000) -> "pd.DataFrame":
+def batched_vs_serial(seeds: list[int], max_generations: int = 1000) -> pd.DataFrame:
     """Generations to solve CartPole (plain) per seed: the batched trial and the serial loop."""
     import tempfile
-
-    import pandas as pd
 
     from replication.config import condition
     from replication.trial import run_trial

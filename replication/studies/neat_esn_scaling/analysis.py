@@ -16,8 +16,8 @@ import pandas as pd
 
 from replication.analysis import figures
 from replication.analysis import stats as st
-from replication.config import EXPERIMENTS, read_study
 from replication.analysis.report import claims_table, original_number, write_table
+from replication.config import read_study
 
 STUDY = "neat_esn_scaling"
 N_OBS = {"cartpole": 4, "bipedal": 24}
@@ -172,7 +172,7 @@ def _scheme_frame(runs: pd.DataFrame, scheme: str) -> pd.DataFrame:
                           key=lambda s: s.map(order) if s.name == "initial_connection" else s)
 
 
-def generations_figure(df: pd.DataFrame, group: str, title: str) -> "figures.plt.Figure":
+def generations_figure(df: pd.DataFrame, group: str, title: str) -> figures.plt.Figure:
     """Generations to solve vs inputs: median and IQR over runs, every run as a point (open =
     censored at the cap), and the number of censored runs written beside each cell."""
     fig = figures.curves(df, "n_inputs", "generations", group, title=title, log=True,
@@ -181,7 +181,7 @@ def generations_figure(df: pd.DataFrame, group: str, title: str) -> "figures.plt
     ax.set_xscale("log")
     ax.set_xticks(INPUT_COUNTS, [str(n) for n in INPUT_COUNTS])
     jitter = np.random.default_rng(0)
-    for i, (name, part) in enumerate(df.groupby(group, sort=False)):
+    for i, (_, part) in enumerate(df.groupby(group, sort=False)):
         color = figures.COLORS[i % 10]
         x = part.n_inputs.to_numpy(float) * np.exp(jitter.uniform(-0.08, 0.08, len(part)))
         cens = part.censored.to_numpy(bool)

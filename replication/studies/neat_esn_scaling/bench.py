@@ -31,9 +31,9 @@ def run(quick: bool = False) -> dict:
 
     from replication.algorithms.neat.algorithm import NeatPopulation, load_config
     from replication.algorithms.neat.config import SpawnFixReproduction
+    from replication.inputs import make_input_scheme
     from replication.nets.neat_compile import compile_population
     from replication.tasks.classic_control import cartpole
-    from replication.inputs import make_input_scheme
 
     ini = EXPERIMENTS / STUDY / "neat-cartpole.ini"
     steps, reps = (50, 1) if quick else (500, 3)

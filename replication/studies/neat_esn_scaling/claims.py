@@ -19,9 +19,16 @@ from scipy import stats as sps
 
 from replication.analysis import stats as st
 from replication.analysis.report import claim_row, original_number, original_text
-from replication.studies.neat_esn_scaling.analysis import (IC_ORDER, INPUT_COUNTS, STUDY, at_common_cap,
-                                                           cell, reservoir_counts, text_seconds,
-                                                           timing_cell)
+from replication.studies.neat_esn_scaling.analysis import (
+    IC_ORDER,
+    INPUT_COUNTS,
+    STUDY,
+    at_common_cap,
+    cell,
+    reservoir_counts,
+    text_seconds,
+    timing_cell,
+)
 
 #: equivalence margin of "comparable to 4 inputs": half the 4-input median, at least 1 generation
 REL_MARGIN, MIN_MARGIN = 0.5, 1.0

@@ -18,8 +18,8 @@ import pandas as pd
 
 from replication.analysis import figures
 from replication.analysis.report import claims_table, write_table
-from replication.studies.neat_sane_gathering.claims import all_claims
 from replication.atomic import atomic_write
+from replication.studies.neat_sane_gathering.claims import all_claims
 
 STUDY = "neat_sane_gathering"
 METHODS = ("neat", "sane")

@@ -14,16 +14,17 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 
 from replication.algorithms.base import Setup
 from replication.algorithms.sane import Sane
 from replication.nets.layered import LayeredPopulation
-from replication.tasks.gathering import env as gathering_env, task as gathering
+from replication.tasks.gathering import env as gathering_env
+from replication.tasks.gathering import task as gathering
 from replication.workers import ENV_VAR
 
 PAPER_WORLD_STEPS = 6 * 20 * 250 * 100 * 5 * 10_000

@@ -23,7 +23,7 @@ each step it lasts, with |x| < 2 X_THRESHOLD). A finite output, however large, i
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

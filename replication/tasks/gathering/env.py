@@ -16,7 +16,7 @@ infinite, stops and scores the worst value a layout allows, ``-100 * |V_trash| /
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import gymnasium
 import numpy as np

@@ -29,8 +29,14 @@ from replication.protocols import BatchController
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 from replication.tasks.gathering.env import ENV_ID, rollout, worst_score
 from replication.tasks.gathering.sensors import N_OBS
-from replication.tasks.gathering.world import (ENVIRONMENTS, Arena, Layout, box_values, object_list,
-                                               random_layout)
+from replication.tasks.gathering.world import (
+    ENVIRONMENTS,
+    Arena,
+    Layout,
+    box_values,
+    object_list,
+    random_layout,
+)
 from replication.workers import blocks, map_blocks, take_individuals, workers_from_env
 
 N_OUT = 2

@@ -31,9 +31,8 @@ large, is clipped to [-1, 1] as always.
 
 from __future__ import annotations
 
-from typing import Callable
-
 import math
+from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np

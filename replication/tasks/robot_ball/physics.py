@@ -13,7 +13,7 @@ Every function works on arrays of ``W`` independent worlds (robot arrays ``(W,)`
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -74,7 +74,7 @@ class World:
         return _ray_angles(self.ir_rays, self.ir_angle)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _ray_angles(n: int, gamma: float) -> np.ndarray:
     if n == 1:
         out = np.zeros(1)
@@ -84,7 +84,7 @@ def _ray_angles(n: int, gamma: float) -> np.ndarray:
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.triu_indices(n, 1)
 
@@ -189,7 +189,7 @@ def ir_from_distances(dist: np.ndarray, w: World, axis: int = -1) -> np.ndarray:
     return ri.mean(axis=axis)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _ray_cos_sin(kappa: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
     """cos and sin of the rays' offsets, (rays, 1)."""
     k = np.array(kappa)[:, None]
@@ -296,7 +296,7 @@ def balls_step(b: dict[str, np.ndarray], w: World) -> None:
                 _bounce(x, y, vx, vy, wi[None], ii[pi][None], jj[pi][None])
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pair_matrix(n: int) -> np.ndarray:
     """(B, pairs) with +1 at j and -1 at i per pair i < j (``_pairs`` order)."""
     ii, jj = _pairs(n)

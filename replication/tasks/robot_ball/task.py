@@ -21,9 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from replication.tasks.robot_ball import physics as ph
 from replication.protocols import BatchController, EpisodeResettable
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
+from replication.tasks.robot_ball import physics as ph
 from replication.tasks.robot_ball.env import ENV_ID
 
 N_OBS, N_OUT = 2, 2

@@ -148,7 +148,7 @@ class TaskSet:
     obs: np.ndarray  # (E, 10)
 
     @classmethod
-    def from_arrays(cls, start: np.ndarray, teach: np.ndarray, teach_index: np.ndarray) -> "TaskSet":
+    def from_arrays(cls, start: np.ndarray, teach: np.ndarray, teach_index: np.ndarray) -> TaskSet:
         goal = np.asarray(teach, float)[np.asarray(teach_index)]
         start = np.asarray(start, float)
         if start.ndim != 2 or start.shape[1] != 3 or goal.shape != start.shape:

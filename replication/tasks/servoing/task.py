@@ -35,9 +35,20 @@ from gymnasium import spaces
 
 from replication.protocols import BatchController
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
-from replication.tasks.servoing.data import (FOCAL_MM, MIN_DEPTH_MM, SENSOR_MM, SIDE_MM,
-                                             SPLITS, TaskSet, check_task_file, diagonals,
-                                             load_tasks, on_sensor, project, task_file)
+from replication.tasks.servoing.data import (
+    FOCAL_MM,
+    MIN_DEPTH_MM,
+    SENSOR_MM,
+    SIDE_MM,
+    SPLITS,
+    TaskSet,
+    check_task_file,
+    diagonals,
+    load_tasks,
+    on_sensor,
+    project,
+    task_file,
+)
 
 N_OBS = 10
 N_OUT = 3
