@@ -20,7 +20,7 @@ CONDS = {"eant2": -0.15, "eant2_long": -0.14, "neat_sparse_30": -0.30, "neat_spa
 def _results(runs: int, tmp_path, long_only: bool = False):
     """Synthetic results; ``long_only``: the ``eant2`` runs stay in generation 0 (the quick
     scale) and only the long run completes generations and has a populations file."""
-    from replication.settings import write_settings
+    from replication.studies import write_settings
 
     write_settings("eant2_servoing", tmp_path / "settings")  # the rule `settings` does this
     rng = np.random.default_rng(0)

@@ -37,7 +37,7 @@ def _results(n_runs: int, gap: float, seed: int = 0, gens: int = 6) -> dict:
 
 
 def test_analysis_writes_every_claim_figure_and_table(tmp_path):
-    from replication.settings import write_settings
+    from replication.studies import write_settings
 
     write_settings("neat_sane_gathering", tmp_path / "settings")  # the rule `settings` does this
     ana.analyse(_results(10, gap=25.0), "smoke", tmp_path, tmp_path)
