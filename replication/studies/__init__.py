@@ -10,7 +10,9 @@ assumption), and the package ``replication/studies/<name>/`` holds its code:
 ``analysis.py``
     ``analyse(results, scale, paper, results_dir) -> None``: tables, figures and
     ``claims.csv`` from the tidy results of every condition (``results[name] = (trials,
-    logs)``). It reads tables only: it imports no task, method or network module.
+    logs)``). It reads tables only: it imports no task, method or network module. The
+    source's values it tests against come from ``experiments/<name>/original*.csv``
+    (``replication.analysis.report.original_number`` and friends), never from literals.
 ``claims.py`` (optional)
     the claim verdicts, where the analysis splits them out.
 ``settings.py`` (optional)
