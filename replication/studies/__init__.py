@@ -73,7 +73,10 @@ class Study:
         return f"{__name__}.{self.name}.{part}"
 
     def has(self, part: str) -> bool:
-        """Whether the study has the (optional) part."""
+        """Whether the study has the (optional) part; a study without a package (an ad-hoc
+        study of the tests) has none."""
+        if importlib.util.find_spec(f"{__name__}.{self.name}") is None:
+            return False
         return importlib.util.find_spec(self.module_name(part)) is not None
 
     def part(self, part: str) -> ModuleType:
