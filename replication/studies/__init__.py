@@ -10,7 +10,9 @@ assumption), and the package ``replication/studies/<name>/`` holds its code:
 ``analysis.py``
     ``analyse(results, scale, paper, results_dir) -> None``: tables, figures and
     ``claims.csv`` from the tidy results of every condition (``results[name] = (trials,
-    logs)``). It reads tables only: it imports no task, method or network module.
+    logs)``). It reads tables only: it imports no task, method or network module. The
+    source's values it tests against come from ``experiments/<name>/original*.csv``
+    (``replication.analysis.report.original_number`` and friends), never from literals.
 ``claims.py`` (optional)
     the claim verdicts, where the analysis splits them out.
 ``settings.py`` (optional)
@@ -71,11 +73,11 @@ class Study:
         return f"{__name__}.{self.name}.{part}"
 
     def has(self, part: str) -> bool:
-        """Whether the study has the (optional) part (a study without a package has none)."""
-        try:
-            return importlib.util.find_spec(self.module_name(part)) is not None
-        except ModuleNotFoundError:
+        """Whether the study has the (optional) part; a study without a package (an ad-hoc
+        study of the tests) has none."""
+        if importlib.util.find_spec(f"{__name__}.{self.name}") is None:
             return False
+        return importlib.util.find_spec(self.module_name(part)) is not None
 
     def part(self, part: str) -> ModuleType:
         """The imported module of ``part``."""
