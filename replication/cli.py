@@ -97,6 +97,21 @@ def _budgets(args: argparse.Namespace) -> None:
     atomic_write(readme, readme.read_text().replace(old, table))
 
 
+def _summary(args: argparse.Namespace) -> None:
+    from replication.analysis.report import SUMMARY_BEGIN, readme_summary_block, summary_block
+    from replication.atomic import atomic_write
+
+    block = summary_block(Path(args.paper))
+    if not args.write:
+        print(block)
+        return
+    readme = Path(args.readme)
+    old = readme_summary_block(readme)
+    if old is None:
+        raise ValueError(f"{readme}: no '{SUMMARY_BEGIN}' block to update")
+    atomic_write(readme, readme.read_text().replace(old, block))
+
+
 def _settings(args: argparse.Namespace) -> None:
     from replication.studies import write_settings
 
@@ -155,6 +170,11 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("study")
     g.add_argument("--write", action="store_true", help="update the table in the study README")
     g.set_defaults(func=_budgets)
+    m = sub.add_parser("summary", help="the summary table of a report folder (as kept in README.md)")
+    m.add_argument("--paper", default="paper", help="report folder (default: the committed paper/)")
+    m.add_argument("--readme", default="README.md", help="README whose summary block --write updates")
+    m.add_argument("--write", action="store_true", help="update the summary block in the README")
+    m.set_defaults(func=_summary)
     s = sub.add_parser("test-scores",
                        help="eant2_servoing: score every network of a condition's EANT2 runs on the test tasks")
     s.add_argument("folder", help="results/eant2_servoing/<scale>/<condition>")

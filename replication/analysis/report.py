@@ -3,7 +3,14 @@
 Each study's analysis writes ``paper/<study>/claims.csv``: one row per row of the study's
 ``original.csv`` (the source's reported values), with the replicated value, its 95% CI and n,
 the test, its p-value and effect size (A12 where two samples are compared) and the verdict.
-``write_report`` refuses to write a report in which a source row has no verdict.
+``write_report`` refuses to write a report in which a source row has no verdict. The report
+opens with a summary table (one row per study, generated from the claims; the README holds the
+same table, filled by ``python -m replication summary --write``). Beside every claim that is
+*not testable at this scale* it names the smallest scale that would test it and its cost, from
+``experiments/<study>/scales.csv`` (``claim_id, scale, core_hours, basis``; the row ``*``
+stands for every other claim: the scale at which the study's claims are testable). The figures'
+labels in Snakemake's HTML report (``figure_labels``) come from ``experiments/<study>/figures.csv``
+(``figure, source_figure, claim_id, what``) and the verdicts of ``claims.csv``.
 """
 
 from __future__ import annotations
@@ -12,15 +19,21 @@ import json
 import platform
 import subprocess
 from pathlib import Path
-from typing import Iterable
+from typing import Callable, Iterable
 
 import numpy as np
 import pandas as pd
 
-from replication.config import EXPERIMENTS, ROOT
+from replication.config import EXPERIMENTS, ROOT, SCALES
 from replication.atomic import atomic_write
 from replication.versions import installed
 
+VERDICTS = ("replicated", "partly", "not replicated", "not testable at this scale")
+NOT_TESTABLE = VERDICTS[-1]
+SCALES_COLUMNS = ["claim_id", "scale", "core_hours", "basis"]
+FIGURES_COLUMNS = ["figure", "source_figure", "claim_id", "what"]
+SUMMARY_BEGIN = "<!-- summary: generated from paper/ by `python -m replication summary --write` -->"
+SUMMARY_END = "<!-- /summary -->"
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
                  "effect", "verdict", "detail"]
 
@@ -116,10 +129,130 @@ def provenance(scale: str, results: Path, studies: list[str]) -> dict:
     }
 
 
+def _study_csv(study: str, name: str, columns: list[str]) -> pd.DataFrame:
+    """``experiments/<study>/<name>`` with exactly ``columns``; errors name the file."""
+    path = EXPERIMENTS / study / name
+    df = pd.read_csv(path, keep_default_na=False, dtype=str)
+    if list(df.columns) != columns:
+        raise ValueError(f"{path}: columns {list(df.columns)}, expected {columns}")
+    return df
+
+
+def scale_needs(study: str) -> dict[str, dict]:
+    """Per claim (``*``: every other), the smallest scale that tests it and its cost in core-hours."""
+    path = EXPERIMENTS / study / "scales.csv"
+    needs = {}
+    for row in _study_csv(study, "scales.csv", SCALES_COLUMNS).to_dict("records"):
+        if row["scale"] not in (*SCALES, "none"):
+            raise ValueError(f"{path}: claim {row['claim_id']!r}: scale {row['scale']!r} is none of "
+                             f"{', '.join(SCALES)}, none")
+        if row["scale"] != "none":
+            try:
+                row["core_hours"] = float(row["core_hours"])
+            except ValueError:
+                raise ValueError(f"{path}: claim {row['claim_id']!r}: core_hours {row['core_hours']!r} "
+                                 "is not a number") from None
+        needs[row["claim_id"]] = row
+    if "*" not in needs:
+        raise ValueError(f"{path}: no row '*' (the scale that tests the study's other claims)")
+    return needs
+
+
+def _hours(h: float) -> str:
+    return f"{h:.2g}" if h < 1 else f"{h:,.0f}"
+
+
+def needs_text(study: str, claim_id: str, scale: str, needs: dict[str, dict] | None = None) -> str:
+    """'paper scale, ~50 core-hours (why)' for a claim not testable at ``scale``.
+
+    A claim that ``scales.csv`` says is testable at ``scale`` or below is an error: the file no
+    longer matches the run."""
+    needs = scale_needs(study) if needs is None else needs
+    row = needs.get(claim_id, needs["*"])
+    if row["scale"] == "none":
+        return f"no scale: {row['basis']}"
+    if SCALES.index(row["scale"]) <= SCALES.index(scale):
+        raise ValueError(f"{EXPERIMENTS / study / 'scales.csv'}: claim {claim_id!r} is not testable at "
+                         f"scale {scale}, but the file says {row['scale']!r} tests it")
+    return f"{row['scale']} scale, ~{_hours(row['core_hours'])} core-hours ({row['basis']})"
+
+
+def _ids(claims: pd.DataFrame, verdict: str) -> str:
+    ids = claims.claim_id[claims.verdict == verdict]
+    return ", ".join(f"`{c}`" for c in ids) if len(ids) else "none"
+
+
+def summary_rows(studies: list[str], scale: str, paper: Path) -> pd.DataFrame:
+    """One row per study: the scale, the claims per verdict and a generated headline."""
+    rows = []
+    for study in studies:
+        claims = pd.read_csv(Path(paper) / study / "claims.csv")
+        unknown = sorted(set(claims.verdict) - set(VERDICTS))
+        if unknown:
+            raise ValueError(f"{Path(paper) / study / 'claims.csv'}: verdict {unknown[0]!r} is none of "
+                             f"{', '.join(VERDICTS)}")
+        counts = {v: int((claims.verdict == v).sum()) for v in VERDICTS}
+        headline = f"replicated: {_ids(claims, 'replicated')}; not replicated: {_ids(claims, 'not replicated')}"
+        rows.append({"study": f"`{study}`", "scale": scale, **counts, "headline": headline})
+    return pd.DataFrame(rows)
+
+
+def summary_table(studies: list[str], scale: str, paper: Path) -> str:
+    """The summary table (Markdown) that opens replication.md and sits in the README."""
+    return markdown(summary_rows(studies, scale, paper))
+
+
+def summary_block(paper: Path) -> str:
+    """The README's marked summary block, from a report folder (its PROVENANCE.json and claims)."""
+    prov = json.loads((Path(paper) / "PROVENANCE.json").read_text())
+    table = summary_table(prov["studies"], prov["scale"], paper)
+    return "\n".join([SUMMARY_BEGIN, "", table, SUMMARY_END])
+
+
+def readme_summary_block(readme: Path) -> str | None:
+    """The generated summary block inside a README, or ``None`` if it has none."""
+    text = Path(readme).read_text()
+    if SUMMARY_BEGIN not in text or SUMMARY_END not in text:
+        return None
+    return text[text.index(SUMMARY_BEGIN):text.index(SUMMARY_END) + len(SUMMARY_END)]
+
+
+def figure_rows(study: str) -> dict[str, dict]:
+    """``experiments/<study>/figures.csv`` by figure stem: the source's figure and the claim shown."""
+    path = EXPERIMENTS / study / "figures.csv"
+    rows = {r["figure"]: r for r in _study_csv(study, "figures.csv", FIGURES_COLUMNS).to_dict("records")}
+    known = set(original_values(study).claim_id)
+    for r in rows.values():
+        if r["claim_id"] and r["claim_id"] not in known:
+            raise ValueError(f"{path}: figure {r['figure']!r}: claim_id {r['claim_id']!r} not in original.csv")
+    return rows
+
+
+def figure_label(study: str, claims_csv: Path, figure: str) -> dict[str, str]:
+    """Labels of one figure in Snakemake's report: source figure, claim, its verdict, what it shows."""
+    rows = figure_rows(study)
+    if figure not in rows:
+        raise ValueError(f"{EXPERIMENTS / study / 'figures.csv'}: no row for figure {figure!r}")
+    r = rows[figure]
+    verdict = "no claim (beyond the source)"
+    if r["claim_id"]:
+        claims = pd.read_csv(claims_csv).set_index("claim_id")
+        verdict = str(claims.loc[r["claim_id"], "verdict"])
+    return {"figure": figure, "source figure": r["source_figure"], "claim": r["claim_id"] or "-",
+            "verdict": verdict, "shows": r["what"]}
+
+
+def figure_labels(study: str) -> Callable:
+    """``labels=`` of a study's figures in Snakemake's report, evaluated when the report is built."""
+    def labels(wildcards, output) -> dict[str, str]:
+        return figure_label(study, Path(output.claims), wildcards.name)
+    return labels
+
+
 def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> None:
     """Assemble ``replication.md`` from every study's claims and notes, plus PROVENANCE.json."""
     paper = Path(paper)
-    parts = [f"# Replication report\n\nGenerated by `snakemake` at scale **{scale}** from seeded "
+    parts = ["# Replication report\n", f"Generated by `snakemake` at scale **{scale}** from seeded "
              "trials of this package; every number below comes from `results/` of that run (see "
              "`PROVENANCE.json`). Verdicts: *replicated*, *partly*, *not replicated*, or *not testable at this scale* (too few or too censored runs for the test; the reason is given) (rules in "
              "`replication/analysis/stats.py`); `ci_95` is a bootstrap 95% CI of the replicated value; "
@@ -133,9 +266,20 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
         parts.append(f"## {study}\n")
         if notes.is_file():
             parts.append(notes.read_text().strip() + "\n")
-        parts.append(markdown(claims.drop(columns=["quantity"]).rename(columns={"claim_id": "claim"})))
+        calibration = paper / study / "calibration.md"
+        if calibration.is_file():
+            parts.append(calibration.read_text().strip() + "\n")
+        needs = scale_needs(study)
+        table = claims.drop(columns=["quantity"]).rename(columns={"claim_id": "claim"})
+        table.insert(table.columns.get_loc("verdict") + 1, "testable_at",
+                     [needs_text(study, c, scale, needs) if v == NOT_TESTABLE else ""
+                      for c, v in zip(claims.claim_id, claims.verdict)])
+        parts.append(markdown(table))
         parts.append("Claims as the source states them:\n\n" + "\n".join(
             f"- **{c}**: {q}" for c, q in zip(claims.claim_id, claims.quantity)) + "\n")
-    parts.insert(1, "Verdicts over all claims: " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.items())) + ".\n")
+    parts.insert(2, "Verdicts over all claims: " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.items())) + ".\n")
+    parts.insert(1, "Summary (generated from the claims below; a *not testable* claim's row names "
+                    "the smallest scale that would test it and its cost, column `testable_at`):\n\n"
+                 + summary_table(studies, scale, paper))
     atomic_write(paper / "replication.md", "\n".join(parts))
     atomic_write(paper / "PROVENANCE.json", json.dumps(provenance(scale, results, studies), indent=1) + "\n")
