@@ -48,16 +48,54 @@ conditions:
     task: a1
     budget: a1
     task_params: {alpha: 1.0, omega: 0.5}
+  cartpole_alpha_0_01:
+    description: calibration of the unknown alpha (not a replication; verdicts use cartpole_discount), alpha = 0.01
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
+    task: cartpole
+    budget: cartpole_calibration
+    task_params: {alpha: 0.01}
+  cartpole_alpha_0_03:
+    description: calibration of the unknown alpha (not a replication; verdicts use cartpole_discount), alpha = 0.03
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
+    task: cartpole
+    budget: cartpole_calibration
+    task_params: {alpha: 0.03}
+  cartpole_alpha_0_1:
+    description: calibration of the unknown alpha (not a replication; verdicts use cartpole_discount), alpha = 0.1
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
+    task: cartpole
+    budget: cartpole_calibration
+    task_params: {alpha: 0.1}
+  cartpole_alpha_0_3:
+    description: calibration of the unknown alpha (not a replication; verdicts use cartpole_discount), alpha = 0.3
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
+    task: cartpole
+    budget: cartpole_calibration
+    task_params: {alpha: 0.3}
+  cartpole_alpha_1_0:
+    description: calibration of the unknown alpha (not a replication; verdicts use cartpole_discount), alpha = 1.0
+    method: neat
+    method_params: {ini: neat-cartpole.ini}
+    task: cartpole
+    budget: cartpole_calibration
+    task_params: {alpha: 1.0}
 budgets:
   smoke:
     cartpole: {runs: 4, max_generations: 30, seeds_per_job: 4}
     cartpole_discount: {runs: 4, max_generations: 30, seeds_per_job: 4}
     a1: {runs: 2, max_generations: 2, max_steps: 50, seeds_per_job: 2}
+    cartpole_calibration: {runs: 2, max_generations: 30, seeds_per_job: 2}
   quick:
     cartpole: {runs: 150, max_generations: 1000, seeds_per_job: 50}
     cartpole_discount: {runs: 150, max_generations: 1000, seeds_per_job: 25}
     a1: {runs: 4, max_generations: 8, max_steps: 100, seeds_per_job: 1}
+    cartpole_calibration: {runs: 30, max_generations: 1000, seeds_per_job: 10}
   paper:
     cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}
     cartpole_discount: {runs: 150, max_generations: 2000, seeds_per_job: 5}
     a1: {runs: 10, max_generations: 300, max_steps: 1000, seeds_per_job: 1}
+    cartpole_calibration: {runs: 150, max_generations: 2000, seeds_per_job: 5}

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import re
+
 import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
 from replication.analysis import figures
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row, claims_table, write_table
+from replication.analysis.report import claim_row, claims_table, original_values, write_table
 from replication.atomic import atomic_write
 from replication.config import EXPERIMENTS, read_study
 
@@ -19,6 +21,8 @@ A1_CONDITIONS = ("a1_conservative", "a1_radical")
 #: the source's best A1 networks have more than 30 hidden nodes (Sec. 5.4)
 A1_HIDDEN_CLAIMED = 30
 INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "pole angular velocity"}
+#: the budget of the alpha sweep's conditions: a calibration of the unknown alpha, not a replication
+CALIBRATION_BUDGET = "cartpole_calibration"
 DESCRIBE = ["count", "mean", "std", "min", "25%", "50%", "75%", "max"]
 
 
@@ -208,6 +212,105 @@ def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -
              "p": better.p, "effect": better.effect, "verdict": verdict, "detail": detail}]
 
 
+def calibration_conditions() -> dict[str, float]:
+    """The alpha sweep: condition name -> alpha, in config order (conditions of CALIBRATION_BUDGET)."""
+    raw = read_study(STUDY)["conditions"]
+    return {n: float(c["task_params"]["alpha"]) for n, c in raw.items() if c["budget"] == CALIBRATION_BUDGET}
+
+
+def source_discount_mean() -> float:
+    """The source's mean generations with the discount (original.csv, row cartpole_discount)."""
+    orig = original_values(STUDY).set_index("claim_id")
+    text = orig.loc["cartpole_discount", "quantity"]
+    found = re.search(r"generations mean ([0-9.]+)", text)
+    if found is None:
+        raise ValueError(f"{EXPERIMENTS / STUDY / 'original.csv'}: cartpole_discount: no 'generations mean' "
+                         f"in {text!r}")
+    return float(found.group(1))
+
+
+def calibration_table(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str) -> pd.DataFrame:
+    """Generations to solve per alpha of the sweep, censored runs counted at the cap."""
+    raw = read_study(STUDY)
+    cap = raw["budgets"][scale][CALIBRATION_BUDGET]["max_generations"]
+    rng = np.random.default_rng(20230311)  # its own stream: the claims' CIs stay as they are
+    source = source_discount_mean()
+    rows = []
+    for name, alpha in calibration_conditions().items():
+        t = results[name][0]
+        s = st.censored_summary(t.generations, ~t.solved.astype(bool), cap)
+        gens = np.where(t.solved.astype(bool), t.generations, cap).astype(float)
+        lo, hi = st.bootstrap_ci(gens, np.mean, rng=rng)
+        rows.append({"condition": name, "alpha": alpha, "runs": s["n"], "censored": s["n_censored"],
+                     "cap": cap, "generations_mean": s["mean"], "ci_95_low": lo, "ci_95_high": hi,
+                     "median": s["median"], "q25": s["q25"], "q75": s["q75"], "max": s["max"],
+                     "source_mean": source})
+    return pd.DataFrame(rows)
+
+
+def calibration_range(table: pd.DataFrame) -> str:
+    """Which alphas would give the source's mean: CIs that hold it, else where the means cross it.
+
+    A cell with censored runs has a mean that is a lower bound (runs counted at the cap)."""
+    source = float(table.source_mean.iloc[0])
+    t = table.sort_values("alpha").reset_index(drop=True)
+    hold = t[(t.ci_95_low <= source) & (source <= t.ci_95_high)]
+    if len(hold):
+        return ("the source's mean lies inside the 95% CI of the mean at alpha = "
+                + ", ".join(f"{a:g}" for a in hold.alpha))
+    above = t.index[t.generations_mean > source]
+    if len(above) and above[0] > 0:
+        a0, a1 = t.alpha[above[0] - 1], t.alpha[above[0]]
+        return f"alpha between {a0:g} and {a1:g} (the means cross the source's there)"
+    if len(above):
+        return (f"an alpha below {t.alpha[0]:g}: every alpha of the sweep needs more generations "
+                f"(smallest mean {t.generations_mean.min():.3g})")
+    capped = t.index[t.censored > 0]
+    if len(capped):
+        r = t.loc[capped[0]]
+        return (f"none of the sweep's means reaches it; from alpha = {r.alpha:g} on, runs hit the cap "
+                f"({int(r.censored)}/{int(r.runs)} censored at {int(r.cap)}), so the means there are lower "
+                f"bounds: alpha >= {r.alpha:g} might, with a higher cap, or nothing here does")
+    return (f"an alpha above {t.alpha.iloc[-1]:g}, if any: every alpha of the sweep needs fewer generations "
+            f"(largest mean {t.generations_mean.max():.3g})")
+
+
+def calibration(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, out: Path) -> None:
+    """The alpha sweep: table, figure and ``calibration.md`` (a calibration, not a replication)."""
+    table = calibration_table(results, scale)
+    write_table(table, out / "tables" / "alpha_calibration")
+    names = calibration_conditions()
+    runs = pd.concat([results[n][0].assign(alpha=f"{a:g}") for n, a in names.items()])
+    cap = int(table.cap.iloc[0])
+    runs["generations"] = np.where(runs.solved.astype(bool), runs.generations, cap)
+    source = float(table.source_mean.iloc[0])
+    order = [f"{a:g}" for a in names.values()]
+    fig = figures.distributions(runs, "alpha", "generations", order=order, log=True,
+                                title="Calibration, not replication: generations to solve vs alpha "
+                                      f"(cap {cap})",
+                                ylabel="generations to solve")
+    ax = fig.axes[0]
+    ax.axhline(source, color="black", linestyle="--", linewidth=1, label=f"Ono 2023: mean {source:g}")
+    ax.scatter(range(1, len(order) + 1), table.generations_mean, marker="D", color="black", s=12,
+               zorder=5, label="mean here")
+    for i, r in enumerate(table.itertuples(), start=1):
+        if r.censored:
+            ax.annotate(f"{r.censored}/{r.runs} cens.", (i, cap), ha="center", va="bottom", fontsize=6)
+    ax.set_xlabel("alpha (weight of the cart-position discount)")
+    ax.set_ylim(top=2 * max(source, cap))
+    ax.legend(loc="upper left", fontsize=7)
+    figures.save(fig, out / "figures" / "alpha_calibration")
+    cells = "; ".join(f"alpha {r.alpha:g}: mean {r.generations_mean:.3g} [{r.ci_95_low:.3g}, {r.ci_95_high:.3g}], "
+                      f"median {r.median:g}, {r.censored}/{r.runs} censored" for r in table.itertuples())
+    text = (f"**Calibration of the unknown alpha (not a replication):** the source does not give the weight "
+            f"alpha of its cart-position discount, and reports a mean of {source:g} generations. A sweep "
+            f"of alpha ({', '.join(order)}; {int(table.runs.min())} runs each, cap {cap}, censored runs "
+            f"counted at the cap) gives: {cells}. Which alpha would match the source's mean: "
+            f"{calibration_range(table)}. The verdicts stay on the alpha set beforehand (0.1, with 0.01 as "
+            "sensitivity). Table: `tables/alpha_calibration`; figure: `figures/alpha_calibration`.")
+    atomic_write(out / "calibration.md", text + "\n")
+
+
 def pipeline_figure(check: pd.DataFrame, out: Path) -> None:
     """Batched vs serial pipeline: generations to solve per seed, table and figure."""
     write_table(check, out / "tables" / "batched_vs_serial")
@@ -282,8 +385,11 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                  "detail": "CartPole and NEAT settings as given (INI files); A1 from pybullet_data's a1.urdf "
                            "compiled by MuJoCo instead of mujoco_menagerie's MJCF (not downloadable here); "
                            "reward weights, episode length and the radical settings are not given (README.md)"})
+    calibrated = calibration_conditions()
+    if calibrated and all(n in results for n in calibrated):
+        calibration(results, scale, out)
     fixes = sum(int(results[k][0].spawn_fixes.gt(0).sum()) for k in results
-                if "spawn_fixes" in results[k][0])
+                if "spawn_fixes" in results[k][0] and k not in calibrated)
     claims = claims_table(STUDY, rows)
     write_table(claims, out / "claims")
     pipeline = ""

@@ -1,0 +1,108 @@
+"""The report's summary table (README and replication.md), the scales that would test the
+not-testable claims, the figures' captions data, and neat_a1's alpha calibration."""
+
+import json
+
+import pandas as pd
+import pytest
+
+from replication.analysis import report
+from replication.studies import STUDIES
+from replication.studies.neat_a1 import analysis as a1
+
+from conftest import EXPERIMENTS, ROOT
+
+PAPER = ROOT / "paper"
+
+
+def test_readme_summary_block_is_what_the_committed_paper_gives():
+    """`python -m replication summary --write` regenerates the README's block after a publish."""
+    block = report.readme_summary_block(ROOT / "README.md")
+    assert block is not None, "README.md has no generated summary block"
+    assert block == report.summary_block(PAPER)
+
+
+def test_summary_rows_count_every_claim_and_name_the_replicated_ones():
+    prov = json.loads((PAPER / "PROVENANCE.json").read_text())
+    rows = report.summary_rows(prov["studies"], prov["scale"], PAPER)
+    assert list(rows.study) == [f"`{s}`" for s in prov["studies"]]
+    for row, study in zip(rows.to_dict("records"), prov["studies"]):
+        claims = pd.read_csv(PAPER / study / "claims.csv")
+        assert [row[v] for v in report.VERDICTS] == [int((claims.verdict == v).sum()) for v in report.VERDICTS]
+        assert sum(row[v] for v in report.VERDICTS) == len(claims)
+        head, _, tail = row["headline"].partition("; not replicated: ")
+        assert all(f"`{c}`" in head for c in claims.claim_id[claims.verdict == "replicated"])
+        assert all(f"`{c}`" in tail for c in claims.claim_id[claims.verdict == "not replicated"])
+        assert row["scale"] == prov["scale"]
+
+
+def test_summary_rejects_an_unknown_verdict(tmp_path):
+    (tmp_path / "neat_a1").mkdir()
+    pd.DataFrame({"claim_id": ["x"], "verdict": ["maybe"]}).to_csv(tmp_path / "neat_a1" / "claims.csv")
+    with pytest.raises(ValueError, match="claims.csv: verdict 'maybe'"):
+        report.summary_rows(["neat_a1"], "quick", tmp_path)
+
+
+@pytest.mark.parametrize("study", STUDIES)
+def test_every_not_testable_claim_of_the_committed_paper_names_a_larger_scale(study):
+    scale = json.loads((PAPER / "PROVENANCE.json").read_text())["scale"]
+    claims = pd.read_csv(PAPER / study / "claims.csv")
+    needs = report.scale_needs(study)
+    assert set(needs) - {"*"} <= set(report.original_values(study).claim_id), "scales.csv names unknown claims"
+    for c in claims.claim_id[claims.verdict == report.NOT_TESTABLE]:
+        text = report.needs_text(study, c, scale, needs)
+        assert text.startswith(("paper scale, ~", "no scale: ")), (c, text)
+        if text.startswith("paper"):
+            assert "core-hours" in text
+
+
+def test_needs_text_refuses_a_scale_that_the_run_already_reached():
+    with pytest.raises(ValueError, match="scales.csv: claim 'a1_outcome' is not testable at scale paper"):
+        report.needs_text("neat_a1", "a1_outcome", "paper")
+    assert report.needs_text("neat_a1", "cartpole_plain", "smoke").startswith("quick scale, ~0.05 core-hours")
+    with pytest.raises(ValueError, match="scales.csv: claim 'cartpole_plain' is not testable at scale quick"):
+        report.needs_text("neat_a1", "cartpole_plain", "quick")
+
+
+@pytest.mark.parametrize("study", STUDIES)
+def test_every_committed_figure_has_a_caption_row_with_its_claims_verdict(study):
+    claims = pd.read_csv(PAPER / study / "claims.csv").set_index("claim_id")
+    pngs = sorted(p.stem for p in (PAPER / study / "figures").glob("*.png"))
+    assert pngs
+    for name in pngs:
+        label = report.figure_label(study, PAPER / study / "claims.csv", name)
+        assert label["source figure"]
+        if label["claim"] != "-":
+            assert label["verdict"] == claims.loc[label["claim"], "verdict"]
+    with pytest.raises(ValueError, match="figures.csv: no row for figure 'nope'"):
+        report.figure_label(study, PAPER / study / "claims.csv", "nope")
+
+
+def _sweep(means, censored=(0, 0, 0), half=5.0):
+    return pd.DataFrame({"alpha": [0.01, 0.1, 1.0], "generations_mean": means, "ci_95_low":
+                         [m - half for m in means], "ci_95_high": [m + half for m in means],
+                         "censored": list(censored), "runs": 30, "cap": 1000, "source_mean": 211.75})
+
+
+def test_calibration_range_names_the_alphas_that_match_the_source():
+    assert a1.calibration_range(_sweep([15, 210, 900])) == (
+        "the source's mean lies inside the 95% CI of the mean at alpha = 0.1")
+    assert a1.calibration_range(_sweep([15, 100, 900])).startswith("alpha between 0.1 and 1 ")
+    assert a1.calibration_range(_sweep([300, 400, 900])).startswith("an alpha below 0.01")
+    capped = a1.calibration_range(_sweep([15, 20, 30], censored=(0, 0, 30)))
+    assert "from alpha = 1 on, runs hit the cap (30/30 censored at 1000)" in capped
+    assert a1.calibration_range(_sweep([15, 20, 30])).startswith("an alpha above 1")
+
+
+def test_calibration_source_mean_comes_from_original_csv():
+    assert a1.source_discount_mean() == 211.75
+    sweep = a1.calibration_conditions()
+    assert sorted(sweep.values()) == [0.01, 0.03, 0.1, 0.3, 1.0]
+    raw = a1.read_study("neat_a1")
+    base = raw["conditions"]["cartpole_discount"]
+    for name in sweep:  # the discount condition's method and task, alpha apart
+        c = raw["conditions"][name]
+        assert c["method"] == base["method"] and c["method_params"] == base["method_params"]
+        assert c["task"] == base["task"] and set(c["task_params"]) == set(base["task_params"])
+    assert raw["budgets"]["quick"][a1.CALIBRATION_BUDGET]["runs"] >= 30
+    assert EXPERIMENTS.is_dir()
