@@ -6,6 +6,7 @@
 import os
 import sys
 
+from replication.analysis.report import figure_labels as _figure_labels
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
 from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
@@ -91,11 +92,18 @@ rule:
     input:
         CHUNKS,
         EXTRA_INPUTS,
+    # report(): the items of `snakemake --report report.html`, a section (category) per study;
+    # a figure's labels (source figure, claim, verdict) are read when the report is built
     output:
-        claims=f"{PAPER}/{STUDY}/claims.csv",
+        claims=report(f"{PAPER}/{STUDY}/claims.csv", caption="report/claims.rst", category=STUDY,
+                      subcategory="claims", labels={"table": "claims"}),
         notes=f"{PAPER}/{STUDY}/notes.md",
-        figures=directory(f"{PAPER}/{STUDY}/figures"),
-        tables=directory(f"{PAPER}/{STUDY}/tables"),
+        figures=report(directory(f"{PAPER}/{STUDY}/figures"), patterns=["{name}.png"],
+                       caption="report/figure.rst", category=STUDY, subcategory="figures",
+                       labels=_figure_labels(STUDY)),
+        tables=report(directory(f"{PAPER}/{STUDY}/tables"), patterns=["{name}.csv"],
+                      caption="report/table.rst", category=STUDY, subcategory="tables",
+                      labels={"table": "{name}"}),
     log:
         f"{RESULTS}/logs/analyse.log",
     params:
