@@ -5,12 +5,11 @@ import json
 
 import pandas as pd
 import pytest
+from conftest import EXPERIMENTS, ROOT
 
 from replication.analysis import report
 from replication.studies import STUDIES
 from replication.studies.neat_a1 import analysis as a1
-
-from conftest import EXPERIMENTS, ROOT
 
 PAPER = ROOT / "paper"
 
@@ -28,7 +27,8 @@ def test_summary_rows_count_every_claim_and_name_the_replicated_ones():
     assert list(rows.study) == [f"`{s}`" for s in prov["studies"]]
     for row, study in zip(rows.to_dict("records"), prov["studies"]):
         claims = pd.read_csv(PAPER / study / "claims.csv")
-        assert [row[v] for v in report.VERDICTS] == [int((claims.verdict == v).sum()) for v in report.VERDICTS]
+        counts = [int((claims.verdict == v).sum()) for v in report.VERDICTS]
+        assert [row[v] for v in report.VERDICTS] == counts
         assert sum(row[v] for v in report.VERDICTS) == len(claims)
         head, _, tail = row["headline"].partition("; not replicated: ")
         assert all(f"`{c}`" in head for c in claims.claim_id[claims.verdict == "replicated"])
@@ -48,7 +48,7 @@ def test_every_not_testable_claim_of_the_committed_paper_names_a_larger_scale(st
     scale = json.loads((PAPER / "PROVENANCE.json").read_text())["scale"]
     claims = pd.read_csv(PAPER / study / "claims.csv")
     needs = report.scale_needs(study)
-    assert set(needs) - {"*"} <= set(report.original_values(study).claim_id), "scales.csv names unknown claims"
+    assert set(needs) - {"*"} <= set(report.original_values(study).claim_id), "unknown claims in scales.csv"
     for c in claims.claim_id[claims.verdict == report.NOT_TESTABLE]:
         text = report.needs_text(study, c, scale, needs)
         assert text.startswith(("paper scale, ~", "no scale: ")), (c, text)

@@ -19,7 +19,7 @@ import json
 import platform
 import subprocess
 from pathlib import Path
-from typing import Callable, Iterable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 import pandas as pd
@@ -192,7 +192,8 @@ def summary_rows(studies: list[str], scale: str, paper: Path) -> pd.DataFrame:
             raise ValueError(f"{Path(paper) / study / 'claims.csv'}: verdict {unknown[0]!r} is none of "
                              f"{', '.join(VERDICTS)}")
         counts = {v: int((claims.verdict == v).sum()) for v in VERDICTS}
-        headline = f"replicated: {_ids(claims, 'replicated')}; not replicated: {_ids(claims, 'not replicated')}"
+        headline = (f"replicated: {_ids(claims, 'replicated')}; "
+                    f"not replicated: {_ids(claims, 'not replicated')}")
         rows.append({"study": f"`{study}`", "scale": scale, **counts, "headline": headline})
     return pd.DataFrame(rows)
 
@@ -224,7 +225,8 @@ def figure_rows(study: str) -> dict[str, dict]:
     known = set(original_values(study).claim_id)
     for r in rows.values():
         if r["claim_id"] and r["claim_id"] not in known:
-            raise ValueError(f"{path}: figure {r['figure']!r}: claim_id {r['claim_id']!r} not in original.csv")
+            raise ValueError(f"{path}: figure {r['figure']!r}: claim_id {r['claim_id']!r} "
+                             "not in original.csv")
     return rows
 
 
