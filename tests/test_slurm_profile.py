@@ -13,9 +13,9 @@ import pytest
 import yaml
 
 from replication.config import conditions
+from replication.studies import STUDIES
 
 ROOT = Path(__file__).resolve().parents[1]
-STUDIES = ["neat_a1", "neat_esn_scaling", "eant2_servoing", "ga_pso_robot_ball", "neat_sane_gathering"]
 CHECKED = ("mem_mb", "runtime", "cpus_per_task")
 
 pytestmark = pytest.mark.cluster
@@ -81,9 +81,9 @@ def test_analysis_is_not_a_cluster_job():
     snakemake process (localrule): only trials and the pipeline check become Slurm jobs."""
     text = "\n".join((ROOT / p).read_text() for p in
                      ("experiments/rules/study.smk", "experiments/eant2_servoing/Snakefile"))
-    for rule in ("analyse", "settings", "test_scores"):
-        body = text.split(f"rule {rule}:", 1)[1].split("\n\n", 1)[0]
-        assert "localrule: True" in body, rule
+    for name in ("STUDY", 'f"{STUDY}_analyse"', 'f"{STUDY}_settings"',
+                 'f"eant2_servoing_test_scores_{_cond}"'):
+        assert re.search(rf"name:\n\s+{re.escape(name)}\n\s+localrule: True\n", text), name
     root = (ROOT / "Snakefile").read_text().split("localrules:", 1)[1].split("\n\n", 1)[0]
-    for rule in ["all", "report", "compare", "publish"] + STUDIES:
+    for rule in ["all", "report", "compare", "publish"]:
         assert re.search(rf"^\s+{rule},$", root, re.M), rule
