@@ -518,6 +518,6 @@ budgets:
     compare: {runs: 10, max_generations: 20, episodes: 2, max_steps: 200, seeds_per_job: 10}
     xor: {runs: 10, max_generations: 300, seeds_per_job: 10}
   paper:
-    grid: {runs: 10, max_generations: 300, episodes: 4, max_steps: 2000, seeds_per_job: 1}
-    compare: {runs: 50, max_generations: 300, episodes: 4, max_steps: 2000, seeds_per_job: 1}
+    grid: {runs: 10, max_generations: 300, episodes: 4, max_steps: 2000, seeds_per_job: 10}
+    compare: {runs: 50, max_generations: 300, episodes: 4, max_steps: 2000, seeds_per_job: 10}
     xor: {runs: 10, max_generations: 300, seeds_per_job: 10}

@@ -96,6 +96,6 @@ budgets:
     cartpole_calibration: {runs: 30, max_generations: 1000, seeds_per_job: 10}
   paper:
     cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}
-    cartpole_discount: {runs: 150, max_generations: 2000, seeds_per_job: 5}
+    cartpole_discount: {runs: 150, max_generations: 2000, seeds_per_job: 25}
     a1: {runs: 10, max_generations: 300, max_steps: 1000, seeds_per_job: 1}
-    cartpole_calibration: {runs: 150, max_generations: 2000, seeds_per_job: 5}
+    cartpole_calibration: {runs: 150, max_generations: 2000, seeds_per_job: 25}

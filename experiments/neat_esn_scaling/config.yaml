@@ -486,13 +486,13 @@ budgets:
     bipedal: {runs: 2, max_generations: 3, max_steps: 25, seeds_per_job: 2, test_episodes: 0}
   paper:
     baseline: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
-    random: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
+    random: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
     random_heavy: {runs: 100, max_generations: 500, seeds_per_job: 1, test_episodes: 100}
-    combined: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
+    combined: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
     combined_heavy: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
-    esn_only: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
+    esn_only: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
     esn_only_heavy: {runs: 100, max_generations: 500, seeds_per_job: 2, test_episodes: 100}
-    reservoir: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
-    reservoir_side: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
-    reduction: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
+    reservoir: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
+    reservoir_side: {runs: 100, max_generations: 500, seeds_per_job: 20, test_episodes: 100}
+    reduction: {runs: 100, max_generations: 500, seeds_per_job: 20, test_episodes: 100}
     bipedal: {runs: 10, max_generations: 100, max_steps: 1600, seeds_per_job: 1, test_episodes: 0}
