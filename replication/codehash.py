@@ -18,7 +18,7 @@ from __future__ import annotations
 import ast
 import hashlib
 from collections.abc import Iterable
-from functools import cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent  # the folder holding ``replication/``
@@ -56,12 +56,15 @@ def _strip_docstrings(tree: ast.AST) -> ast.AST:
     return tree
 
 
+@lru_cache(maxsize=4096)
 def normalised_code(source: str) -> str:
-    """The code of a module as its syntax tree: no docstrings, comments, layout or line numbers."""
+    """The code of a module as its syntax tree: no docstrings, comments, layout or line numbers
+    (cached by source text: a workflow digests the same modules for every condition)."""
     return ast.dump(_strip_docstrings(ast.parse(source)), include_attributes=False)
 
 
-def _imports(name: str, source: str) -> set[str]:
+@lru_cache(maxsize=4096)
+def _imports(name: str, source: str) -> frozenset[str]:
     """``replication`` modules named by the import statements of one module."""
     found: set[str] = set()
     todo: list[ast.AST] = [ast.parse(source)]
@@ -77,7 +80,7 @@ def _imports(name: str, source: str) -> set[str]:
                 and node.module.startswith("replication"):
             found.add(node.module)
             found.update(f"{node.module}.{a.name}" for a in node.names)  # submodules imported by name
-    return found
+    return frozenset(found)
 
 
 @cache

@@ -179,11 +179,23 @@ def study_schema() -> dict:
     return schema
 
 
+@lru_cache(maxsize=256)
+def _validator(schema_json: str) -> jsonschema.protocols.Validator:
+    """A checked validator of one schema (``jsonschema.validate`` checks the schema each call)."""
+    schema = json.loads(schema_json)
+    cls = jsonschema.validators.validator_for(schema)
+    cls.check_schema(schema)
+    return cls(schema)
+
+
 def _validate(instance: Any, schema: dict, where: str) -> None:
     """``StudyConfigError`` at ``where`` + the failing key's path (``where`` ending in a space:
     the path follows it, else it follows a ``/``)."""
     try:
-        jsonschema.validate(instance, schema)
+        error = jsonschema.exceptions.best_match(
+            _validator(json.dumps(schema, sort_keys=True)).iter_errors(instance))
+        if error is not None:
+            raise error
     except jsonschema.ValidationError as exc:
         at = "/".join(str(p) for p in exc.absolute_path)
         sep = "" if where.endswith(" ") else "/"

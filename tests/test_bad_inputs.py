@@ -65,6 +65,15 @@ def _ini(name: str, key: str, value: str, section: str, why: str) -> Case:
                 ("neat-cartpole.ini", f"[{section}] {key} = '{value}'", why))
 
 
+_SMOKE_CARTPOLE = "cartpole: {runs: 4, max_generations: 30, seeds_per_job: 4}"
+
+
+def _line_of(file: str, text: str) -> int:
+    """The 1-based line of the committed config holding ``text`` (where an error must point)."""
+    lines = (ROOT / "experiments" / file).read_text().splitlines()
+    return next(n for n, line in enumerate(lines, 1) if text in line)
+
+
 CASES = [
     # NEAT INI: sizes and counts
     _ini("pop_size negative", "pop_size", "-5", "NEAT", "integer >= 1"),
@@ -161,7 +170,8 @@ CASES = [
     Case("duplicate key in a budget", NEAT_A1,
          sub("cartpole: {runs: 4, max_generations: 30, seeds_per_job: 4}",
              "cartpole: {runs: 4, max_generations: 30, seeds_per_job: 4, runs: 5}"),
-         ("config.yaml", "line 53", "duplicate key 'runs' (first at line 53")),
+         ("config.yaml", f"line {_line_of(NEAT_A1, _SMOKE_CARTPOLE)}",
+          f"duplicate key 'runs' (first at line {_line_of(NEAT_A1, _SMOKE_CARTPOLE)}")),
     Case("duplicate condition", NEAT_A1, sub("  cartpole_discount:\n", "  cartpole_plain:\n"),
          ("config.yaml", "duplicate key 'cartpole_plain'")),
     # study config: sizes, seeds, encoding
