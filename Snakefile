@@ -59,7 +59,7 @@ rule report:
     params:
         py=PY,
         studies=" ".join(STUDIES),
-        paper=PAPER,
+        paper=lambda w, output: os.path.dirname(output[0]),
         scale=SCALE,
         code=code_digest(["replication.analysis.report"]),
     conda:
@@ -79,7 +79,7 @@ rule compare:
         f"results/logs/compare_{SCALE}.log",
     params:
         py=PY,
-        new=PAPER,
+        new=lambda w, input: os.path.dirname(input[0]),
         committed=COMMITTED,
         code=code_digest(["replication.analysis.compare"]),
     conda:
@@ -97,7 +97,7 @@ rule publish:
         f"results/logs/publish_{SCALE}.log",
     params:
         py=PY,
-        new=PAPER,
+        new=lambda w, input: os.path.dirname(input[0]),
         committed=COMMITTED,
     conda:
         "experiments/environment.yaml"

@@ -114,8 +114,8 @@ rule:
         py=PY,
         study=STUDY,
         scale=SCALE,
-        results=RESULTS,
-        paper=PAPER,
+        results=lambda w, input: os.path.dirname(os.path.dirname(input[0])),
+        paper=lambda w, output: os.path.dirname(os.path.dirname(output.claims)),
         # reruns the analysis (never a trial) when the study's analysis code changes
         code=code_digest([SPEC.module_name("analysis")]) if SPEC.has("analysis") else "",
     conda:
