@@ -39,7 +39,8 @@ def _files(folder: Path) -> set[str]:
             if r.name not in IGNORED and not any(part.startswith(".") for part in r.parts)}
 
 
-def _is_wall_clock(rel: str) -> bool:
+def is_wall_clock(rel: str) -> bool:
+    """Whether report file ``rel`` (``<study>/<file>``) is one its study declares wall-clock."""
     parts = rel.split("/", 1)
     if len(parts) < 2:
         return False
@@ -113,7 +114,7 @@ def compare(new: Path, committed: Path) -> dict:
                 out["differ"][rel] = "versions, scale or studies differ: " + ", ".join(
                     sorted(k for k in p.keys() | q.keys() if p.get(k) != q.get(k)))
             continue
-        if _is_wall_clock(rel):
+        if is_wall_clock(rel):
             out["wall_clock"].append(rel)
             continue
         if x.read_bytes() == y.read_bytes():
