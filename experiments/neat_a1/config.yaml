@@ -92,7 +92,7 @@ budgets:
   quick:
     cartpole: {runs: 150, max_generations: 1000, seeds_per_job: 50}
     cartpole_discount: {runs: 150, max_generations: 1000, seeds_per_job: 25}
-    a1: {runs: 4, max_generations: 8, max_steps: 100, seeds_per_job: 1}
+    a1: {runs: 5, max_generations: 31, max_steps: 100, seeds_per_job: 1}
     cartpole_calibration: {runs: 30, max_generations: 500, seeds_per_job: 10}
   paper:
     cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}
