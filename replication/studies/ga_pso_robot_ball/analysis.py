@@ -2,17 +2,21 @@
 networks for autonomous robots"): Tables 7.1-7.3, Figs 7.3-7.4 and a verdict per source claim.
 
 A trial's score is its champion's fitness (best F ever evaluated, the thesis's "best fitness").
-Cells of Tables 7.1/7.2 are compared by the mean over runs with a bootstrap CI; the absolute
-numbers are only comparable at the paper scale (the thesis's budget), so at other scales those
-two rows are "not testable at this scale" while the tables still show both columns.
+Cells of Tables 7.1/7.2 are summarised by the mean over runs with a bootstrap CI. The absolute
+numbers are only comparable at the paper scale (the thesis's budget), so below it those two rows
+are claims about the order of the cells: Spearman's rho between the thesis's cells and ours (a
+one-sided permutation test) and the rank of the thesis's best cell among ours (study README).
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 from replication.analysis import figures
 from replication.analysis import stats as st
@@ -41,6 +45,12 @@ HIDDEN = (2, 5, 10, 20, 30)
 BANDS = {"small (<100 connections)": (2, 5), "medium (100-500)": (10, 20), "large (>500)": (30,)}
 EQUIV_REL_MARGIN = 0.10  # "no clear winner": equivalent within +-10% of PSO's median
 MIN_RUNS = 10
+ALPHA = 0.05
+TOP_SHARE = 0.25  # "near the top": the thesis's best cell within our top quarter of cells
+N_PERMUTATIONS = 9999  # random pairings of the one-sided permutation test of rho
+N_BOOTSTRAP = 2000  # resamples of the runs within each cell (rank of the thesis's best cell)
+POWER_RUNS = (10, 20, 40, 80)  # runs per cell at which the power of the order rule is estimated
+POWER_REPS = 1000
 PROXY_CLAIMS = ("best_pso_setting", "best_ga_mutation", "pso_small_nets", "ga_medium_nets", "large_nets")
 
 
@@ -144,31 +154,164 @@ def _too_few(claim_id: str, test: str, *samples: np.ndarray) -> st.Verdict | Non
     return None
 
 
+@dataclass(frozen=True)
+class RankOrder:
+    """The order of a tuning table's cells: ours (mean best fitness per cell) against the thesis's."""
+    rho: float  # Spearman's rho of (thesis's values, our cell means)
+    p: float  # one-sided permutation p of rho > 0
+    tau: float  # Kendall's tau-b, for information
+    cells: int
+    best: int  # index of the thesis's best cell
+    rank: int  # its rank among our cell means (1 = highest)
+    top: int  # ranks 1..top are our top quarter
+    rank_ci: tuple[float, float]  # bootstrap 95% percentile interval of ``rank``
+    top_share: float  # share of bootstrap resamples in which ``rank <= top``
+
+
+def _rho_rows(rx: np.ndarray, ry: np.ndarray) -> np.ndarray:
+    """Spearman's rho of the rank vector ``rx`` with each row of ``ry`` (Pearson's r of ranks)."""
+    a = rx - rx.mean()
+    b = ry - ry.mean(axis=-1, keepdims=True)
+    return (b @ a) / np.sqrt((a @ a) * np.einsum("...i,...i->...", b, b))
+
+
+def spearman_greater(x: np.ndarray, y: np.ndarray, rng: np.random.Generator,
+                     n_permutations: int = N_PERMUTATIONS) -> tuple[float, float]:
+    """Spearman's rho of (x, y) and its one-sided permutation p-value (H0: the pairing is
+    exchangeable): p = (1 + #{rho* >= rho}) / (1 + n_permutations). Valid with ties in x."""
+    rx, ry = stats.rankdata(x), stats.rankdata(y)
+    rho = float(_rho_rows(rx, ry))
+    null = _rho_rows(rx, rng.permuted(np.tile(ry, (n_permutations, 1)), axis=1))
+    return rho, float((1 + np.sum(null >= rho - 1e-12)) / (1 + n_permutations))
+
+
+def _rank_of(means: np.ndarray, best: int) -> np.ndarray:
+    """Rank (1 = highest) of cell ``best`` in each row of ``means``; ties count in its favour."""
+    return 1 + np.sum(means > means[..., best:best + 1], axis=-1)
+
+
+def _bootstrap_means(samples: list[np.ndarray], rng: np.random.Generator, reps: int) -> np.ndarray:
+    """(reps, cells) cell means of the runs resampled with replacement within each cell."""
+    return np.stack([x[rng.integers(0, x.size, (reps, x.size))].mean(axis=1) for x in samples], axis=1)
+
+
+def rank_order(original: np.ndarray, samples: list[np.ndarray], rng: np.random.Generator) -> RankOrder:
+    """The order test of a tuning table (study README): rho with its permutation p, and where
+    the thesis's best cell ranks among our cell means, with its bootstrap uncertainty."""
+    original = np.asarray(original, dtype=float)
+    means = np.array([x.mean() for x in samples])
+    perm_rng, boot_rng = rng.spawn(2)
+    rho, p = spearman_greater(original, means, perm_rng)
+    best = int(np.argmax(original))
+    top = math.ceil(TOP_SHARE * len(means))
+    boot = _rank_of(_bootstrap_means(samples, boot_rng, N_BOOTSTRAP), best)
+    lo, hi = np.quantile(boot, [0.025, 0.975], method="inverted_cdf")
+    return RankOrder(rho, p, float(stats.kendalltau(original, means).statistic), len(means), best,
+                     int(_rank_of(means, best)), top, (float(lo), float(hi)), float(np.mean(boot <= top)))
+
+
+def rank_rule(rho: float, p: float, rank: int, top: int, alpha: float = ALPHA) -> str:
+    """The verdict of a table's order: both parts (rho > 0 with p < alpha; the thesis's best cell
+    ranked within our top ``top``) -> replicated, one -> partly, none -> not replicated."""
+    k = int(rho > 0 and p < alpha) + int(rank <= top)
+    return ("not replicated", "partly", "replicated")[k]
+
+
+def verdict_rank_order(claim_id: str, r: RankOrder, label: str, alpha: float = ALPHA) -> st.Verdict:
+    """A table's order claim as a verdict; ``label`` names the thesis's best cell."""
+    return st.Verdict(
+        claim_id, rank_rule(r.rho, r.p, r.rank, r.top, alpha),
+        f"Spearman rho, one-sided permutation test ({N_PERMUTATIONS}); rank of the thesis's best cell",
+        r.rho, r.p, r.rho, f"{r.cells} cells",
+        f"rho={r.rho:.2f}, p={r.p:.3g} ({'significant' if r.p < alpha else 'not significant'} at "
+        f"alpha={alpha}; Kendall tau-b {r.tau:.2f}); the thesis's best cell {label} ranks {r.rank}/{r.cells} "
+        f"among ours (bootstrap 95% interval {r.rank_ci[0]:.0f}-{r.rank_ci[1]:.0f}, in our top {r.top} in "
+        f"{r.top_share:.0%} of resamples), {'within' if r.rank <= r.top else 'outside'} our top quarter.")
+
+
+def rank_power(original: np.ndarray, samples: list[np.ndarray], rng: np.random.Generator,
+               runs: tuple[int, ...] = POWER_RUNS, reps: int = POWER_REPS,
+               alpha: float = ALPHA) -> pd.DataFrame:
+    """Power of the order rule if our true cell means were linear in the thesis's values.
+
+    The alternative: true means sigma_b * z (z: the thesis's values standardised; sigma_b^2 our
+    cell means' variance minus the within-cell part, at least 0); a simulated cell mean at k
+    runs adds the mean of k resampled pooled within-cell residuals. Per k: the share of
+    simulated tables with rho significant, with the best cell in the top quarter, and both.
+    The plug-in sigma_b is optimistic when the cells hardly differ (a chance spread counts as
+    real), so ``attrs["kruskal_p"]`` says whether our cells differ at all (Kruskal-Wallis).
+    """
+    original = np.asarray(original, dtype=float)
+    n = np.array([x.size for x in samples])
+    means = np.array([x.mean() for x in samples])
+    resid = np.concatenate([(x - x.mean()) * math.sqrt(x.size / (x.size - 1)) for x in samples])
+    var_b = max(float(np.var(means, ddof=1) - np.mean([x.var(ddof=1) / x.size for x in samples])), 0.0)
+    z = (original - original.mean()) / original.std(ddof=1)
+    rx, best, top = stats.rankdata(original), int(np.argmax(original)), math.ceil(TOP_SHARE * len(means))
+    null_rng, sim_rng = rng.spawn(2)
+    null = np.sort(_rho_rows(rx, null_rng.permuted(np.tile(np.arange(1.0, len(means) + 1), (N_PERMUTATIONS, 1)),
+                                                   axis=1)))
+    rows = []
+    for k in runs:
+        sim = math.sqrt(var_b) * z + resid[sim_rng.integers(0, resid.size, (reps, len(means), k))].mean(axis=2)
+        rho = _rho_rows(rx, stats.rankdata(sim, axis=1))
+        p = (1 + null.size - np.searchsorted(null, rho - 1e-12)) / (1 + null.size)
+        sig, in_top = p < alpha, _rank_of(sim, best) <= top
+        rows.append({"runs_per_cell": k, "p_rho_significant": float(sig.mean()),
+                     "p_best_in_top_quarter": float(in_top.mean()), "p_replicated": float((sig & in_top).mean())})
+    out = pd.DataFrame(rows)
+    out.attrs.update(sd_between=math.sqrt(var_b), sd_within=float(resid.std()), runs=int(n.min()),
+                     kruskal_p=float(stats.kruskal(*samples).pvalue))  # do our cells differ at all?
+    return out
+
+
+def _order(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], rng) -> st.Verdict:
+    """The order verdict of a tuning table, or "not testable" with fewer than MIN_RUNS runs in a
+    cell or equal cell means."""
+    test = f"Spearman rho, one-sided permutation test ({N_PERMUTATIONS}); rank of the thesis's best cell"
+    runs = [x.size for x in samples]
+    if min(runs) < MIN_RUNS:
+        return st.not_testable(claim_id, test, f"not testable at this scale: fewer than {MIN_RUNS} runs in a "
+                               f"cell (min {min(runs)})", f"{sum(r > 0 for r in runs)} cells")
+    if np.ptp([x.mean() for x in samples]) == 0:
+        return st.not_testable(claim_id, test, "not testable at this scale: every cell mean is equal",
+                               f"{len(runs)} cells")
+    r = rank_order(table.original.to_numpy(float), samples, rng)
+    cols = list(table.columns[:3])
+    label = f"({', '.join(cols)}) = ({', '.join(str(table.iloc[r.best][c]) for c in cols)})"
+    return verdict_rank_order(claim_id, r, label)
+
+
 def _table_claim(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], scale: str, rng) -> dict:
-    """One verdict for a whole table: per-cell bootstrap checks at the paper scale only."""
+    """One verdict for a whole table: the order of its cells (study README); at the paper scale
+    the per-cell values against the originals, the order in the detail."""
     done = table.dropna(subset=["mean"])
-    replicated = "; ".join(f"{r.mean:.2f}" for r in done.itertuples())
+    cells = "; ".join(f"{r.mean:.2f}" for r in done.itertuples())
+    order = _order(claim_id, table, samples, rng)
+    replicated = (f"rho={order.effect:.2f}; cell means: {cells}" if order.effect is not None
+                  else cells or "no runs")
     if scale != "paper" or done.empty:
-        v = st.Verdict(claim_id, "not testable at this scale", "bootstrap 95% CI of the mean per cell", np.nan,
-                       np.nan, None, f"{len(done)} cells",
-                       f"not testable at this scale: the {scale} budget is far below the thesis's "
-                       "300 generations x 2000-step snapshots, so absolute fitness is not comparable; "
-                       "cells are tabled beside the originals")
-        return claim_row(v, "see quantity", replicated or "no runs")
+        return claim_row(order, "see quantity", replicated)
     parts = [st.verdict_number(claim_id, table.original.iloc[i], samples[i], rng, statistic="mean")
              for i in done.index]
     verdict = st.combine_verdicts([p.verdict for p in parts])
     k = sum(p.verdict == "replicated" for p in parts)
     v = st.Verdict(claim_id, verdict, "bootstrap 95% CI of the mean per cell", float(k), np.nan, None,
-                   f"{len(parts)} cells", f"{k}/{len(parts)} cells replicated (25% tolerance)")
+                   f"{len(parts)} cells", f"{k}/{len(parts)} cells replicated (25% tolerance). Order: "
+                   f"{order.verdict}, {order.detail}")
     return claim_row(v, "see quantity", replicated)
+
+
+def cell_samples(results: dict) -> tuple[dict, dict]:
+    """Best fitness per run of every Table 7.1 cell (Pc, Pm, N) and Table 7.2 cell (C1, C2, w)."""
+    return ({(pc, pm, n): _fit(results, ga_cell(pc, pm, n)) for pc, pm, *_ in GA_ROWS for n in GA_N},
+            {(c1, c2, w): _fit(results, pso_cell(c1, c2, w)) for c1, c2 in PSO_ROWS for w in PSO_W})
 
 
 def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd.DataFrame]:
     """Every claim row of original.csv, plus Tables 7.1 and 7.2."""
     t1, t2 = table_7_1(results, rng), table_7_2(results, rng)
-    ga_s = {(pc, pm, n): _fit(results, ga_cell(pc, pm, n)) for pc, pm, *_ in GA_ROWS for n in GA_N}
-    pso_s = {(c1, c2, w): _fit(results, pso_cell(c1, c2, w)) for c1, c2 in PSO_ROWS for w in PSO_W}
+    ga_s, pso_s = cell_samples(results)
     rows = [_table_claim("ga_tuning", t1, list(ga_s.values()), scale, rng),
             _table_claim("pso_tuning", t2, list(pso_s.values()), scale, rng)]
 
@@ -265,6 +408,23 @@ def _means(a: np.ndarray, b: np.ndarray, la: str, lb: str) -> str:
     return f"{la} {a.mean():.2f} vs {lb} {b.mean():.2f}"
 
 
+def order_power(results: dict, t1: pd.DataFrame, t2: pd.DataFrame, rng) -> pd.DataFrame:
+    """:func:`rank_power` of Tables 7.1 and 7.2 (empty if a cell has fewer than 2 runs)."""
+    ga_s, pso_s = cell_samples(results)
+    parts = []
+    for name, table, samples in (("table7_1", t1, list(ga_s.values())), ("table7_2", t2, list(pso_s.values()))):
+        if min(x.size for x in samples) < 2:
+            continue
+        pw = rank_power(table.original.to_numpy(float), samples, rng.spawn(1)[0])
+        parts.append(pw.assign(table=name, sd_between=pw.attrs["sd_between"], sd_within=pw.attrs["sd_within"],
+                               measured_runs=pw.attrs["runs"], cells_differ_p=pw.attrs["kruskal_p"]))
+    if not parts:
+        return pd.DataFrame()
+    out = pd.concat(parts, ignore_index=True)
+    return out[["table", "runs_per_cell", "p_rho_significant", "p_best_in_top_quarter", "p_replicated",
+                "sd_between", "sd_within", "measured_runs", "cells_differ_p"]]
+
+
 def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, paper: Path,
             results_dir: Path | None = None) -> None:
     """Write tables, figures, claims and notes into ``paper/ga_pso_robot_ball``."""
@@ -274,6 +434,9 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     write_table(t1, out / "tables" / "table7_1_ga_tuning")
     write_table(t2, out / "tables" / "table7_2_pso_tuning")
     write_table(table_7_3(results), out / "tables" / "table7_3_settings")
+    power = order_power(results, t1, t2, rng)
+    if len(power):
+        write_table(power, out / "tables" / "tuning_order_power")
     final = pd.concat([pd.DataFrame({"method": m, "hidden": h, "fitness": _fit(results, f"cmp_{m}_h{h}")})
                        for h in HIDDEN for m in ("ga", "pso")])
     final["group"] = final.method.str.upper() + "\nH=" + final.hidden.astype(str)
@@ -308,4 +471,14 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
              "300 generations, so a short run sees w near 1.4; Jarsim's unstated constants (arena, balls, "
              "IR rays, receivers, touch radius, m) are ARSim defaults or documented choices "
              "(experiments/ga_pso_robot_ball/README.md).")
+    if len(power):
+        notes += ("\n\nOrder of the tuning tables (ga_tuning, pso_tuning): power of the rule's parts if our true "
+                  "cell means were linear in the thesis's values, with our measured spread between cells "
+                  "(sd_between) and within them (sd_within), tables/tuning_order_power.csv: " + "; ".join(
+                      f"{r.table} at {r.runs_per_cell} runs per cell: rho significant {r.p_rho_significant:.0%}, "
+                      f"best cell in the top quarter {r.p_best_in_top_quarter:.0%}, both {r.p_replicated:.0%}"
+                      f" (sd_between {r.sd_between:.3g}, sd_within {r.sd_within:.3g})"
+                      for r in power.itertuples()) + ". Do our cells differ at all (Kruskal-Wallis over the "
+                  "cells' runs)? " + "; ".join(f"{t} p={g.cells_differ_p.iloc[0]:.3g}"
+                                               for t, g in power.groupby("table", sort=False)) + ".")
     atomic_write(out / "notes.md", notes + "\n")
