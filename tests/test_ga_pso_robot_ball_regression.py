@@ -7,8 +7,10 @@ drift of the simulator, the networks, GA or PSO moves the distribution and fails
 quantities are those the verdicts use: the champion's fitness (``fitness``), the best-so-far at
 a quarter of the run (``quarter``) and, for XOR, the generations to solve (``generations``,
 censored at the budget). All two-sample tests form one family at alpha = 0.01,
-Bonferroni-corrected (``ALPHA`` each). The table rows ``ga_tuning`` and ``pso_tuning`` are "not
-testable at this scale" and have no test here.
+Bonferroni-corrected (``ALPHA`` each). The table rows ``ga_tuning`` and ``pso_tuning`` (the order
+of the grid's cells, an analysis of the same trials) have no test of their own: the grid cells
+they rank are run by the same code as the grid cells recorded here for ``best_pso_setting`` and
+``best_ga_mutation``, whose drift those tests catch.
 
 ``REFERENCE`` was generated from the code as it is (the commit that last changed it) by
 ``PYTHONPATH=. python tests/test_ga_pso_robot_ball_regression.py``, which prints it; regenerate

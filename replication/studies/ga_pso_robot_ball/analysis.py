@@ -472,13 +472,13 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
              "IR rays, receivers, touch radius, m) are ARSim defaults or documented choices "
              "(experiments/ga_pso_robot_ball/README.md).")
     if len(power):
-        notes += ("\n\nOrder of the tuning tables (ga_tuning, pso_tuning): power of the rule's parts if our true "
-                  "cell means were linear in the thesis's values, with our measured spread between cells "
-                  "(sd_between) and within them (sd_within), tables/tuning_order_power.csv: " + "; ".join(
-                      f"{r.table} at {r.runs_per_cell} runs per cell: rho significant {r.p_rho_significant:.0%}, "
-                      f"best cell in the top quarter {r.p_best_in_top_quarter:.0%}, both {r.p_replicated:.0%}"
-                      f" (sd_between {r.sd_between:.3g}, sd_within {r.sd_within:.3g})"
-                      for r in power.itertuples()) + ". Do our cells differ at all (Kruskal-Wallis over the "
-                  "cells' runs)? " + "; ".join(f"{t} p={g.cells_differ_p.iloc[0]:.3g}"
-                                               for t, g in power.groupby("table", sort=False)) + ".")
+        per = {t: g for t, g in power.groupby("table", sort=False)}
+        notes += ("\n\nOrder of the tuning tables (ga_tuning, pso_tuning; study README): do our cells differ at "
+                  "all? Kruskal-Wallis over the cells' runs: " + ", ".join(
+                      f"{t} p={g.cells_differ_p.iloc[0]:.3g}" for t, g in per.items()) + ". Power of the order "
+                  "rule (share of simulated tables giving replicated) if our cells' measured spread followed "
+                  "the thesis's order, at " + "/".join(str(k) for k in POWER_RUNS) + " runs per cell: " + "; ".join(
+                      f"{t} " + "/".join(f"{x:.0%}" for x in g.p_replicated) + f" (between-cell sd "
+                      f"{g.sd_between.iloc[0]:.3g}, run-to-run sd {g.sd_within.iloc[0]:.3g})" for t, g in per.items())
+                  + " (tables/tuning_order_power.csv).")
     atomic_write(out / "notes.md", notes + "\n")
