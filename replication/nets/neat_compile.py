@@ -24,7 +24,7 @@ from itertools import chain
 
 import numpy as np
 
-from replication.nets.neat_forward import FlatPlan
+from replication.nets.neat_forward import FlatPlan, forward_shared
 from replication.nets.neat_plan import CompileCache, GenomePlan, plan_genome, shapes_for
 
 
@@ -105,14 +105,22 @@ class CompiledPopulation:
         multiply and a ``bincount`` sum the incoming links of every node at once; depth steps
         then fill the nodes layer by layer. The cost grows with the number of links, not with
         P x slots x slots. ``x`` may be a transposed view of an (n_in, P, E) array (what the
-        CartPole simulator passes): it is read in place.
+        CartPole simulator passes): it is read in place. Inputs broadcast over the genomes (one
+        task set seen by all, as the servoing task passes them) take ``forward_shared``: the
+        same bits without the per-(genome, episode) layout.
         """
         x = np.asarray(x, dtype=np.float64)
         if x.ndim != 3 or x.shape[0] != self.n_individuals or x.shape[2] != self.n_inputs:
             raise ValueError(
                 f"inputs must have shape (P={self.n_individuals}, E, {self.n_inputs}), got {x.shape}"
             )
+        if x.strides[0] == 0 and self.n_individuals > 1:
+            return forward_shared(self, x[0], ACTIVATIONS, _ACT_NAMES)
         return self._plan(x.shape[1]).forward(x)
+
+    def forward_flat(self, x: np.ndarray) -> np.ndarray:
+        """The flat-graph pass for any inputs (the reference of the shared-input path)."""
+        return self._plan(np.shape(x)[1]).forward(np.asarray(x, dtype=np.float64))
 
     def _plan(self, n_episodes: int) -> FlatPlan:
         """The flat graph for ``n_episodes`` episodes (built once, cached)."""

@@ -17,6 +17,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+ROWS_PER_BLOCK = 32  # nodes of one depth summed together by forward_shared: temporaries stay in cache
+
 
 class FlatPlan:
     """Index arrays of the flat graph of a compiled population for ``n_episodes`` episodes."""
@@ -171,3 +173,59 @@ class FlatPlan:
             else:
                 self._activate(z, acts, a)
         return values[self.out]
+
+
+def forward_shared(net, x: np.ndarray, activations: dict[str, Callable],
+                   act_names: list[str]) -> np.ndarray:
+    """Outputs (P, E, n_outputs) when every genome sees the same inputs ``x`` (E, n_in).
+
+    What :class:`FlatPlan` computes, without laying out a row per (genome, slot, episode): the
+    nodes of one depth are rows of an (R, E) array, and each node's sum is formed in the same
+    order (input pins ascending from 0.0, then the source slots ascending from 0.0, then
+    ``from_inputs + node terms``, ``bias + response * s`` and the activation), so the bits are
+    the same. A missing link is a zero weight here: its term ``0.0 * v`` (v finite: an input or
+    an activation's value) adds nothing to a sum that starts at +0.0. Constant nodes (nothing
+    feeds them) get ``act(bias + response * 0.0)``, as there. If an input or a node value is
+    not finite (0.0 * inf would be NaN), the population is evaluated by :class:`FlatPlan`.
+    """
+    n_pop, n_slots = net.bias.shape
+    n_ep = x.shape[0]
+    xt = np.ascontiguousarray(x.T)  # (n_in, E): one row per input pin
+    if not np.isfinite(xt).all():
+        return _flat(net, x, activations, act_names)
+    values = np.zeros((n_pop, n_slots, n_ep))
+    tmp = np.empty((ROWS_PER_BLOCK, n_ep))
+    for d in range(int(net.depth.max()) + 1 if net.depth.size else 0):
+        dp_all, dm_all = np.nonzero(net.depth == d)
+        for r in range(0, len(dp_all), ROWS_PER_BLOCK):  # rows are independent: blocks keep bits
+            dp, dm = dp_all[r:r + ROWS_PER_BLOCK], dm_all[r:r + ROWS_PER_BLOCK]
+            w_in, w_node = net.w_in[dp, dm], net.w_node[dp, dm]  # (R, n_in), (R, M)
+            tm = tmp[:len(dp)]
+            s = np.zeros((len(dp), n_ep))
+            for i in np.flatnonzero((w_in != 0).any(axis=0)):  # Σ_i w_i x_i, pins ascending
+                s += np.multiply(w_in[:, i, None], xt[i], out=tm)
+            t = np.zeros((len(dp), n_ep))
+            for k in np.flatnonzero((w_node != 0).any(axis=0)):  # Σ_k w_k v_k, slots ascending
+                t += np.multiply(w_node[:, k, None], values[dp, k], out=tm)
+            t += s
+            z = np.multiply(net.response[dp, dm][:, None], t, out=t)  # 1.0 * t is t, bit for bit
+            z += net.bias[dp, dm][:, None]
+            acts = net.act[dp, dm]
+            for a in np.unique(acts):
+                sel = acts == a
+                if sel.all():
+                    values[dp, dm] = activations[act_names[a]](z)
+                else:
+                    values[dp[sel], dm[sel]] = activations[act_names[a]](np.ascontiguousarray(z[sel]))
+    if not np.isfinite(values).all():
+        return _flat(net, x, activations, act_names)
+    po = np.repeat(np.arange(n_pop), net.n_outputs)
+    out = values[po, net.out_slot.reshape(-1)].reshape(n_pop, net.n_outputs, n_ep)
+    return np.ascontiguousarray(out.transpose(0, 2, 1))
+
+
+def _flat(net, x: np.ndarray, activations: dict[str, Callable], act_names: list[str]) -> np.ndarray:
+    """The reference pass of ``forward_shared``'s inputs (every genome sees ``x``)."""
+    n_pop = net.bias.shape[0]
+    xb = np.broadcast_to(x, (n_pop, *x.shape))
+    return FlatPlan(net, x.shape[0], activations, act_names).forward(xb)

@@ -1,0 +1,94 @@
+"""The shared-input NEAT pass (every genome sees the same inputs, as in the servoing task) gives
+the bits of the flat-graph pass (``CompiledPopulation.forward_flat``), the reference."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+from pathlib import Path
+
+import neat
+import numpy as np
+import pytest
+from conftest import EXPERIMENTS
+
+from replication.algorithms.base import Setup
+from replication.algorithms.neat.algorithm import Neat, load_config
+from replication.nets.neat_compile import ACTIVATIONS, compile_population
+from replication.tasks.servoing import task as servoing
+
+
+def _grown(ini: Path, n_genomes: int, seed: int):
+    """Genomes pushed through many structural mutations: hidden layers, disabled links."""
+    config = load_config(ini)
+    gc = config.genome_config
+    gc.innovation_tracker = neat.innovation.InnovationTracker()
+    gc.node_add_prob, gc.conn_add_prob = 0.5, 0.8
+    random.seed(seed)
+    genomes = []
+    for key in range(n_genomes):
+        g = neat.DefaultGenome(key)
+        g.configure_new(gc)
+        for _ in range(random.randint(0, 25)):
+            g.mutate(gc)
+        genomes.append(g)
+    return compile_population(genomes, gc)
+
+
+def _same(net, x_one: np.ndarray) -> None:
+    x = np.broadcast_to(x_one, (net.n_individuals, *x_one.shape))
+    assert net.forward(x).tobytes() == net.forward_flat(x).tobytes()
+
+
+@pytest.mark.parametrize("ini", [EXPERIMENTS / "neat_a1" / "neat-cartpole.ini",
+                                 EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini",
+                                 EXPERIMENTS / "eant2_servoing" / "neat-servoing.ini"])
+def test_shared_pass_matches_flat_pass_on_grown_genomes(ini):
+    net = _grown(ini, 40, seed=11)
+    assert net.depth.max() >= 2, "the test population should have hidden layers"
+    x = np.random.default_rng(0).normal(scale=3.0, size=(257, net.n_inputs))
+    _same(net, x)
+    # other biases, responses and a mix of every activation (ordinary keys, unusual values)
+    rng = np.random.default_rng(1)
+    mixed = dataclasses.replace(net, bias=rng.normal(size=net.bias.shape),
+                                response=rng.choice([1.0, -0.5, 2.0, 0.0], size=net.response.shape),
+                                act=rng.integers(0, len(ACTIVATIONS), size=net.act.shape))
+    _same(mixed, x)
+
+
+def test_shared_pass_falls_back_on_non_finite_values():
+    net = _grown(EXPERIMENTS / "eant2_servoing" / "neat-servoing.ini", 20, seed=3)
+    x = np.random.default_rng(2).normal(size=(64, net.n_inputs))
+    x[5, 0] = np.inf
+    _same(net, x)
+    identity = list(ACTIVATIONS).index("identity")
+    x = np.random.default_rng(3).normal(scale=10.0, size=(64, net.n_inputs))
+    with np.errstate(over="ignore", invalid="ignore"):  # weights up to inf: outputs overflow
+        huge = dataclasses.replace(net, act=np.full_like(net.act, identity), w_in=net.w_in * 1e308)
+        assert not np.isfinite(huge.forward_flat(np.broadcast_to(x, (20, *x.shape)))).all()
+        _same(huge, x)
+
+
+def test_servoing_neat_run_scores_the_same_bits():
+    """A NEAT run on the servoing task: every generation's fitness equals the flat pass's."""
+    params = {"ini": "neat-servoing.ini", "overrides": {"NEAT": {"pop_size": 30}}}
+    algo = Neat.create(Setup(params, 10, 3, EXPERIMENTS / "eant2_servoing"), np.random.default_rng(0))
+    for _ in range(15):
+        net = algo.ask()
+        fast = servoing.evaluate(net, None, 1, move_scale=300.0)
+        ref = servoing.evaluate(_Flat(net), None, 1, move_scale=300.0)
+        assert fast.fitness.tobytes() == ref.fitness.tobytes()
+        algo.tell(fast.fitness)
+
+
+class _Flat:
+    """A compiled population evaluated by the flat-graph pass (the reference)."""
+
+    def __init__(self, net) -> None:
+        self.net, self.n_individuals = net, net.n_individuals
+
+    def reset(self, n_episodes: int, rng) -> None:
+        self.net.reset(n_episodes, rng)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.net.forward_flat(obs)
