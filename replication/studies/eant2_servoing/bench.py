@@ -6,20 +6,33 @@ genes, Sec. 5.3.2) scored on all 1023 tasks (network pass + fitness), median of 
 ``..._plain_loop_ms``: the same network and fitness as a plain per-task Python loop (the stack
 evaluation of Sec. 3.2 and the projection), in the same run; ``fitness_1023_tasks_us``: the
 fitness hot path alone; ``cma_evaluations_per_s``: EANT2 (population 30, 2 CMA-ES runs each)
-on the servoing task, network evaluations per wall second, everything included.
+on the servoing task, network evaluations per wall second, everything included;
+``eant2_pycma_share``: the share of an EANT2 round's CPU time spent inside pycma (ask, tell,
+stop of every active run), and ``pycma_<n>d_us_per_iteration``: one run's ask + tell + stop at
+dimension n with pycma's default population (the per-run cost that bounds EANT2's rate);
+``neat_<pop>_evaluations_per_cpu_s`` / ``..._flat_pass_evaluations_per_cpu_s``: NEAT on the
+servoing task (the same seeded generations twice, CPU seconds), scored by the shared-input
+pass and by the flat-graph pass it replaced (same bits), and their ratio
+``neat_<pop>_shared_inputs_speedup``.
 """
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
+from unittest import mock
 
+import cma
 import numpy as np
 
 from replication.algorithms.base import Setup
+from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
 from replication.algorithms.eant2.algorithm import Eant2
 from replication.algorithms.eant2.mutation import minimal_genome, mutate
+from replication.algorithms.neat.algorithm import Neat
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
+from replication.nets.neat_compile import CompiledPopulation
+from replication.paths import EXPERIMENTS
 from replication.studies.eant2_servoing.baselines import pose_after
 from replication.tasks.servoing import task as servoing
 from replication.tasks.servoing.data import project
@@ -79,7 +92,84 @@ def run(quick: bool = False) -> dict[str, float]:
         algo.tell(servoing.evaluate(c, None, 1).fitness)
         n += c.n_individuals
     out["cma_evaluations_per_s"] = n / (time.perf_counter() - t)
+    out["eant2_pycma_share"] = eant2_pycma_share(4 if quick else 20)
+    for dim in (15, 30, 41):
+        out[f"pycma_{dim}d_us_per_iteration"] = pycma_us_per_iteration(dim, 50 if quick else 200)
+    for pop in (30, 150):
+        gens = (20 if quick else 100) * 30 // pop
+        fast = neat_evaluations_per_cpu_s(pop, gens, flat=False)
+        flat = neat_evaluations_per_cpu_s(pop, gens, flat=True)
+        out[f"neat_{pop}_evaluations_per_cpu_s"] = fast
+        out[f"neat_{pop}_flat_pass_evaluations_per_cpu_s"] = flat
+        out[f"neat_{pop}_shared_inputs_speedup"] = fast / flat
     return out
+
+
+def eant2_pycma_share(rounds: int) -> float:
+    """CPU share of pycma's ask / tell / stop in ``rounds`` EANT2 rounds of generation 0 (after
+    the first round, which also builds the 60 CMA-ES objects)."""
+    algo = Eant2.create(Setup({}, 10, 3, Path(".")), np.random.default_rng(0))
+    algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)
+    inside = [0.0]
+
+    def timed(fn):
+        def call(*args, **kwargs):
+            t = time.process_time()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                inside[0] += time.process_time() - t
+        return call
+
+    es = cma.CMAEvolutionStrategy
+    with mock.patch.object(es, "ask", timed(es.ask)), mock.patch.object(es, "tell", timed(es.tell)), \
+            mock.patch.object(es, "stop", timed(es.stop)):
+        t = time.process_time()
+        for _ in range(rounds):
+            c = algo.ask()
+            algo.tell(servoing.evaluate(c, None, 1).fitness)
+        total = time.process_time() - t
+    return inside[0] / total
+
+
+def pycma_us_per_iteration(dim: int, iterations: int) -> float:
+    """One pycma run's ask + tell + stop at ``dim`` (EANT2's options), CPU microseconds."""
+    opts = {"seed": np.nan, "randn": GeneratorSampler(np.random.default_rng(0)),
+            "maxiter": 10 * iterations, **FLAT_STOPS_OFF, **QUIET, "CMA_stds": [1.0] * dim}
+    es = cma.CMAEvolutionStrategy([0.0] * dim, 0.5, opts)
+    t = time.process_time()
+    for _ in range(iterations):
+        X = es.ask()
+        es.tell(X, [float(np.dot(x, x)) for x in X])
+        es.stop()
+    return (time.process_time() - t) / iterations * 1e6
+
+
+class FlatPass:
+    """A compiled NEAT population scored by the flat-graph pass (the reference path)."""
+
+    def __init__(self, net: CompiledPopulation) -> None:
+        self.net, self.n_individuals = net, net.n_individuals
+
+    def reset(self, n_episodes: int, rng: np.random.Generator | None) -> None:
+        self.net.reset(n_episodes, rng)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.net.forward_flat(obs)
+
+
+def neat_evaluations_per_cpu_s(pop: int, generations: int, flat: bool) -> float:
+    """NEAT (the study's INI, population ``pop``) on servoing: evaluations per CPU second."""
+    params = {"ini": "neat-servoing.ini", "overrides": {"NEAT": {"pop_size": pop}}}
+    folder = EXPERIMENTS / "eant2_servoing"
+    algo = Neat.create(Setup(params, servoing.N_OBS, servoing.N_OUT, folder), np.random.default_rng(0))
+    n, t = 0, time.process_time()
+    for _ in range(generations):
+        net = algo.ask()
+        ev = servoing.evaluate(FlatPass(net) if flat else net, None, 1, move_scale=300.0)
+        algo.tell(ev.fitness)
+        n += net.n_individuals
+    return n / (time.process_time() - t)
 
 
 if __name__ == "__main__":
