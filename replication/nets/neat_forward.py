@@ -197,8 +197,8 @@ def forward_shared(net, x: np.ndarray, activations: dict[str, Callable],
     tmp = np.empty((ROWS_PER_BLOCK, n_ep))
     for d in range(int(net.depth.max()) + 1 if net.depth.size else 0):
         dp_all, dm_all = np.nonzero(net.depth == d)
-        for r in range(0, len(dp_all), ROWS_PER_BLOCK):  # rows are independent: blocks keep bits
-            dp, dm = dp_all[r:r + ROWS_PER_BLOCK], dm_all[r:r + ROWS_PER_BLOCK]
+        for dp, dm in _blocks(dp_all, dm_all, net.w_in[dp_all, dm_all] != 0,
+                              net.w_node[dp_all, dm_all] != 0):
             w_in, w_node = net.w_in[dp, dm], net.w_node[dp, dm]  # (R, n_in), (R, M)
             tm = tmp[:len(dp)]
             s = np.zeros((len(dp), n_ep))
@@ -222,6 +222,20 @@ def forward_shared(net, x: np.ndarray, activations: dict[str, Callable],
     po = np.repeat(np.arange(n_pop), net.n_outputs)
     out = values[po, net.out_slot.reshape(-1)].reshape(n_pop, net.n_outputs, n_ep)
     return np.ascontiguousarray(out.transpose(0, 2, 1))
+
+
+def _blocks(dp: np.ndarray, dm: np.ndarray, in_used: np.ndarray, node_used: np.ndarray):
+    """The nodes (genome ``dp``, slot ``dm``) of one depth in blocks of at most ROWS_PER_BLOCK
+    that share which pins and slots feed them (a population shares most topologies), so a
+    block loops over its own sources only. Rows are independent: the grouping keeps the bits."""
+    used = np.packbits(np.concatenate([in_used, node_used], axis=1), axis=1)
+    _, group = np.unique(used, axis=0, return_inverse=True)
+    order = np.argsort(group.reshape(-1), kind="stable")
+    bounds = np.flatnonzero(np.diff(group.reshape(-1)[order])) + 1
+    for rows in np.split(order, bounds):
+        for r in range(0, len(rows), ROWS_PER_BLOCK):
+            k = rows[r:r + ROWS_PER_BLOCK]
+            yield dp[k], dm[k]
 
 
 def _flat(net, x: np.ndarray, activations: dict[str, Callable], act_names: list[str]) -> np.ndarray:
