@@ -197,6 +197,8 @@ def forward_shared(net, x: np.ndarray, activations: dict[str, Callable],
     tmp = np.empty((ROWS_PER_BLOCK, n_ep))
     for d in range(int(net.depth.max()) + 1 if net.depth.size else 0):
         dp_all, dm_all = np.nonzero(net.depth == d)
+        if not len(dp_all):
+            continue
         for dp, dm in _blocks(dp_all, dm_all, net.w_in[dp_all, dm_all] != 0,
                               net.w_node[dp_all, dm_all] != 0):
             w_in, w_node = net.w_in[dp, dm], net.w_node[dp, dm]  # (R, n_in), (R, M)
