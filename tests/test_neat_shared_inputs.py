@@ -15,6 +15,7 @@ from conftest import EXPERIMENTS
 from replication.algorithms.base import Setup
 from replication.algorithms.neat.algorithm import Neat, load_config
 from replication.nets.neat_compile import ACTIVATIONS, compile_population
+from replication.studies.eant2_servoing.bench import FlatPass
 from replication.tasks.servoing import task as servoing
 
 
@@ -76,19 +77,7 @@ def test_servoing_neat_run_scores_the_same_bits():
     for _ in range(15):
         net = algo.ask()
         fast = servoing.evaluate(net, None, 1, move_scale=300.0)
-        ref = servoing.evaluate(_Flat(net), None, 1, move_scale=300.0)
+        ref = servoing.evaluate(FlatPass(net), None, 1, move_scale=300.0)
         assert fast.fitness.tobytes() == ref.fitness.tobytes()
         algo.tell(fast.fitness)
 
-
-class _Flat:
-    """A compiled population evaluated by the flat-graph pass (the reference)."""
-
-    def __init__(self, net) -> None:
-        self.net, self.n_individuals = net, net.n_individuals
-
-    def reset(self, n_episodes: int, rng) -> None:
-        self.net.reset(n_episodes, rng)
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.net.forward_flat(obs)
