@@ -7,21 +7,21 @@ conditions:
   neat_env1:
     description: NEAT, environment 1 (mostly small objects; Table 1)
     method: neat
-    method_params: {ini: neat-gathering.ini}
+    method_params: {ini: neat-gathering.ini, encog_threshold: {min_species: 2, max_species: 32, step: 0.01}}
     task: gathering
     task_params: {environment: 1, n_robots: 4, arena_size: 8.0, wait_steps: 30}
     budget: gathering
   neat_env2:
     description: NEAT, environment 2 (small, medium and large evenly; Table 1)
     method: neat
-    method_params: {ini: neat-gathering.ini}
+    method_params: {ini: neat-gathering.ini, encog_threshold: {min_species: 2, max_species: 32, step: 0.01}}
     task: gathering
     task_params: {environment: 2, n_robots: 4, arena_size: 8.0, wait_steps: 30}
     budget: gathering
   neat_env3:
     description: NEAT, environment 3 (medium and large objects; Table 1)
     method: neat
-    method_params: {ini: neat-gathering.ini}
+    method_params: {ini: neat-gathering.ini, encog_threshold: {min_species: 2, max_species: 32, step: 0.01}}
     task: gathering
     task_params: {environment: 3, n_robots: 4, arena_size: 8.0, wait_steps: 30}
     budget: gathering

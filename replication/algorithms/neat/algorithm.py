@@ -41,6 +41,7 @@ import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
 from replication.algorithms.neat.config import ConfigError, SpawnFixReproduction, load_config, validate_ini
+from replication.algorithms.neat.threshold import AdjustingThreshold, ThresholdRule, check_fits
 from replication.nets.neat_compile import CompileCache, CompiledPopulation, compile_population
 
 __all__ = ["ConfigError", "Neat", "NeatPopulation", "SpawnFixReproduction", "genome_from_dict",
@@ -151,6 +152,9 @@ class NeatPopulation:
             "spawn_fixes": self.reproduction.spawn_fixes,
             "random_state": self._rstate, "best_genome": self.best_genome,
             "extinctions": self.extinctions,
+            # Encog's adjusted threshold (None: the INI's, fixed)
+            "compatibility_threshold": (self.species.threshold
+                                        if isinstance(self.species, AdjustingThreshold) else None),
         }
 
     @classmethod
@@ -172,6 +176,11 @@ class NeatPopulation:
         obj.species.species = state["species"]
         obj.species.genome_to_species = state["genome_to_species"]
         obj.species.indexer = count(state["species_next"])
+        if isinstance(obj.species, AdjustingThreshold):
+            if state.get("compatibility_threshold") is None:
+                raise ValueError("checkpoint of a run without the threshold rule, "
+                                 "resumed with it")
+            obj.species.threshold = state["compatibility_threshold"]
         obj.population, obj.generation = state["population"], state["generation"]
         obj.best_genome, obj._rstate = state["best_genome"], state["random_state"]
         obj.extinctions = state["extinctions"]
@@ -218,8 +227,11 @@ class Neat(Algorithm):
     """NEAT as a method of the runner: :class:`NeatPopulation` plus batched compilation.
 
     ``method_params``: ``ini`` (the neat-python INI, relative to the study folder; the real
-    configuration) and ``overrides`` ({section: {key: value}} replacing keys the INI has). One
-    generation is one neat-python generation; ``ask`` compiles the population into one
+    configuration), ``overrides`` ({section: {key: value}} replacing keys the INI has) and
+    ``encog_threshold`` ({min_species, max_species, step}: Encog's adjustment of the INI's
+    starting ``compatibility_threshold``, :mod:`~replication.algorithms.neat.threshold`;
+    without it the threshold is fixed, as in neat-python). One generation is one neat-python
+    generation; ``ask`` compiles the population into one
     :class:`~replication.nets.neat_compile.CompiledPopulation`.
     """
 
@@ -231,6 +243,12 @@ class Neat(Algorithm):
             "overrides": {"type": "object", "additionalProperties": False,
                           "properties": {s: {"type": "object", "additionalProperties": _SCALAR}
                                          for s in _SECTIONS}},
+            "encog_threshold": {
+                "type": "object", "additionalProperties": False,
+                "required": ["min_species", "max_species", "step"],
+                "properties": {"min_species": {"type": "integer", "minimum": 1},
+                               "max_species": {"type": "integer", "minimum": 1},
+                               "step": {"type": "number", "exclusiveMinimum": 0}}},
         },
     }
 
@@ -242,13 +260,33 @@ class Neat(Algorithm):
 
     # -- configuration ----------------------------------------------------------------------
     @staticmethod
-    def _config(params: Mapping[str, Any], base_dir: Path) -> neat.Config:
-        return load_config(Path(base_dir) / params["ini"], params.get("overrides"))
+    def threshold_rule(params: Mapping[str, Any]) -> ThresholdRule | None:
+        """The ``encog_threshold`` rule of ``params``, or ``None``; ``ValueError`` naming the key."""
+        spec = params.get("encog_threshold")
+        if spec is None:
+            return None
+        try:
+            return ThresholdRule(**spec)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"encog_threshold: {exc}") from None
+
+    @classmethod
+    def _config(cls, params: Mapping[str, Any], base_dir: Path) -> neat.Config:
+        return load_config(Path(base_dir) / params["ini"], params.get("overrides"),
+                           cls.threshold_rule(params))
 
     @classmethod
     def check(cls, params: Mapping[str, Any], base_dir: Path) -> None:
-        """The INI (with its overrides) is valid and neat-python parses it."""
-        cls._config(params, base_dir)
+        """The INI (with its overrides) is valid and neat-python parses it; the threshold rule's
+        values, and its ``max_species + 1`` species fit the population (``check_fits``)."""
+        config = cls._config(params, base_dir)
+        rule = cls.threshold_rule(params)
+        if rule is not None:
+            rc = config.reproduction_config
+            try:
+                check_fits(rule, config.pop_size, max(rc.min_species_size, rc.elitism))
+            except ValueError as exc:
+                raise ValueError(f"encog_threshold: {exc}") from None
 
     @classmethod
     def io_sizes(cls, params: Mapping[str, Any], base_dir: Path) -> tuple[int, int]:
@@ -335,12 +373,17 @@ class Neat(Algorithm):
                 "connections": int(net.n_connections[0]), "genome": genome}
 
     def summary(self) -> dict:
-        """Hidden nodes and inputs used by the champion; how often neat-python needed fixing."""
+        """Hidden nodes and inputs used by the champion; how often neat-python needed fixing;
+        with Encog's threshold rule, the last threshold."""
         net = self.champion_controller()
-        return {"hidden": int(net.n_hidden[0]),
-                "inputs_used": [int(i) for i in np.flatnonzero(net.input_used[0])],
-                "spawn_fixes": self.population.reproduction.spawn_fixes,
-                "extinctions": self.population.extinctions}
+        out = {"hidden": int(net.n_hidden[0]),
+               "inputs_used": [int(i) for i in np.flatnonzero(net.input_used[0])],
+               "spawn_fixes": self.population.reproduction.spawn_fixes,
+               "extinctions": self.population.extinctions}
+        species = self.population.species
+        if isinstance(species, AdjustingThreshold):  # Encog's rule: the threshold it reached
+            out["compatibility_threshold"] = species.threshold
+        return out
 
     def artifacts(self) -> dict[str, bytes]:
         """The champion as a neat-python genome pickle, rebuilt from JSON so its bytes are canonical."""

@@ -21,6 +21,8 @@ from typing import Any
 
 import neat
 
+from replication.algorithms.neat.threshold import ThresholdRule, adjusting
+
 
 class ConfigError(ValueError):
     """A NEAT INI file that neat-python would reject or, worse, silently misread."""
@@ -192,7 +194,8 @@ def _value_problem(key: str, kind: type, value: str) -> str | None:
     return None
 
 
-def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | None = None) -> neat.Config:
+def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | None = None,
+                threshold_rule: ThresholdRule | None = None) -> neat.Config:
     """Validate and load a neat-python config with the spawn fix and the exact shortcuts.
 
     Reproduction is :class:`~replication.algorithms.neat.fast.FastReproduction` (the
@@ -202,7 +205,9 @@ def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | N
 
     ``overrides`` ({section: {key: value}}) replace values of keys the INI already has (a
     study varies e.g. ``num_inputs`` and ``initial_connection`` over one INI); neat-python still
-    parses the result, from a temporary copy of the INI.
+    parses the result, from a temporary copy of the INI. ``threshold_rule`` (Encog's
+    compatibility-threshold adjustment, :mod:`~replication.algorithms.neat.threshold`) puts
+    the rule in front of the fast speciation; without it the threshold stays the INI's.
     """
     parser = validate_ini(path, overrides)
     source = Path(path)
@@ -224,7 +229,8 @@ def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | N
     from replication.algorithms.neat.fast_species import FastSpeciesSet
 
     config.reproduction_type = FastReproduction  # SpawnFixReproduction, faster, same genomes
-    config.species_set_type = FastSpeciesSet
+    config.species_set_type = (FastSpeciesSet if threshold_rule is None
+                               else adjusting(FastSpeciesSet, threshold_rule))
     return config
 
 

@@ -21,8 +21,10 @@ STUDY = "neat_sane_gathering"
 ENVS = (1, 2, 3)
 
 
-def settings_tables(ini: Path, sane_params: dict) -> dict[str, pd.DataFrame]:
-    """Tables 1-4 as run: objects, sensors, NEAT (the INI's keys), SANE."""
+def settings_tables(ini: Path, sane_params: dict,
+                    neat_threshold: dict | None = None) -> dict[str, pd.DataFrame]:
+    """Tables 1-4 as run: objects, sensors, NEAT (the INI's keys, then Encog's threshold rule
+    from the condition's ``encog_threshold``), SANE."""
     t1 = pd.DataFrame([{"environment": e, **{f"{n} (resource/trash)": f"{r}/{t}" for n, (r, t) in
                                              zip(("small", "medium", "large"), ENVIRONMENTS[e])}}
                        for e in ENVS])
@@ -42,7 +44,9 @@ def settings_tables(ini: Path, sane_params: dict) -> dict[str, pd.DataFrame]:
     parser = configparser.ConfigParser(interpolation=None)
     parser.read(ini)
     t3 = pd.DataFrame([{"section": s, "key": k, "value": v} for s in parser.sections()
-                       for k, v in parser.items(s)])
+                       for k, v in parser.items(s)]
+                      + [{"section": "encog_threshold", "key": k, "value": str(v)}
+                         for k, v in (neat_threshold or {}).items()])
     t4 = pd.DataFrame([{"parameter": k, "value": v} for k, v in sane_params.items()])
     return {"table1_objects": t1, "table1_object_physics": t1b, "table2_sensors": t2,
             "table3_neat": t3, "table4_sane": t4}
@@ -52,4 +56,5 @@ def tables() -> dict[str, pd.DataFrame]:
     """The settings tables of the study's config."""
     conds = read_study(STUDY)["conditions"]
     sane_params = {**SANE_DEFAULTS, **conds.get("sane_env1", {}).get("method_params", {})}
-    return settings_tables(EXPERIMENTS / STUDY / "neat-gathering.ini", sane_params)
+    neat_threshold = conds.get("neat_env1", {}).get("method_params", {}).get("encog_threshold")
+    return settings_tables(EXPERIMENTS / STUDY / "neat-gathering.ini", sane_params, neat_threshold)
