@@ -82,8 +82,16 @@ def _report(args: argparse.Namespace) -> None:
 
 
 def _bench(args: argparse.Namespace) -> None:
-    from replication.studies import run_benchmark
+    from replication.studies import run_benchmark, with_bench
 
+    if args.write_rates:
+        from replication.costs import write_rates
+
+        for study in ([args.study] if args.study else with_bench()):
+            print(write_rates(study, quick=args.quick))
+        return
+    if not args.study:
+        raise ValueError("bench needs a study (or --write-rates for every study)")
     run_benchmark(args.study, quick=args.quick)
 
 
@@ -119,10 +127,41 @@ def _publish(args: argparse.Namespace) -> None:
     print(f"published {len(files)} files from {args.new} to {args.committed}")
 
 
+def _costs(args: argparse.Namespace) -> None:
+    from replication.atomic import atomic_write
+    from replication.costs import (
+        COST_BEGIN,
+        cost_block,
+        cost_rows,
+        cost_table,
+        readme_cost_block,
+        write_scales,
+    )
+
+    rows = cost_rows([args.study] if args.study else None)
+    if not args.write:
+        print(cost_table(rows))
+        return
+    if args.study:
+        raise ValueError("budgets --cost --write writes the whole table: give no study")
+    readme = Path(args.readme)
+    old = readme_cost_block(readme)
+    if old is None:
+        raise ValueError(f"{readme}: no '{COST_BEGIN}' block to update")
+    atomic_write(readme, readme.read_text().replace(old, cost_block(rows)))
+    for path in write_scales(rows):
+        print(path)
+
+
 def _budgets(args: argparse.Namespace) -> None:
     from replication.atomic import atomic_write
     from replication.config import BUDGET_BEGIN, EXPERIMENTS, budget_table, readme_budget_table
 
+    if args.cost:
+        _costs(args)
+        return
+    if not args.study:
+        raise ValueError("budgets needs a study (or --cost for the cost table of every study)")
     table = budget_table(args.study)
     if not args.write:
         print(table)
@@ -192,8 +231,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=_report)
 
     b = sub.add_parser("bench", help="print speed figures of a study's batched pipeline")
-    b.add_argument("study")
+    b.add_argument("study", nargs="?")
     b.add_argument("--quick", action="store_true", help="fewer repetitions")
+    b.add_argument("--write-rates", action="store_true",
+                   help="measure only the work units' rates and write experiments/<study>/rates.csv "
+                        "(every study if none is given)")
     b.set_defaults(func=_bench)
     q = sub.add_parser("pipeline-check",
                        help="neat_a1 CartPole: batched trials vs neat-python + gymnasium serial loop")
@@ -204,9 +246,15 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("study")
     e.add_argument("--out", required=True)
     e.set_defaults(func=_settings)
-    g = sub.add_parser("budgets", help="a study's budget table (as kept in its README)")
-    g.add_argument("study")
-    g.add_argument("--write", action="store_true", help="update the table in the study README")
+    g = sub.add_parser("budgets", help="a study's budget table (as kept in its README); --cost: "
+                                       "the cost table of every study and scale")
+    g.add_argument("study", nargs="?")
+    g.add_argument("--write", action="store_true",
+                   help="update the table in the study README (with --cost: the cost block in "
+                        "--readme and the core_hours of experiments/<study>/scales.csv)")
+    g.add_argument("--cost", action="store_true",
+                   help="trials, work units, measured rates and core-hours per study and scale")
+    g.add_argument("--readme", default="README.md", help="README whose cost block --cost --write updates")
     g.set_defaults(func=_budgets)
     m = sub.add_parser("summary", help="the summary table of a report folder (as kept in README.md)")
     m.add_argument("--paper", default="paper", help="report folder (default: the committed paper/)")

@@ -59,7 +59,9 @@ def test_every_not_testable_claim_of_the_committed_paper_names_a_larger_scale(st
 def test_needs_text_refuses_a_scale_that_the_run_already_reached():
     with pytest.raises(ValueError, match="scales.csv: claim 'a1_outcome' is not testable at scale paper"):
         report.needs_text("neat_a1", "a1_outcome", "paper")
-    assert report.needs_text("neat_a1", "cartpole_plain", "smoke").startswith("quick scale, ~0.05 core-hours")
+    hours = report.scale_needs("neat_a1")["*"]["core_hours"]  # the cost table's (tests/test_costs.py)
+    assert report.needs_text("neat_a1", "cartpole_plain", "smoke").startswith(
+        f"quick scale, ~{report._hours(hours)} core-hours (cost table")
     with pytest.raises(ValueError, match="scales.csv: claim 'cartpole_plain' is not testable at scale quick"):
         report.needs_text("neat_a1", "cartpole_plain", "quick")
 

@@ -21,7 +21,13 @@ assumption), and the package ``replication/studies/<name>/`` holds its code:
     ``<study>_settings`` writes them for the analysis.
 ``bench.py``
     ``run(quick: bool) -> dict``: the speed figures ``python -m replication bench <name>``
-    prints; never a timed test.
+    prints; never a timed test. ``rates(quick: bool) -> dict``: the figures that are the
+    rates of the study's work units (``costs.UNITS``), which ``bench --write-rates`` keeps
+    in ``experiments/<name>/rates.csv``.
+``costs.py``
+    ``UNITS`` ({name: ``replication.costs.Unit``}) and ``work(scale) -> list[Work]``: each
+    condition's trials and work units, counted from ``config.yaml``; with the rates, the cost
+    table of ``python -m replication budgets --cost``.
 
 Every study declares its wall-clock outputs, so the comparison with the committed ``paper/``
 shows them beside and never counts them as differences. ``tests/test_studies.py`` checks that
@@ -44,7 +50,8 @@ STUDIES: tuple[str, ...] = ("neat_a1", "neat_esn_scaling", "eant2_servoing", "ga
                             "neat_sane_gathering")
 
 #: the module of each part of a study package, and the function it must define
-PARTS: Mapping[str, str] = {"analysis": "analyse", "settings": "tables", "bench": "run"}
+PARTS: Mapping[str, str] = {"analysis": "analyse", "settings": "tables", "bench": "run",
+                            "costs": "work"}
 
 Results = Mapping[str, tuple[pd.DataFrame, pd.DataFrame]]
 Analyse = Callable[[Results, str, Path, Path], None]

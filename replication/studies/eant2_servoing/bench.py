@@ -72,14 +72,30 @@ def run(quick: bool = False) -> dict[str, float]:
     out["plain_loop_1023_tasks_ms"] = out[k41.replace("_1023_tasks_ms", "_plain_loop_ms")]
     moves = np.random.default_rng(0).normal(scale=50, size=(1, 1023, 3))
     out["fitness_1023_tasks_us"] = _median_ms(lambda: servoing.task_fitness(tasks, moves), reps) * 1e3
+    out.update(rates(quick))
+    return out
+
+
+def cma_evaluations_per_s(quick: bool = False) -> float:
+    """Network evaluations per second of the EANT2 loop (ask, evaluate on the 1023 training
+    tasks, tell) from a fresh population."""
     algo = Eant2.create(Setup({}, 10, 3, Path(".")), np.random.default_rng(0))
     n, t = 0, time.perf_counter()
     for _ in range(10 if quick else 40):
         c = algo.ask()
         algo.tell(servoing.evaluate(c, None, 1).fitness)
         n += c.n_individuals
-    out["cma_evaluations_per_s"] = n / (time.perf_counter() - t)
-    return out
+    return n / (time.perf_counter() - t)
+
+
+def rates(quick: bool = False) -> dict[str, float]:
+    """The rates of the study's work units (``costs.UNITS``): the EANT2 loop, and the first
+    generations of a quick-scale ``neat_sparse_150`` trial."""
+    from replication.costs import trial_rate
+
+    return {"cma_evaluations_per_s": cma_evaluations_per_s(quick),
+            "neat_evaluations_per_s":
+            trial_rate("eant2_servoing", "neat_sparse_150", 2 if quick else 5)["evaluations_per_s"]}
 
 
 if __name__ == "__main__":

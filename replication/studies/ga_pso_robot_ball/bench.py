@@ -58,6 +58,16 @@ def reference_rate(steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
+def rates(quick: bool = False) -> dict[str, float]:
+    """The rates of the study's work units (``costs.UNITS``), from real quick-scale trials
+    (``ga_pc07_pm001_n9``'s first generations, ``xor_ga``'s first 50)."""
+    from replication.costs import trial_rate
+
+    study = "ga_pso_robot_ball"
+    return {"robot_steps_per_s": trial_rate(study, "ga_pc07_pm001_n9", 2 if quick else 5)["steps_per_s"],
+            "xor_generations_per_s": trial_rate(study, "xor_ga", 50)["generations_per_s"]}
+
+
 def run(quick: bool = False) -> dict[str, float]:
     """Measure the figures (``run_benchmark`` prints them)."""
     steps, reps = (200, 2) if quick else (1000, 3)
@@ -70,4 +80,5 @@ def run(quick: bool = False) -> dict[str, float]:
     res["paper_robot_steps_upper_bound"] = float(PAPER_STEPS)
     res["paper_core_hours_estimate"] = PAPER_STEPS / res["robot_steps_per_s_batch100"] / 3600.0
     res["thesis_decisions_per_configuration"] = 50 * 300 * 80 * 4 * 2000.0  # Fig. 7.2: 9.6e9
+    res.update(rates(quick))
     return res  # printed by replication.benchmarks.run_benchmark

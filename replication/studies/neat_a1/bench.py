@@ -173,6 +173,16 @@ def _time_job(n_seeds: int) -> dict:
     return {"seeds": n_seeds, "seed_generations": n, "wall_s": wall, "seed_gen_per_s": n / wall}
 
 
+def rates(quick: bool = False) -> dict[str, float]:
+    """The rates of the study's work units (``costs.UNITS``), from real quick-scale trials:
+    whole ``cartpole_plain`` trials (they stop when solved) and an ``a1_radical`` trial."""
+    from replication.costs import trial_rate
+
+    return {"cartpole_generations_per_s":
+            trial_rate("neat_a1", "cartpole_plain", 1000)["generations_per_s"],
+            "a1_steps_per_s": trial_rate("neat_a1", "a1_radical", 3 if quick else 6)["steps_per_s"]}
+
+
 def run(quick: bool = False) -> dict:
     """NEAT CartPole generations per second: a job's seeds in lockstep, one batched population,
     neat-python + gymnasium's serial loop (all in this run); A1 env steps per second."""
@@ -196,6 +206,7 @@ def run(quick: bool = False) -> dict:
     res["speedup_ceiling"] = (res["serial_eval_s"] + res["reproduction_s"]) / res["reproduction_s"]
     a1_speed = a1.steps_per_second(n_robots=64 if quick else 256, n_steps=50 if quick else 200)
     res.update({f"a1_{k}": v for k, v in a1_speed.items()})
+    res.update(rates(quick))
     return res
 
 

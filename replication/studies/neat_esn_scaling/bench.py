@@ -13,6 +13,17 @@ from replication.config import EXPERIMENTS
 from replication.studies.neat_esn_scaling.analysis import IC_LABEL, STUDY
 
 
+def rates(quick: bool = False) -> dict[str, float]:
+    """The rates of the study's work units (``costs.UNITS``), from real quick-scale trials:
+    the first generations of ``random_500_full`` (the costliest scheme) and of
+    ``bipedal_plain_24``."""
+    from replication.costs import trial_rate
+
+    return {"cartpole_generations_per_s":
+            trial_rate(STUDY, "random_500_full", 2 if quick else 4)["generations_per_s"],
+            "bipedal_steps_per_s": trial_rate(STUDY, "bipedal_plain_24", 1)["steps_per_s"]}
+
+
 def run(quick: bool = False) -> dict:
     """Per-generation cost split at 4 and 500 inputs (250 genomes, one 500-step episode each).
 
@@ -98,6 +109,7 @@ def run(quick: bool = False) -> dict:
         res[f"ratio_500_to_4_{ic}"] = res[f"500in_{ic}_total_random_s"] / res[f"4in_{ic}_total_random_s"]
     for name in TRIAL_CONDITIONS:
         res.update(trial_generations(name, 3 if quick else 10))
+    res.update(rates(quick))
     return res
 
 

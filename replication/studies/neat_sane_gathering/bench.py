@@ -112,6 +112,15 @@ def measure(n_teams: int, max_steps: int, **task_params) -> dict[str, float]:
     return clock
 
 
+def rates(quick: bool = False) -> dict[str, float]:
+    """The rate of the study's work unit (``costs.UNITS``): world-steps per core-second of the
+    first generations of a quick-scale ``neat_env1`` trial."""
+    from replication.costs import trial_rate
+
+    return {"world_steps_per_s":
+            trial_rate("neat_sane_gathering", "neat_env1", 2 if quick else 4)["steps_per_s"]}
+
+
 def run(quick: bool = False) -> dict[str, float]:
     """Measure the figures (``quick``: fewer teams and steps); ``run_benchmark`` prints them."""
     teams, steps = (20, 50) if quick else (100, 150)
@@ -132,4 +141,5 @@ def run(quick: bool = False) -> dict[str, float]:
     for w, r in rate.items():
         out[f"env1_team_episodes_per_s_{w}_workers"] = r
     out["speedup_2_workers"] = rate[2] / rate[1]
+    out.update(rates(quick))
     return out

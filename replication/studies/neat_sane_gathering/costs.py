@@ -1,0 +1,25 @@
+"""neat_sane_gathering: work units of each scale, counted from config.yaml (``replication.costs``)."""
+
+from __future__ import annotations
+
+from replication.config import Condition
+from replication.costs import Unit, Work, study_work
+
+STUDY = "neat_sane_gathering"
+UNITS = {
+    "world_steps": Unit(
+        "world_steps", "steps", "world_steps_per_s",
+        "world-steps (one team, one step), runs x generations x teams x episodes x max_steps "
+        "in the configured world (8 m, 4 robots): an upper bound (an episode ends once every "
+        "resource is home); the rate is that of a quick-scale `neat_env1` trial."),
+}
+
+
+def unit_of(cond: Condition) -> str:
+    """The unit a condition's work is counted in: every condition steps the same world."""
+    return "world_steps"
+
+
+def work(scale: str) -> list[Work]:
+    """Each condition's trials and work units at ``scale``."""
+    return study_work(STUDY, scale, UNITS, unit_of)

@@ -1,0 +1,165 @@
+"""The cost table (replication/costs.py, replication/studies/<study>/costs.py): work units counted
+from the budgets against hand counts, the table's last line, bad rates files, and the generated
+README block and scales.csv columns equal to the command's output."""
+
+import shutil
+
+import pytest
+from conftest import EXPERIMENTS, ROOT
+
+from replication import costs
+from replication.cli import main
+from replication.config import read_study
+from replication.costs import CostRow, RatesError, Unit
+from replication.studies import STUDIES, get_study
+
+
+def _study_copy(tmp_path, study):
+    exp = tmp_path / "experiments"
+    shutil.copytree(EXPERIMENTS / study, exp / study)
+    return exp, exp / study / "config.yaml"
+
+
+def test_gathering_counts_by_hand(tmp_path):
+    """3 runs x 4 generations x 100 teams (NEAT's pop_size; SANE's blueprints, here 20 for one
+    condition) x 2 episodes x 7 steps."""
+    exp, path = _study_copy(tmp_path, "neat_sane_gathering")
+    text = path.read_text()
+    smoke = "gathering: {runs: 2, max_generations: 2, episodes: 1, max_steps: 20, seeds_per_job: 2}"
+    assert smoke in text
+    text = text.replace(smoke, "gathering: {runs: 3, max_generations: 4, episodes: 2, max_steps: 7, "
+                               "seeds_per_job: 1}")
+    text = text.replace("n_blueprints: 100", "n_blueprints: 20", 1)  # sane_env1
+    path.write_text(text)
+    part = get_study("neat_sane_gathering").part("costs")
+    work = {w.condition: w for w in costs.study_work("neat_sane_gathering", "smoke", part.UNITS,
+                                                     part.unit_of, exp)}
+    assert {w.unit for w in work.values()} == {"world_steps"}
+    assert {n: (w.trials, w.units) for n, w in work.items()} == {
+        "neat_env1": (3, 3 * 4 * 100 * 2 * 7), "neat_env2": (3, 16800), "neat_env3": (3, 16800),
+        "sane_env1": (3, 3 * 4 * 20 * 2 * 7), "sane_env2": (3, 16800), "sane_env3": (3, 16800)}
+
+
+def test_evaluation_caps_and_generations_by_hand(tmp_path):
+    """eant2_servoing's budgets cap evaluations (runs x max_evaluations); neat_a1's CartPole work
+    is counted in generations (runs x max_generations), its A1 work in steps."""
+    part = get_study("eant2_servoing").part("costs")
+    work = {w.condition: w for w in part.work("paper")}
+    assert {n: (w.unit, w.trials, w.units) for n, w in work.items()} == {
+        "eant2": ("cma_evaluations", 5, 5 * 15_000_000), "eant2_long": ("cma_evaluations", 1, 100_000_000),
+        "neat_sparse_30": ("neat_evaluations", 5, 5 * 15_000_000),
+        "neat_sparse_150": ("neat_evaluations", 5, 5 * 15_000_000),
+        "neat_dense_150": ("neat_evaluations", 5, 5 * 450_000),
+        "cmaes_linear": ("cma_evaluations", 5, 5 * 15_000_000)}
+    a1 = {w.condition: w for w in get_study("neat_a1").part("costs").work("smoke")}
+    assert (a1["cartpole_plain"].unit, a1["cartpole_plain"].units) == ("cartpole_generations", 4 * 30)
+    from replication.algorithms.neat.config import load_config
+
+    pop = load_config(EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini").pop_size
+    assert (a1["a1_radical"].unit, a1["a1_radical"].units) == ("a1_steps", 2 * 2 * pop * 50)
+    with pytest.raises(ValueError, match="unknown kind 'seconds'"):
+        costs.count(next(iter(costs.conditions("neat_a1", "smoke"))), "seconds")
+
+
+def test_paper_counts_agree_with_the_studies_own_figures():
+    """The gathering README's 1.5e11 world-steps and the robot-ball bench's PAPER_STEPS."""
+    from replication.studies.ga_pso_robot_ball.bench import PAPER_STEPS
+
+    g = get_study("neat_sane_gathering").part("costs").work("paper")
+    assert sum(w.units for w in g) == 6 * 20 * 250 * 100 * 5 * 10000 == 1.5e11
+    r = get_study("ga_pso_robot_ball").part("costs").work("paper")
+    assert sum(w.units for w in r if w.unit == "robot_steps") == PAPER_STEPS
+
+
+def test_table_ends_with_the_paper_total():
+    rows = [CostRow("a", "quick", "u", 10, 3.6e6, 1000.0), CostRow("a", "paper", "u", 20, 7.2e7, 1000.0),
+            CostRow("b", "paper", "v", 5, 1.8e6, 10.0)]
+    assert rows[1].core_hours == 20.0 and rows[2].core_hours == 50.0
+    table = costs.cost_table(rows)
+    assert table.splitlines()[-1] == "paper_core_hours_total 70"
+    assert "| `a` | quick | 10 | 3.60e+06 | u | 1e+03 | 1 |" in table
+
+
+def _rates(tmp_path, text):
+    exp = tmp_path / "experiments"
+    (exp / "s").mkdir(parents=True, exist_ok=True)
+    (exp / "s" / "rates.csv").write_text(text)
+    return exp
+
+
+UNITS = {"world_steps": Unit("world_steps", "steps", "world_steps_per_s", "x"),
+         "xor_generations": Unit("xor_generations", "generations", "xor_per_s", "y")}
+HEAD = "unit,per_core_second,bench_key,machine,date\n"
+GOOD = "world_steps,5000,world_steps_per_s,m,d\nxor_generations,20,xor_per_s,m,d\n"
+
+
+@pytest.mark.parametrize("text,message", [
+    (HEAD + GOOD.replace("5000", "fast"), "unit 'world_steps': per_core_second 'fast' is not a positive"),
+    (HEAD + GOOD.replace("5000", "-3"), "unit 'world_steps': per_core_second '-3' is not a positive"),
+    (HEAD + GOOD.replace("5000", "nan"), "unit 'world_steps': per_core_second 'nan'"),
+    (HEAD + GOOD.replace("5000", "0"), "per_core_second '0'"),
+    (HEAD + GOOD.replace("world_steps,", "world_step,", 1), "unit 'world_step' is not a unit of s"),
+    (HEAD + GOOD.replace("xor_per_s", "xor_gen_per_s"), "unit 'xor_generations': bench_key 'xor_gen_per_s'"),
+    (HEAD + GOOD.splitlines()[0] + "\n", "no rate for unit 'xor_generations'"),
+    (HEAD.replace("per_core_second", "rate") + GOOD, "columns ['unit', 'rate'"),
+    (HEAD + "world_steps,5000\n", "2 fields, expected 5"),
+])
+def test_bad_rates_file_is_named(tmp_path, text, message):
+    exp = _rates(tmp_path, text)
+    with pytest.raises(RatesError) as exc:
+        costs.read_rates("s", UNITS, exp)
+    assert message in str(exc.value) and str(exp / "s" / "rates.csv") in str(exc.value)
+
+
+def test_good_and_missing_rates_file(tmp_path):
+    assert costs.read_rates("s", UNITS, _rates(tmp_path, HEAD + GOOD)) == \
+        {"world_steps": 5000.0, "xor_generations": 20.0}
+    with pytest.raises(RatesError, match="no rates file .*bench t --write-rates"):
+        costs.read_rates("t", UNITS, tmp_path / "experiments")
+
+
+def test_rates_text_takes_the_bench_figures_only():
+    text = costs.rates_text(UNITS.values(), {"world_steps_per_s": 5123.456789, "xor_per_s": 20.0,
+                                            "other": 1.0}, "m", "d")
+    assert text == HEAD + "world_steps,5123.46,world_steps_per_s,m,d\nxor_generations,20,xor_per_s,m,d\n"
+    with pytest.raises(KeyError, match="gave no 'xor_per_s'"):
+        costs.rates_text(UNITS.values(), {"world_steps_per_s": 1.0}, "m", "d")
+
+
+@pytest.mark.parametrize("study", STUDIES)
+def test_every_study_declares_its_units_and_rates(study):
+    spec = get_study(study)
+    part = spec.part("costs")
+    assert part.UNITS and all(isinstance(u, Unit) and u.name == k for k, u in part.UNITS.items())
+    assert callable(spec.part("bench").rates)
+    assert set(costs.read_rates(study, part.UNITS)) == set(part.UNITS)  # the committed rates.csv
+    for scale in ("smoke", "quick", "paper"):
+        work = part.work(scale)
+        assert {w.condition for w in work} == set(read_study(study)["conditions"])
+        assert all(w.units > 0 and w.trials > 0 for w in work)
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return costs.cost_rows()
+
+
+def test_readme_block_is_the_commands_output(rows):
+    block = costs.readme_cost_block(ROOT / "README.md")
+    assert block is not None, "README.md has no cost block"
+    assert block == costs.cost_block(rows), \
+        "README.md's cost block is stale: run `python -m replication budgets --cost --write`"
+
+
+@pytest.mark.parametrize("study", STUDIES)
+def test_scales_csv_core_hours_are_the_tables(rows, study):
+    path = EXPERIMENTS / study / "scales.csv"
+    assert path.read_text() == costs.scales_text(study, rows), \
+        f"{path} is stale: run `python -m replication budgets --cost --write`"
+
+
+def test_cli_prints_the_table_with_the_total_last(capsys):
+    assert main(["budgets", "neat_sane_gathering", "--cost"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1].startswith("paper_core_hours_total ")
+    assert sum(line.startswith("| `neat_sane_gathering` |") for line in out) == 3
