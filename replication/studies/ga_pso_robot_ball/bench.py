@@ -59,12 +59,14 @@ def reference_rate(steps: int) -> float:
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real quick-scale trials
-    (``ga_pc07_pm001_n9``'s first generations, ``xor_ga``'s first 50)."""
+    """The rates of the study's work units (``costs.UNITS``), from real trials: the first
+    generation of a paper-scale ``ga_pc07_pm001_n9`` trial (its batch of 20 x 4 rows and
+    2000-step cap; a few seconds), the first 50 of a quick-scale ``xor_ga`` trial."""
     from replication.costs import trial_rate
 
     study = "ga_pso_robot_ball"
-    return {"robot_steps_per_s": trial_rate(study, "ga_pc07_pm001_n9", 2 if quick else 5)["steps_per_s"],
+    return {"robot_steps_per_s": trial_rate(study, "ga_pc07_pm001_n9", 1 if quick else 2,
+                                                   scale="paper")["steps_per_s"],
             "xor_generations_per_s": trial_rate(study, "xor_ga", 50)["generations_per_s"]}
 
 

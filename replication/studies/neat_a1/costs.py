@@ -15,9 +15,8 @@ UNITS = {
     "a1_steps": Unit(
         "a1_steps", "steps", "a1_steps_per_s",
         "A1 robot-steps, runs x generations x population x max_steps: an upper bound (episodes "
-        "end when the robot falls); the rate is that of the first generations of a quick-scale "
-        "`a1_radical` trial, whose 100-step episodes weigh each generation's compile and "
-        "reproduction more than 1000-step ones would: the cost is overstated too."),
+        "end when the robot falls); the rate is that of the first generation of a paper-scale "
+        "`a1_radical` trial."),
 }
 
 
