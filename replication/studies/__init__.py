@@ -41,7 +41,7 @@ import pandas as pd
 
 #: the registered studies, in report order (the root Snakefile takes this list)
 STUDIES: tuple[str, ...] = ("neat_a1", "neat_esn_scaling", "eant2_servoing", "ga_pso_robot_ball",
-                            "neat_sane_gathering")
+                            "neat_sane_gathering", "cross_study")
 
 #: the module of each part of a study package, and the function it must define
 PARTS: Mapping[str, str] = {"analysis": "analyse", "settings": "tables", "bench": "run"}
@@ -58,6 +58,9 @@ class Study:
     seconds; ``wall_clock_claims``: claim ids whose values are timings; ``wall_clock_columns``:
     table columns of timings. ``analysis_inputs``: files under ``results/<name>/<scale>/``
     besides the trial chunks that the analysis reads (outputs of the study's own rules).
+    ``findings``: the study replicates no source: its rows are findings of this package, so
+    its ``original.csv`` and ``claims.csv`` hold no rows, its report section says so, and the
+    summary of verdicts leaves it out (``replication.analysis.report``).
     """
 
     name: str
@@ -65,6 +68,7 @@ class Study:
     wall_clock_claims: tuple[str, ...] = ()
     wall_clock_columns: tuple[str, ...] = ()
     analysis_inputs: tuple[str, ...] = ()
+    findings: bool = False
 
     def module_name(self, part: str) -> str:
         """The module of ``part`` (a key of :data:`PARTS`) of this study."""
