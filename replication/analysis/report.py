@@ -10,7 +10,10 @@ same table, filled by ``python -m replication summary --write``). Beside every c
 ``experiments/<study>/scales.csv`` (``claim_id, scale, core_hours, basis``; the row ``*``
 stands for every other claim: the scale at which the study's claims are testable). The figures'
 labels in Snakemake's HTML report (``figure_labels``) come from ``experiments/<study>/figures.csv``
-(``figure, source_figure, claim_id, what``) and the verdicts of ``claims.csv``.
+(``figure, source_figure, claim_id, what``) and the verdicts of ``claims.csv``. A study of
+findings (``Study.findings``: no source, such as ``cross_study``) has an empty ``claims.csv``:
+its section is headed as findings of this package, it has no claim table, and the summary table
+leaves it out and says so.
 """
 
 from __future__ import annotations
@@ -239,10 +242,20 @@ def _ids(claims: pd.DataFrame, verdict: str) -> str:
     return ", ".join(f"`{c}`" for c in ids) if len(ids) else "none"
 
 
+def is_findings(study: str) -> bool:
+    """Whether ``study`` is a registered study of findings (``Study.findings``): no source, no
+    claims, a report section of findings."""
+    from replication.studies import STUDIES, get_study
+
+    return study in STUDIES and get_study(study).findings
+
+
 def summary_rows(studies: list[str], scale: str, paper: Path) -> pd.DataFrame:
     """One row per study: the scale, the claims per verdict and a generated headline."""
     rows = []
     for study in studies:
+        if is_findings(study):
+            continue
         claims = pd.read_csv(Path(paper) / study / "claims.csv")
         unknown = sorted(set(claims.verdict) - set(VERDICTS))
         if unknown:
@@ -256,8 +269,14 @@ def summary_rows(studies: list[str], scale: str, paper: Path) -> pd.DataFrame:
 
 
 def summary_table(studies: list[str], scale: str, paper: Path) -> str:
-    """The summary table (Markdown) that opens replication.md and sits in the README."""
-    return markdown(summary_rows(studies, scale, paper))
+    """The summary table (Markdown) that opens replication.md and sits in the README; a
+    findings study has no claims and no row: a line below the table names it."""
+    table = markdown(summary_rows(studies, scale, paper))
+    findings = [f"`{s}`" for s in studies if is_findings(s)]
+    if findings:
+        table += (f"\nNot in this table: {', '.join(findings)}, findings of this package, not "
+                  "claims of a source (no verdicts; its section below).\n")
+    return table
 
 
 def summary_block(paper: Path) -> str:
@@ -319,6 +338,15 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
     tally: dict[str, int] = {}
     for study in studies:
         claims = read_csv(paper / study / "claims.csv")
+        if is_findings(study):
+            if len(claims):
+                raise ValueError(f"{paper / study / 'claims.csv'}: a findings study has no claims, "
+                                 f"but the file holds {len(claims)} rows")
+            parts.append(f"## {study}: findings of this package, not claims of a source\n")
+            notes = paper / study / "notes.md"
+            if notes.is_file():
+                parts.append(notes.read_text().strip() + "\n")
+            continue
         for v in claims.verdict:
             tally[v] = tally.get(v, 0) + 1
         notes = paper / study / "notes.md"
