@@ -64,3 +64,9 @@ set-resources:
     runtime: 720
     cpus_per_task: 2
     mem_mb: 2000
+  # cross_study (paper budgets, experiments/cross_study/README.md): the longest job is a
+  # gathering cell, 5 seeds x 2000 evaluations x 1000 steps (~170x a quick trial of ~3 CPU-s:
+  # ~8 min per seed, ~45 min per job); the other cells take minutes
+  cross_study_trials:
+    runtime: 120
+    mem_mb: 2000
