@@ -191,3 +191,34 @@ def test_report_gives_a_findings_study_its_own_section_and_counts_no_claims(tmp_
     pd.DataFrame({"claim_id": ["x"], "verdict": ["replicated"]}).to_csv(paper / "cross_study" / "claims.csv")
     with pytest.raises(ValueError, match="a findings study has no claims"):
         report.write_report(["neat_a1", "cross_study"], "quick", paper, tmp_path / "results")
+
+
+def test_publish_and_compare_accept_the_findings_study(tmp_path):
+    import json
+
+    from replication.analysis import compare
+
+    new = tmp_path / "new"
+    for study in STUDIES:
+        (new / study).mkdir(parents=True)
+        cols = report.CLAIM_COLUMNS
+        rows = [] if report.is_findings(study) else [dict.fromkeys(cols, "x")]
+        pd.DataFrame(rows, columns=cols).to_csv(new / study / "claims.csv", index=False)
+    (new / "replication.md").write_text("# Replication report\n")
+    (new / "PROVENANCE.json").write_text(json.dumps({"scale": compare.default_scale(),
+                                                     "studies": list(STUDIES)}))
+    assert compare.publish_problem(new) is None
+    (new / "cross_study" / "claims.csv").unlink()
+    assert "no claims.csv for cross_study" in compare.publish_problem(new)
+    # the comparison treats an empty claims table like any file: identical when equal
+    old = tmp_path / "old"
+    (old / "cross_study").mkdir(parents=True)
+    for d in (new, old):
+        pd.DataFrame(columns=report.CLAIM_COLUMNS).to_csv(d / "cross_study" / "claims.csv", index=False)
+        pd.DataFrame({"task": ["xor"], "median_normalised": [0.5]}).to_csv(d / "cross_study" / "cells.csv", index=False)
+    res = compare.compare(new, old)
+    assert {"cross_study/claims.csv", "cross_study/cells.csv"} <= set(res["identical"])
+
+
+def test_ranked_text_marks_equal_medians():
+    assert cx.ranked_text(["cmaes", "ga", "pso"], [0.9, 0.5, 0.5]) == "CMA-ES (0.90) > GA (0.50) = PSO (0.50)"

@@ -201,6 +201,16 @@ def heat_map(cells: pd.DataFrame, title: str) -> figures.plt.Figure:
         return fig
 
 
+def ranked_text(methods: list[str], medians: list[float]) -> str:
+    """'CMA-ES (0.90) > GA (0.50) = PSO (0.50)': '=' where the printed medians are equal."""
+    out = ""
+    for i, (m, v) in enumerate(zip(methods, medians)):
+        if i:
+            out += " = " if f"{v:.2f}" == f"{medians[i - 1]:.2f}" else " > "
+        out += f"{METHOD_LABEL[m]} ({v:.2f})"
+    return out
+
+
 def notes(cells: pd.DataFrame, ranks: pd.DataFrame, anchors: pd.DataFrame, scale: str) -> str:
     """The study's section of the report: findings, not claims."""
     lines = [
@@ -215,7 +225,8 @@ def notes(cells: pd.DataFrame, ranks: pd.DataFrame, anchors: pd.DataFrame, scale
         "Median normalised best [95% CI] (method x task; `tables/cells`, figure `heat_map`):",
         "",
         markdown(wide_table(cells)),
-        "Per task, the methods by median (rank 1 best); `tied_with_top`: not significantly "
+        "Per task, the methods by median ('=' where the medians agree to 2 decimals); "
+        "not distinguishable from the top: not significantly "
         "different from rank 1 (two-sided Mann-Whitney U, Holm-corrected over the task's pairs, "
         "alpha 0.05; every pair in `tables/pairwise`):",
         "",
@@ -223,7 +234,7 @@ def notes(cells: pd.DataFrame, ranks: pd.DataFrame, anchors: pd.DataFrame, scale
     for task in dict.fromkeys(ranks.task):
         sub = ranks[ranks.task == task]
         top = ", ".join(METHOD_LABEL[m] for m in sub.method[sub.tied_with_top])
-        order = " > ".join(f"{METHOD_LABEL[m]} ({v:.2f})" for m, v in zip(sub.method, sub.median_normalised))
+        order = ranked_text(sub.method.tolist(), sub.median_normalised.tolist())
         lines.append(f"- **{task}**: {order}; not distinguishable from the top: {top}.")
     return "\n".join(lines) + "\n"
 
