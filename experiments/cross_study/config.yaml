@@ -126,37 +126,37 @@ conditions:
     task_params: {objects: [4, 0, 0, 0, 0, 0], n_robots: 2, arena_size: 3.0, wait_steps: 30}
     budget: gathering
   pso_cartpole:
-    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20 on CartPole-v1, fitness = steps balanced (alpha 0)"
+    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20, constant inertia 0.729 on CartPole-v1, fitness = steps balanced (alpha 0)"
     method: pso
-    method_params: {network: feedforward, hidden: 5, c1: 1.5, c2: 1.5, inertia: decay, pop_size: 20}
+    method_params: {network: feedforward, hidden: 5, c1: 1.49445, c2: 1.49445, inertia: 0.729, pop_size: 20}
     task: cartpole
     task_params: {alpha: 0.0}
     budget: cartpole
   pso_xor:
-    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20 on XOR, fitness = 1 - MSE / 4"
+    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20, constant inertia 0.729 on XOR, fitness = 1 - MSE / 4"
     method: pso
-    method_params: {network: feedforward, hidden: 5, c1: 1.5, c2: 1.5, inertia: decay, pop_size: 20}
+    method_params: {network: feedforward, hidden: 5, c1: 1.49445, c2: 1.49445, inertia: 0.729, pop_size: 20}
     task: xor
     task_params: {}
     budget: xor
   pso_servoing:
-    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20 on visual servoing in one move, the 1023 training tasks"
+    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20, constant inertia 0.729 on visual servoing in one move, the 1023 training tasks"
     method: pso
-    method_params: {network: feedforward, hidden: 5, c1: 1.5, c2: 1.5, inertia: decay, pop_size: 20}
+    method_params: {network: feedforward, hidden: 5, c1: 1.49445, c2: 1.49445, inertia: 0.729, pop_size: 20}
     task: servoing
     task_params: {split: train, penalty: 0.5, move_scale: 300.0}
     budget: servoing
   pso_robot_ball:
-    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20 on robot-ball, 3 snapshots per row"
+    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20, constant inertia 0.729 on robot-ball, 3 snapshots per row"
     method: pso
-    method_params: {network: feedforward, hidden: 5, c1: 1.5, c2: 1.5, inertia: decay, pop_size: 20}
+    method_params: {network: feedforward, hidden: 5, c1: 1.49445, c2: 1.49445, inertia: 0.729, pop_size: 20}
     task: robot_ball
     task_params: {snapshots: 3, n_balls: 4}
     budget: robot_ball
   pso_gathering:
-    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20 on gathering reduced: 2 robots, 3 m arena, 4 small resources, no trash"
+    description: "PSO on a fixed feed-forward net (5 tanh hidden), swarm 20, constant inertia 0.729 on gathering reduced: 2 robots, 3 m arena, 4 small resources, no trash"
     method: pso
-    method_params: {network: feedforward, hidden: 5, c1: 1.5, c2: 1.5, inertia: decay, pop_size: 20}
+    method_params: {network: feedforward, hidden: 5, c1: 1.49445, c2: 1.49445, inertia: 0.729, pop_size: 20}
     task: gathering
     task_params: {objects: [4, 0, 0, 0, 0, 0], n_robots: 2, arena_size: 3.0, wait_steps: 30}
     budget: gathering
