@@ -222,3 +222,7 @@ def test_publish_and_compare_accept_the_findings_study(tmp_path):
 
 def test_ranked_text_marks_equal_medians():
     assert cx.ranked_text(["cmaes", "ga", "pso"], [0.9, 0.5, 0.5]) == "CMA-ES (0.90) > GA (0.50) = PSO (0.50)"
+
+
+def test_fmt_never_prints_a_negative_zero():
+    assert cx.fmt(-6.9e-10, 2) == "0.00" and cx.fmt(-0.004, 3) == "-0.004" and cx.fmt(0.2083, 2) == "0.21"

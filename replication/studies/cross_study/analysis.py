@@ -35,6 +35,11 @@ ALPHA = 0.05
 BOOTSTRAP_SEED = 0
 
 
+def fmt(v: float, digits: int) -> str:
+    """``v`` to ``digits`` decimals, never '-0.00' (a value that rounds to 0 prints as 0)."""
+    return f"{round(float(v), digits) + 0.0:.{digits}f}"
+
+
 def condition_table(scale: str) -> pd.DataFrame:
     """condition, method, task and the task's budget of evaluations at ``scale``."""
     raw = read_study(STUDY)
@@ -116,7 +121,7 @@ def wide_table(cells: pd.DataFrame) -> pd.DataFrame:
     def text(r) -> str:
         if r.absent:
             return "absent"
-        return f"{r.median_normalised:.3f} [{r.ci_low:.3f}, {r.ci_high:.3f}]"
+        return f"{fmt(r.median_normalised, 3)} [{fmt(r.ci_low, 3)}, {fmt(r.ci_high, 3)}]"
     tasks = list(dict.fromkeys(cells.task))
     out = pd.DataFrame({"method": [METHOD_LABEL[m] for m in METHODS]})
     for task in tasks:
@@ -192,7 +197,7 @@ def heat_map(cells: pd.DataFrame, title: str) -> figures.plt.Figure:
         for i in range(len(METHODS)):
             for j in range(len(tasks)):
                 v = grid[i, j]
-                ax.text(j, i, "absent" if np.isnan(v) else f"{v:.2f}", ha="center", va="center",
+                ax.text(j, i, "absent" if np.isnan(v) else fmt(v, 2), ha="center", va="center",
                         fontsize=8, color="black" if np.isnan(v) or v > 0.6 else "white")
         ax.set_xticks(range(len(tasks)), tasks)
         ax.set_yticks(range(len(METHODS)), [METHOD_LABEL[m] for m in METHODS])
@@ -206,8 +211,8 @@ def ranked_text(methods: list[str], medians: list[float]) -> str:
     out = ""
     for i, (m, v) in enumerate(zip(methods, medians)):
         if i:
-            out += " = " if f"{v:.2f}" == f"{medians[i - 1]:.2f}" else " > "
-        out += f"{METHOD_LABEL[m]} ({v:.2f})"
+            out += " = " if fmt(v, 2) == fmt(medians[i - 1], 2) else " > "
+        out += f"{METHOD_LABEL[m]} ({fmt(v, 2)})"
     return out
 
 
