@@ -13,6 +13,9 @@ A task may use the optional capabilities declared below, and only through these 
   only, so a task can stop computing individuals whose episodes have all ended (CartPole);
 - :class:`EpisodeResettable`: ``reset_where(mask)`` zeroes the state of the episodes where
   ``mask`` is true, so a recurrent controller starts a new snapshot fresh (robot-ball).
+
+:class:`GatheringWorlds` is the interface between the gathering rollout and its worlds (the
+production world and the pymunk reference).
 """
 
 from __future__ import annotations
@@ -50,3 +53,22 @@ class EpisodeResettable(BatchController, Protocol):
 
     def reset_where(self, mask: np.ndarray) -> None:
         """Zero the state of the episodes where ``mask`` ``(P, E)`` is true."""
+
+
+class GatheringWorlds(Protocol):
+    """A batch of gathering worlds as the gathering rollout drives it (``tasks/gathering/env``):
+    the production world and the pymunk reference both provide it, so one rollout plays either."""
+
+    active: np.ndarray
+    collected: np.ndarray
+    trash: np.ndarray
+    values: np.ndarray
+
+    def advance(self, wheels: np.ndarray) -> None:
+        """One control step of every active world from wheel commands (W, R, 2) in [-1, 1]."""
+
+    def observe(self) -> np.ndarray:
+        """Sensor readings (W, R, 11)."""
+
+    def faults(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per world: a non-finite state; a body outside the walls."""

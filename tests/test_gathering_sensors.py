@@ -1,5 +1,5 @@
-"""Sensors: numpy rays against pymunk's segment queries, cones against pymunk's point queries,
-and every sensor on a hand-built scene."""
+"""Sensors: the compiled rays against pymunk's segment queries, cones against pymunk's point
+queries, and every sensor on a hand-built scene."""
 
 from __future__ import annotations
 
@@ -27,10 +27,8 @@ def test_rays_match_pymunk_segment_queries(seed):
     world = ws.worlds[0]
     o, d = gs.rays(ws.rpos, ws.rang, gs.RAY_BEARING, gs.RAY_ANGLE)
     n_r, k = o.shape[1], o.shape[2]
-    box_kind = np.where(ws.trash, gs.TRASH, gs.RESOURCE)
-    t, kind = gs.cast(o.reshape(1, -1, 2), d.reshape(1, -1, 2), ws.rpos, ws.bpos, ws.bang, ws.half,
-                      box_kind, ARENA.size)
-    t, kind = t.reshape(n_r, k), kind.reshape(n_r, k)
+    g = gs.sense(ws, ray_range=np.full(k, 12.0))  # whole rays: every one meets a wall at the latest
+    t, kind = g["t"][0], g["kind"][0]
     checked = 0
     for r in range(n_r):
         filt = pymunk.ShapeFilter(group=r + 1)
@@ -65,7 +63,7 @@ def test_cone_membership_matches_pymunk_point_queries(seed):
     o = rng.uniform(3, 7, (1, 4, 2))
     heading = rng.uniform(-math.pi, math.pi, (1, 4))
     points = rng.uniform(0, 10, (1, 200, 2))
-    inside = gs.in_cone(o, heading, gs.CAMERA_FOV, gs.CAMERA_RANGE, points)
+    cos_half = math.cos(gs.CAMERA_FOV / 2)
     agree = 0
     for r in range(4):
         poly = _sector(o[0, r], heading[0, r], gs.CAMERA_FOV, gs.CAMERA_RANGE)
@@ -76,7 +74,9 @@ def test_cone_membership_matches_pymunk_point_queries(seed):
             if abs(dist - gs.CAMERA_RANGE) < 1e-3 or abs(abs(ang) - gs.CAMERA_FOV / 2) < 1e-3:
                 continue  # on the boundary (the polygon's arc is a chord approximation)
             ref = poly.point_query(tuple(points[0, m])).distance < 0
-            assert inside[0, r, m] == ref
+            inside = gs.in_cone(*points[0, m], *o[0, r], math.cos(heading[0, r]), math.sin(heading[0, r]),
+                                cos_half, gs.CAMERA_RANGE)
+            assert inside == ref
             agree += 1
     assert agree > 700
 
@@ -130,3 +130,25 @@ def test_camera_density_ratio():
 def test_all_readings_in_unit_interval():
     obs = gs.observe(_scene(11))
     assert obs.shape == (1, 6, gs.N_OBS) and (obs >= 0).all() and (obs <= 1).all()
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_rays_within_range_match_pymunk_segment_queries(seed):
+    """The rays as the readings use them (cut at each sensor's range, far bodies skipped): a
+    pymunk query over the range finds the same first hit, or none where the ray reads inf."""
+    ws = _scene(20 + seed)
+    world = ws.worlds[0]
+    o, d = gs.rays(ws.rpos, ws.rang, gs.RAY_BEARING, gs.RAY_ANGLE)
+    t = gs.sense(ws)["t"][0]
+    hits = 0
+    for r in range(o.shape[1]):
+        filt = pymunk.ShapeFilter(group=r + 1)
+        for j, reach in enumerate(gs.RAY_RANGE):
+            start, end = o[0, r, j], o[0, r, j] + reach * d[0, r, j]
+            hit = world.space.segment_query_first(tuple(start), tuple(end), 0.0, filt)
+            if hit is None:
+                assert t[r, j] > reach - 1e-6
+            else:
+                assert t[r, j] == pytest.approx(hit.alpha * reach, abs=1e-6)
+                hits += 1
+    assert hits > 10

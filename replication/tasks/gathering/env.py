@@ -22,22 +22,24 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from replication.protocols import GatheringWorlds
 from replication.tasks.base import NONFINITE
-from replication.tasks.gathering.sensors import N_OBS, observe
+from replication.tasks.gathering.sensors import N_OBS
 from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Layout, Worlds, random_layout
 
 ENV_ID = "replication/Gathering-v0"
 TIME_BONUS = 20.0
 
 
-def advance(ws: Worlds, outputs: np.ndarray) -> None:
+def advance(ws: GatheringWorlds, outputs: np.ndarray) -> None:
     """One control step of every active world from sigmoid outputs (W, R, 2) in [0, 1]."""
     out = np.clip(np.nan_to_num(outputs, nan=0.5), 0.0, 1.0)
-    wheels = ws.heuristic(2.0 * out - 1.0)  # u = 2 o - 1 (the study's phenotypes)
-    ws.drive(wheels)
-    ws.step()
-    ws.read()
-    ws.collect()
+    ws.advance(2.0 * out - 1.0)  # u = 2 o - 1 (the study's phenotypes)
+
+
+def observe(ws: GatheringWorlds) -> np.ndarray:
+    """Sensor readings (W, R, 11) of every robot of every world."""
+    return ws.observe()
 
 
 def value_home(ws: Worlds) -> np.ndarray:
@@ -67,13 +69,16 @@ def score(ws: Worlds, t_end: np.ndarray, max_steps: int) -> tuple[np.ndarray, np
 
 
 def rollout(policy: Callable[[np.ndarray], np.ndarray], layouts: list[Layout], arena: Arena,
-            wait_steps: int, max_steps: int) -> dict[str, np.ndarray | int]:
+            wait_steps: int, max_steps: int,
+            worlds: Callable[[list[Layout], Arena, int], GatheringWorlds] = Worlds
+            ) -> dict[str, np.ndarray | int]:
     """Run every layout's episode under ``policy`` (obs (W, R, 11) -> outputs (W, R, 2)).
 
-    Returns per world: score, efficiency, time_bonus, resources/trash home, escaped, nonfinite,
-    and the total of world-steps simulated.
+    ``worlds`` builds the batched world (the production ``Worlds``; the tests and the bench pass
+    the pymunk reference). Returns per world: score, efficiency, time_bonus, resources/trash
+    home, escaped, nonfinite, and the total of world-steps simulated.
     """
-    ws = Worlds(layouts, arena, wait_steps)
+    ws = worlds(layouts, arena, wait_steps)
     n_w = len(layouts)
     t_end = np.full(n_w, max_steps)
     nan = np.zeros(n_w, dtype=bool)

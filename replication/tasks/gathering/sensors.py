@@ -1,4 +1,4 @@
-"""The 11 sensor readings of every robot of every world at once (numpy rays and cones).
+"""The 11 sensor readings of every robot of every world at once (numba geometry, numpy readings).
 
 Jang (2015) Table 2 with the simulator's reading functions (study README): 5 infrared, 3
 ultrasonic, one colour and one low-resolution camera sensor, plus the home floor sensor. A cone
@@ -7,9 +7,15 @@ distance-type reading uses the nearest robot, box or wall met by ``RAYS`` rays f
 over the field of view or, for the wide ultrasonic and colour cones, a body whose centre lies
 in the cone (distance to its inscribed circle), whichever is nearer: an approximation of the
 JBox2D cone fixture that cannot miss a body between two rays. The camera counts bodies whose
-centre lies in the cone. ``tests/test_gathering_sensors.py`` checks the rays
-against ``pymunk.Space.segment_query_first`` and the cone membership against pymunk's
-``point_query`` on a polygonal sector, on random scenes.
+centre lies in the cone.
+
+The geometry (ray casts, cone membership) is compiled with numba, one call for all worlds, and
+only bodies within a sensor's reach are tested; the formulas are those of the numpy reference
+(``replication/references/gathering/sensors.py``) in the same floating-point order, so the
+readings are the same bytes (``tests/test_gathering_fast.py``). A hit beyond a ray's range is
+reported as ``inf`` (the reference's kind there is never read). ``tests/test_gathering_sensors.py``
+checks the rays against ``pymunk.Space.segment_query_first`` and the cone membership against
+pymunk's ``point_query`` on a polygonal sector, on random scenes.
 
 Input order (the study's later phenotype): IR +40, -40, +140, -140, 180, floor, US 0, +90,
 -90, colour, camera.
@@ -19,6 +25,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from replication.tasks.gathering.world import ROBOT_RADIUS, Worlds
@@ -66,98 +73,19 @@ def rays(rpos: np.ndarray, rang: np.ndarray, bearing: np.ndarray, angle: np.ndar
     return o, np.stack([np.cos(th_d), np.sin(th_d)], axis=-1)
 
 
-def cast(o: np.ndarray, d: np.ndarray, rpos: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
-         half: np.ndarray, box_kind: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
-    """Nearest hit distance and kind for rays (W, N, 2) against robots, boxes and walls.
-
-    Robots are circles (a ray starting on its own robot's perimeter and pointing outward cannot
-    hit it; rays that start inside a body are ignored by that body), boxes are rotated squares
-    (slab test in the box frame), walls the arena square. ``box_kind`` (W, B) is RESOURCE or TRASH.
-    """
-    # walls: exit distance from the square [0, size]^2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tx = np.where(d[..., 0] > 0, (size - o[..., 0]) / d[..., 0],
-                      np.where(d[..., 0] < 0, -o[..., 0] / d[..., 0], np.inf))
-        ty = np.where(d[..., 1] > 0, (size - o[..., 1]) / d[..., 1],
-                      np.where(d[..., 1] < 0, -o[..., 1] / d[..., 1], np.inf))
-    best = np.minimum(tx, ty)
-    kind = np.full(best.shape, WALL)
-    # robots: |o + t d - c| = r, smallest t >= 0 with the origin outside the circle
-    oc = rpos[:, None, :, :] - o[:, :, None, :]  # (W, N, R, 2)
-    b = np.einsum("wnrk,wnk->wnr", oc, d)
-    cc = np.einsum("wnrk,wnrk->wnr", oc, oc) - ROBOT_RADIUS ** 2
-    disc = b * b - cc
-    with np.errstate(invalid="ignore"):
-        t = b - np.sqrt(disc)
-    t = np.where((disc >= 0) & (cc > 1e-12) & (t >= 0), t, np.inf)
-    tr = t.min(axis=2)
-    kind = np.where(tr < best, ROBOT, kind)
-    best = np.minimum(best, tr)
-    # boxes: bounding-circle pre-test on every (ray, box) pair, exact slab test on the few left
-    # (float32 with a 1 mm margin: the test only has to be conservative; hits are exact below)
-    b32, o32, d32 = bpos.astype(np.float32), o.astype(np.float32), d.astype(np.float32)
-    rx, ry = b32[:, None, :, 0] - o32[..., 0, None], b32[:, None, :, 1] - o32[..., 1, None]  # (W, N, B)
-    dxw, dyw = d32[..., 0, None], d32[..., 1, None]
-    proj = rx * dxw + ry * dyw
-    rb = (half[:, None, :] * math.sqrt(2.0) + 1e-3).astype(np.float32)
-    cand = (np.abs(rx * dyw - ry * dxw) <= rb) & (proj >= -rb) & (proj <= best.astype(np.float32)[..., None] + rb)
-    w, n, k = np.nonzero(cand)
-    rx, ry = bpos[w, k, 0] - o[w, n, 0], bpos[w, k, 1] - o[w, n, 1]
-    ang = bang[w, k]
-    c, s = np.cos(ang), np.sin(ang)
-    qx, qy = -rx, -ry  # ray origin relative to the box centre
-    ox, oy = c * qx + s * qy, -s * qx + c * qy
-    ddx, ddy = d[w, n, 0], d[w, n, 1]
-    lx, ly = c * ddx + s * ddy, -s * ddx + c * ddy
-    lx = np.where(np.abs(lx) < 1e-12, 1e-12, lx)
-    ly = np.where(np.abs(ly) < 1e-12, 1e-12, ly)
-    h = half[w, k]
-    x1, x2 = (-h - ox) / lx, (h - ox) / lx
-    y1, y2 = (-h - oy) / ly, (h - oy) / ly
-    tmin = np.maximum(np.minimum(x1, x2), np.minimum(y1, y2))
-    tmax = np.minimum(np.maximum(x1, x2), np.maximum(y1, y2))
-    t_hit = np.where((tmax >= tmin) & (tmin >= 0), tmin, np.inf)
-    flat = w * best.shape[1] + n
-    tb = np.full(best.size, np.inf)
-    np.minimum.at(tb, flat, t_hit)  # nearest box per ray
-    nearest = np.isfinite(t_hit) & (t_hit == tb[flat])
-    kb = np.zeros(best.size, dtype=kind.dtype)
-    kb[flat[nearest]] = box_kind[w[nearest], k[nearest]]
-    tb, kb = tb.reshape(best.shape), kb.reshape(best.shape)
-    kind = np.where(tb < best, kb, kind)
-    best = np.minimum(best, tb)
-    return best, kind
+BOX_EXTENT = math.sqrt(2.0)  # a square's corner lies at sqrt(2) x its half side from the centre
+CULL_PAD = 1e-6  # m: a body this much beyond a sensor's reach is skipped (it cannot be seen)
 
 
-def in_cone(o: np.ndarray, heading: np.ndarray, fov: float, reach: float, points: np.ndarray
-            ) -> np.ndarray:
-    """(W, R, M): point m (W, M, 2) lies in the cone of robot r (origin o, direction angle heading)."""
-    rx = points[:, None, :, 0] - o[:, :, None, 0]
-    ry = points[:, None, :, 1] - o[:, :, None, 1]
-    dist = np.sqrt(rx * rx + ry * ry)
-    along = rx * np.cos(heading)[..., None] + ry * np.sin(heading)[..., None]
-    return (dist <= reach) & (along >= dist * math.cos(fov / 2))  # angle to the axis <= fov / 2
-
-
-def cone_nearest(ws: Worlds, bearing: float, fov: float, reach: float) -> tuple[np.ndarray, np.ndarray]:
-    """Nearest robot or box whose centre lies in a cone sensor's view: (distance, kind) (W, R).
-
-    The distance is to the body's inscribed circle (centre distance minus radius or half side);
-    it complements the rays, which can pass between bodies in a wide cone.
-    """
-    n_r = ws.shape[1]
-    head = ws.rang + bearing
-    o = ws.rpos + ROBOT_RADIUS * np.stack([np.cos(head), np.sin(head)], axis=-1)
-    centres = np.concatenate([ws.rpos, ws.bpos], axis=1)
-    radius = np.concatenate([np.full(ws.rpos.shape[:2], ROBOT_RADIUS), ws.half], axis=1)
-    kinds = np.concatenate([np.full(ws.rpos.shape[:2], ROBOT), np.where(ws.trash, TRASH, RESOURCE)], axis=1)
-    seen = in_cone(o, head, fov, reach, centres)
-    seen[:, np.arange(n_r), np.arange(n_r)] = False  # not itself
-    rel = centres[:, None, :, :] - o[:, :, None, :]
-    dist = np.where(seen, np.maximum(np.hypot(rel[..., 0], rel[..., 1]) - radius[:, None, :], 0.0), np.inf)
-    arg = np.argmin(dist, axis=2) if dist.shape[2] else np.zeros(dist.shape[:2], dtype=int)
-    near = np.take_along_axis(dist, arg[..., None], axis=2)[..., 0]
-    return near, np.take_along_axis(kinds, arg, axis=1)
+@numba.njit(cache=True)
+def in_cone(px: float, py: float, ox: float, oy: float, ch: float, sh: float, cos_half: float,
+            reach: float) -> bool:
+    """Point (px, py) lies in the cone at (ox, oy) looking along (ch, sh) = (cos, sin) of its
+    heading, half-angle with cosine ``cos_half``, reach ``reach``; the reference's ``in_cone``."""
+    rx, ry = px - ox, py - oy
+    dist = math.sqrt(rx * rx + ry * ry)
+    along = rx * ch + ry * sh
+    return dist <= reach and along >= dist * cos_half  # angle to the axis <= fov / 2
 
 
 def ir_curve(x_mm: np.ndarray) -> np.ndarray:
@@ -192,15 +120,158 @@ def camera_reading(n_robots: np.ndarray, n_needed: np.ndarray) -> np.ndarray:
         return np.where((n_needed > 0) & (r <= n_needed), r / np.maximum(n_needed, 1), 0.0)
 
 
-def observe(ws: Worlds) -> np.ndarray:
-    """Sensor readings (W, R, 11) of every robot, all in [0, 1]."""
+@numba.njit(cache=True)
+def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
+                  half: np.ndarray, box_kind: np.ndarray, needs: np.ndarray, size: float,
+                  ray_bearing: np.ndarray, ray_angle: np.ndarray, ray_range: np.ndarray,
+                  cone_bearing: np.ndarray, cone_cos_half: np.ndarray, cone_reach: np.ndarray,
+                  t_out: np.ndarray, k_out: np.ndarray, cone_near: np.ndarray, cone_kind: np.ndarray,
+                  cam_robots: np.ndarray, cam_needed: np.ndarray) -> None:
+    """All sensor geometry of every robot of every world in one pass.
+
+    Per robot, the bodies that any of its sensors can reach are listed first (centre within the
+    largest reach + its own radius + the body's extent); its rays (``ray_*``), its cones
+    (``cone_*``: ultrasonic 0, +90, -90, colour; nearest body, ``cone_nearest``) and its camera
+    (the last cone entry) then test only those. The formulas are the reference's.
+    """
+    n_w, n_r, n_b = rpos.shape[0], rpos.shape[1], bpos.shape[1]
+    n_k, n_c = ray_angle.shape[0], cone_bearing.shape[0]
+    rr = ROBOT_RADIUS * ROBOT_RADIUS
+    max_reach = max(ray_range.max(), cone_reach.max()) + ROBOT_RADIUS + CULL_PAD
+    cand = np.empty(n_r + n_b, dtype=np.int64)
+    bc, bs = np.empty(n_b), np.empty(n_b)
+    for w in range(n_w):
+        for k in range(n_b):
+            bc[k], bs[k] = math.cos(bang[w, k]), math.sin(bang[w, k])
+        for r in range(n_r):
+            px, py, ang = rpos[w, r, 0], rpos[w, r, 1], rang[w, r]
+            n_cand = 0
+            for m in range(n_r + n_b):
+                if m < n_r:
+                    cx, cy, ext = rpos[w, m, 0], rpos[w, m, 1], ROBOT_RADIUS
+                else:
+                    cx, cy, ext = bpos[w, m - n_r, 0], bpos[w, m - n_r, 1], BOX_EXTENT * half[w, m - n_r]
+                lim = max_reach + ext
+                if m != r and (cx - px) * (cx - px) + (cy - py) * (cy - py) <= lim * lim:
+                    cand[n_cand] = m
+                    n_cand += 1
+            for j in range(n_k):
+                th_o, th_d = ang + ray_bearing[j], ang + ray_angle[j]
+                ox, oy = px + ROBOT_RADIUS * math.cos(th_o), py + ROBOT_RADIUS * math.sin(th_o)
+                dx, dy = math.cos(th_d), math.sin(th_d)
+                lim = ray_range[j] + CULL_PAD
+                tx = (size - ox) / dx if dx > 0 else (-ox / dx if dx < 0 else np.inf)
+                ty = (size - oy) / dy if dy > 0 else (-oy / dy if dy < 0 else np.inf)
+                best = min(tx, ty)
+                kind = WALL
+                tr, tb, kb = np.inf, np.inf, 0
+                for i in range(n_cand):
+                    m = cand[i]
+                    if m < n_r:
+                        ocx, ocy = rpos[w, m, 0] - ox, rpos[w, m, 1] - oy
+                        cc0 = ocx * ocx + ocy * ocy
+                        near = lim + ROBOT_RADIUS
+                        if cc0 > near * near:
+                            continue
+                        b = ocx * dx + ocy * dy
+                        cc = cc0 - rr
+                        disc = b * b - cc
+                        if disc >= 0 and cc > 1e-12:
+                            t = b - math.sqrt(disc)
+                            if t >= 0 and t < tr:
+                                tr = t
+                    else:
+                        k = m - n_r
+                        rx, ry = bpos[w, k, 0] - ox, bpos[w, k, 1] - oy
+                        h = half[w, k]
+                        near = lim + BOX_EXTENT * h
+                        if rx * rx + ry * ry > near * near:
+                            continue
+                        c, s = bc[k], bs[k]
+                        qx, qy = -rx, -ry
+                        bx, by = c * qx + s * qy, -s * qx + c * qy
+                        lx, ly = c * dx + s * dy, -s * dx + c * dy
+                        if abs(lx) < 1e-12:
+                            lx = 1e-12
+                        if abs(ly) < 1e-12:
+                            ly = 1e-12
+                        x1, x2 = (-h - bx) / lx, (h - bx) / lx
+                        y1, y2 = (-h - by) / ly, (h - by) / ly
+                        tmin = max(min(x1, x2), min(y1, y2))
+                        tmax = min(max(x1, x2), max(y1, y2))
+                        if tmax >= tmin and tmin >= 0:
+                            if tmin < tb:
+                                tb, kb = tmin, box_kind[w, k]
+                            elif tmin == tb:
+                                kb = box_kind[w, k]
+                if tr < best:
+                    kind = ROBOT
+                best = min(best, tr)
+                if tb < best:
+                    kind = kb
+                t_out[w, r, j] = min(best, tb)
+                k_out[w, r, j] = kind
+            for q in range(n_c):
+                head = ang + cone_bearing[q]
+                ox, oy = px + ROBOT_RADIUS * math.cos(head), py + ROBOT_RADIUS * math.sin(head)
+                ch, sh = math.cos(head), math.sin(head)
+                reach, cos_half = cone_reach[q], cone_cos_half[q]
+                best, kind = np.inf, ROBOT
+                count, needed = 0, 0.0
+                for i in range(n_cand):
+                    m = cand[i]
+                    if m < n_r:
+                        cx, cy, rad, km = rpos[w, m, 0], rpos[w, m, 1], ROBOT_RADIUS, ROBOT
+                    else:
+                        k = m - n_r
+                        cx, cy, rad, km = bpos[w, k, 0], bpos[w, k, 1], half[w, k], box_kind[w, k]
+                    if not in_cone(cx, cy, ox, oy, ch, sh, cos_half, reach):
+                        continue
+                    if q == n_c - 1:  # the camera
+                        if m < n_r:
+                            count += 1
+                        else:
+                            needed += needs[w, m - n_r]
+                        continue
+                    dist = max(math.hypot(cx - ox, cy - oy) - rad, 0.0)
+                    if dist < best:
+                        best, kind = dist, km
+                if q == n_c - 1:
+                    cam_robots[w, r], cam_needed[w, r] = count, needed
+                else:
+                    cone_near[w, r, q], cone_kind[w, r, q] = best, kind
+
+
+#: the cone sensors in ``_sense_kernel``'s order: ultrasonic 0, +90, -90, colour, then the camera
+CONE_BEARING = np.array([*US_BEARINGS, COLOUR_BEARING, CAMERA_BEARING])
+CONE_COS_HALF = np.array([math.cos(US_FOV / 2)] * 3 + [math.cos(COLOUR_FOV / 2), math.cos(CAMERA_FOV / 2)])
+CONE_REACH = np.array([US_RANGE] * 3 + [COLOUR_RANGE, CAMERA_RANGE])
+
+
+def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray]:
+    """The geometry behind the readings (``_sense_kernel``): ray hits (W, R, K), the nearest
+    body in each cone (W, R, 4), the camera's robot count and box needs (W, R).
+
+    A ray's hit is exact within its ``ray_range`` (the tests pass a longer one to cast whole
+    rays); beyond it, the distance may be a farther body's or the wall's.
+    """
     n_w, n_r, _ = ws.shape
-    o, d = rays(ws.rpos, ws.rang, RAY_BEARING, RAY_ANGLE)
-    k = len(RAY_ANGLE)
-    box_kind = np.where(ws.trash, TRASH, RESOURCE)
-    t, kind = cast(o.reshape(n_w, n_r * k, 2), d.reshape(n_w, n_r * k, 2), ws.rpos, ws.bpos,
-                   ws.bang, ws.half, box_kind, ws.arena.size)
-    t, kind = t.reshape(n_w, n_r, k), kind.reshape(n_w, n_r, k)
+    k, n_c = len(RAY_ANGLE), len(CONE_BEARING)
+    out = {"t": np.empty((n_w, n_r, k)), "kind": np.empty((n_w, n_r, k), dtype=np.int64),
+           "cone_near": np.empty((n_w, n_r, n_c - 1)), "cone_kind": np.empty((n_w, n_r, n_c - 1), dtype=np.int64),
+           "cam_robots": np.empty((n_w, n_r), dtype=np.int64), "cam_needed": np.empty((n_w, n_r))}
+    _sense_kernel(ws.rpos, ws.rang, ws.bpos, ws.bang, ws.half, ws.box_kind, ws.needs.astype(np.float64),
+                  float(ws.arena.size), RAY_BEARING, RAY_ANGLE, np.asarray(ray_range, dtype=np.float64), CONE_BEARING, CONE_COS_HALF,
+                  CONE_REACH, out["t"], out["kind"], out["cone_near"], out["cone_kind"],
+                  out["cam_robots"], out["cam_needed"])
+    return out
+
+
+def observe(ws: Worlds) -> np.ndarray:
+    """Sensor readings (W, R, 11) of every robot, all in [0, 1] (the reference's reading functions)."""
+    n_w, n_r, _ = ws.shape
+    g = sense(ws)
+    t, kind = g["t"], g["kind"]
     t = np.where(t <= RAY_RANGE, t, np.inf)
     obs = np.zeros((n_w, n_r, N_OBS))
     for s in range(5):
@@ -208,21 +279,14 @@ def observe(ws: Worlds) -> np.ndarray:
     head = np.stack([np.cos(ws.rang), np.sin(ws.rang)], axis=-1)
     obs[..., 5] = floor_reading(ws.rpos + FLOOR_OFFSET * head, ws.arena.home)
     for j, s in enumerate(range(5, 8)):
-        body, _ = cone_nearest(ws, US_BEARINGS[j], US_FOV, US_RANGE)
-        obs[..., 6 + j] = us_reading(np.minimum(t[..., RAY_SENSOR == s].min(axis=-1), body))
+        obs[..., 6 + j] = us_reading(np.minimum(t[..., RAY_SENSOR == s].min(axis=-1), g["cone_near"][..., j]))
     sel = RAY_SENSOR == 8
     tc, kc = t[..., sel], kind[..., sel]
     near = np.argmin(tc, axis=-1)
     t_ray = np.take_along_axis(tc, near[..., None], axis=-1)[..., 0]
     k_ray = np.take_along_axis(kc, near[..., None], axis=-1)[..., 0]
-    body, k_body = cone_nearest(ws, COLOUR_BEARING, COLOUR_FOV, COLOUR_RANGE)
+    body, k_body = g["cone_near"][..., 3], g["cone_kind"][..., 3]
     k_near = np.where(body < t_ray, k_body, k_ray)
     obs[..., 9] = np.where(np.isfinite(np.minimum(t_ray, body)), COLOUR_OF[k_near], 0.0)
-    cam_o = ws.rpos + ROBOT_RADIUS * np.stack([np.cos(ws.rang + CAMERA_BEARING), np.sin(ws.rang + CAMERA_BEARING)], -1)
-    heading = ws.rang + CAMERA_BEARING
-    robots_in = in_cone(cam_o, heading, CAMERA_FOV, CAMERA_RANGE, ws.rpos)
-    robots_in &= ~np.eye(n_r, dtype=bool)[None]
-    boxes_in = in_cone(cam_o, heading, CAMERA_FOV, CAMERA_RANGE, ws.bpos)
-    needed = np.einsum("wrb,wb->wr", boxes_in.astype(float), ws.needs.astype(float))
-    obs[..., 10] = camera_reading(robots_in.sum(axis=-1), needed)
+    obs[..., 10] = camera_reading(g["cam_robots"], g["cam_needed"])
     return obs

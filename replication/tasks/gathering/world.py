@@ -5,9 +5,13 @@ collective gathering task" (NEAT vs SANE), which extends Hewland's JBox2D/MASON
 ``hons-simulator``. Constants below are the simulator's (traced in the study README); the
 places where this world departs from it are listed there. One ``pymunk.Space`` per team
 episode (:class:`World`); :class:`Worlds` steps many of them per call in a Python loop over
-worlds (one ``pymunk.batch`` read and one write of all bodies per world and step) while every
-per-robot quantity (drive forces, lateral grip, the gripping heuristic) is computed for all
-robots of all worlds as numpy arrays; ``tests/test_gathering.py`` checks the batched drive
+worlds (one ``pymunk.batch`` read and one write of all bodies per world and step, each a single
+precomputed gather/scatter) while every per-robot quantity (drive forces, lateral grip, the
+gripping heuristic) is computed for all robots of all worlds as numpy arrays, the grip-zone
+search compiled with numba. This is the former world (now
+``replication/references/gathering/world.py``, the reference) with the Python overhead around
+pymunk taken out; the physics and every number it produces are the same bytes
+(``tests/test_gathering_fast.py``); ``tests/test_gathering.py`` checks the batched drive
 against pymunk's own per-body point forces and impulses.
 
 Physics (top-down, no gravity, dt = 0.1 s):
@@ -28,6 +32,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pymunk
 import pymunk.batch
@@ -258,9 +263,12 @@ class Worlds:
         self.values = np.stack([lay.values for lay in layouts])
         self.half = BOX_SIZE[self.kinds] / 2
         self.needs = BOX_NEEDS[self.kinds]
-        self.rpos, self.rang = np.zeros((n_w, n_r, 2)), np.zeros((n_w, n_r))
-        self.rvel, self.rom = np.zeros((n_w, n_r, 2)), np.zeros((n_w, n_r))
-        self.bpos, self.bang = np.zeros((n_w, n_b, 2)), np.zeros((n_w, n_b))
+        # one state array (W, bodies, 6): position (2), angle, velocity (2), angular velocity
+        self.state = np.zeros((n_w, n_r + n_b, 6))
+        st = self.state
+        self.rpos, self.rang, self.rvel, self.rom = st[:, :n_r, 0:2], st[:, :n_r, 2], st[:, :n_r, 3:5], st[:, :n_r, 5]
+        self.bpos, self.bang, self.bvel, self.bom = st[:, n_r:, 0:2], st[:, n_r:, 2], st[:, n_r:, 3:5], st[:, n_r:, 5]
+        self.box_kind = np.where(self.trash, 4, 3)  # the sensors' TRASH / RESOURCE codes
         self.attached = np.full((n_w, n_r), -1)  # box index or -1
         self.cooldown = np.zeros((n_w, n_r), dtype=int)
         self.n_attached = np.zeros((n_w, n_b), dtype=int)
@@ -268,9 +276,12 @@ class Worlds:
         self.collected = np.zeros((n_w, n_b), dtype=bool)
         self.active = np.ones(n_w, dtype=bool)
         self.locked = np.ones((n_w, n_b), dtype=bool)  # mirrors World.locked
-        self.bvel, self.bom = np.zeros((n_w, n_b, 2)), np.zeros((n_w, n_b))
         self._buf = pymunk.batch.Buffer()
         self._rows = [self._body_rows(world) for world in self.worlds]
+        # flat gather (read) and scatter (write) indices of each world's pymunk.batch record
+        self._read_at = [(rows[:-1, None] * 6 + READ_COLUMNS).ravel() for rows in self._rows]
+        self._write_at = [(rows[:-1, None] * 6 + WRITE_COLUMNS).ravel() for rows in self._rows]
+        self._write_buf = [np.zeros(6 * rows[-1]) for rows in self._rows]  # static body row stays 0
         self.read()
         self.prev_bpos = self.bpos.copy()
 
@@ -283,14 +294,25 @@ class Worlds:
 
     def read(self) -> None:
         """Copy body states of the active worlds into the arrays (``pymunk.batch``, one call a world)."""
-        n_r = self.shape[1]
+        n_bodies = self.state.shape[1]
         for w in np.flatnonzero(self.active):
             self._buf.clear()
             pymunk.batch.get_space_bodies(self.worlds[w].space, READ_FIELDS, self._buf)
-            a = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)
-            a = a[self._rows[w][:-1][:, None], READ_COLUMNS]
-            self.rpos[w], self.rang[w], self.rvel[w], self.rom[w] = a[:n_r, 0:2], a[:n_r, 2], a[:n_r, 3:5], a[:n_r, 5]
-            self.bpos[w], self.bang[w], self.bvel[w], self.bom[w] = a[n_r:, 0:2], a[n_r:, 2], a[n_r:, 3:5], a[n_r:, 5]
+            a = np.frombuffer(self._buf.float_buf(), dtype=np.float64)
+            self.state[w] = a[self._read_at[w]].reshape(n_bodies, 6)
+
+    def advance(self, wheels: np.ndarray) -> None:
+        """One control step from wheel commands (W, R, 2) in [-1, 1]: grip, drive, step, collect."""
+        self.drive(self.heuristic(wheels))
+        self.step()
+        self.read()
+        self.collect()
+
+    def observe(self) -> np.ndarray:
+        """Sensor readings (W, R, 11) (``gathering.sensors.observe``)."""
+        from replication.tasks.gathering.sensors import observe  # the sensors import this module
+
+        return observe(self)
 
     def faults(self) -> tuple[np.ndarray, np.ndarray]:
         """Per world: a non-finite state; a body outside the walls (pushed through)."""
@@ -333,18 +355,12 @@ class Worlds:
 
     def grip_candidates(self) -> np.ndarray:
         """(W, R): the box each free robot may grip now (nearest in reach), or -1."""
-        head = np.stack([np.cos(self.rang), np.sin(self.rang)], axis=-1)
-        grip = self.rpos + (ROBOT_RADIUS + 0.05) * head  # centre of the 0.1 m x 0.2 m grip zone
-        d = grip[:, :, None, :] - self.bpos[:, None, :, :]  # (W, R, B, 2)
-        c, s = np.cos(self.bang)[:, None, :], np.sin(self.bang)[:, None, :]
-        lx, ly = c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]
-        h = self.half[:, None, :]
-        gap = np.hypot(np.maximum(np.abs(lx) - h, 0), np.maximum(np.abs(ly) - h, 0))
-        ok = (gap <= GRIP_REACH) & ~self.collected[:, None, :] & (self.n_attached < self.needs)[:, None, :]
-        gap = np.where(ok, gap, np.inf)
-        best = np.argmin(gap, axis=2)
         free = (self.attached < 0) & (self.cooldown == 0) & self.active[:, None]
-        return np.where(free & np.isfinite(gap.min(axis=2)), best, -1)
+        open_box = ~self.collected & (self.n_attached < self.needs)
+        out = np.empty(self.attached.shape, dtype=np.int64)
+        _grip_kernel(self.rpos, self.rang, self.bpos, self.bang, self.half, open_box, free,
+                     ROBOT_RADIUS + 0.05, out)
+        return out
 
     def heuristic(self, wheels: np.ndarray) -> np.ndarray:
         """Gripping heuristic (Jang 2015 sec. 3.5.3) on wheel commands (W, R, 2) in [-1, 1].
@@ -397,17 +413,44 @@ class Worlds:
         rows[:, :n_r, 0:2], rows[:, :n_r, 2], rows[:, :n_r, 3:5], rows[:, :n_r, 5] = vel, om, f_total, torque
         rows[:, n_r:, 0:2], rows[:, n_r:, 2] = self.bvel, self.bom  # boxes: unchanged, no force
         for w in np.flatnonzero(self.active):
-            order = self._rows[w]
-            full = np.zeros((order[-1], 6))  # the static body's row stays zero
-            full[order[:-1][:, None], WRITE_COLUMNS] = rows[w]
+            full = self._write_buf[w]
+            full[self._write_at[w]] = rows[w].ravel()
             buf = pymunk.batch.Buffer()
-            buf.set_float_buf(full.ravel())
+            buf.set_float_buf(full)
             pymunk.batch.set_space_bodies(self.worlds[w].space, WRITE_FIELDS, buf)
 
     def step(self) -> None:
         """Advance every active world by DT (boxes free during the step are read after it)."""
         for w in np.flatnonzero(self.active):
             self.worlds[w].space.step(DT)
+
+
+@numba.njit(cache=True)
+def _grip_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
+                 half: np.ndarray, open_box: np.ndarray, free: np.ndarray, ahead: float,
+                 out: np.ndarray) -> None:
+    """Nearest open box whose surface lies within ``GRIP_REACH`` of each free robot's grip point
+    (``ahead`` in front of its centre), first of equals; -1 if none. Same operations as the
+    reference's numpy ``grip_candidates``."""
+    n_w, n_r, n_b = rpos.shape[0], rpos.shape[1], bpos.shape[1]
+    for w in range(n_w):
+        for r in range(n_r):
+            out[w, r] = -1
+            if not free[w, r]:
+                continue
+            gx = rpos[w, r, 0] + ahead * math.cos(rang[w, r])
+            gy = rpos[w, r, 1] + ahead * math.sin(rang[w, r])
+            best = np.inf
+            for b in range(n_b):
+                if not open_box[w, b]:
+                    continue
+                dx, dy = gx - bpos[w, b, 0], gy - bpos[w, b, 1]
+                c, s = math.cos(bang[w, b]), math.sin(bang[w, b])
+                lx, ly = c * dx + s * dy, -s * dx + c * dy
+                h = half[w, b]
+                gap = math.hypot(max(abs(lx) - h, 0.0), max(abs(ly) - h, 0.0))
+                if gap <= GRIP_REACH and gap < best:
+                    best, out[w, r] = gap, b
 
 
 def drive_ramp(v: np.ndarray, u: np.ndarray) -> np.ndarray:
