@@ -1,6 +1,6 @@
 """Collective gathering (Jang 2015, NEAT vs SANE): a batched population evaluator and ``TASK``.
 
-The world is ``gathering_world`` (pymunk), the sensors ``gathering_sensors``, the score and
+The world is ``gathering.world`` (pymunk, numba), the sensors ``gathering.sensors``, the score and
 the gymnasium env ``replication/Gathering-v0`` ``gathering_env``. One controller is copied to
 every robot of a team (homogeneous teams, sec. 3.5): the controller sees the robots as the
 episode axis, ``obs (P, E * R, 11) -> outputs (P, E * R, 2)`` (individual p, episode e, robot
@@ -21,11 +21,12 @@ into n contiguous blocks whose episodes run in n processes; the results are the 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from replication.protocols import BatchController
+from replication.protocols import BatchController, GatheringWorlds
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 from replication.tasks.gathering.env import ENV_ID, rollout, worst_score
 from replication.tasks.gathering.sensors import N_OBS
@@ -33,6 +34,7 @@ from replication.tasks.gathering.world import (
     ENVIRONMENTS,
     Arena,
     Layout,
+    Worlds,
     box_values,
     object_list,
     random_layout,
@@ -126,16 +128,19 @@ def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: 
 
 
 def play_block(controller: BatchController, layouts: list[Layout], arena: Arena, wait_steps: int,
-               max_steps: int) -> dict[str, np.ndarray | int]:
+               max_steps: int, worlds: Callable[[list[Layout], Arena, int], GatheringWorlds] = Worlds
+               ) -> dict[str, np.ndarray | int]:
     """Episodes of every individual of ``controller`` on every layout, stepped together (one
-    network batch per step); the rollout's per-world results, individual-major."""
+    network batch per step); the rollout's per-world results, individual-major. ``worlds``:
+    the world to play in (the bench passes the pymunk reference)."""
     n_pop, n_episodes, n_r = controller.n_individuals, len(layouts), len(layouts[0].robots)
 
     def policy(obs: np.ndarray) -> np.ndarray:
         out = controller(obs.reshape(n_pop, n_episodes * n_r, N_OBS))
         return np.asarray(out, dtype=np.float64).reshape(n_pop * n_episodes, n_r, N_OUT)
 
-    return rollout(policy, [lay for _ in range(n_pop) for lay in layouts], arena, wait_steps, max_steps)
+    return rollout(policy, [lay for _ in range(n_pop) for lay in layouts], arena, wait_steps, max_steps,
+                   worlds)
 
 
 TASK = TaskSpec(

@@ -282,6 +282,9 @@ class Worlds:
         self._read_at = [(rows[:-1, None] * 6 + READ_COLUMNS).ravel() for rows in self._rows]
         self._write_at = [(rows[:-1, None] * 6 + WRITE_COLUMNS).ravel() for rows in self._rows]
         self._write_buf = [np.zeros(6 * rows[-1]) for rows in self._rows]  # static body row stays 0
+        self._write_batch = [pymunk.batch.Buffer() for _ in self._rows]
+        for buf, full in zip(self._write_batch, self._write_buf):
+            buf.set_float_buf(full)  # the buffer reads this array in place at every write
         self.read()
         self.prev_bpos = self.bpos.copy()
 
@@ -415,9 +418,7 @@ class Worlds:
         for w in np.flatnonzero(self.active):
             full = self._write_buf[w]
             full[self._write_at[w]] = rows[w].ravel()
-            buf = pymunk.batch.Buffer()
-            buf.set_float_buf(full)
-            pymunk.batch.set_space_bodies(self.worlds[w].space, WRITE_FIELDS, buf)
+            pymunk.batch.set_space_bodies(self.worlds[w].space, WRITE_FIELDS, self._write_batch[w])
 
     def step(self) -> None:
         """Advance every active world by DT (boxes free during the step are read after it)."""
