@@ -29,7 +29,7 @@ def _pushers(kind: int, n: int, box_xy=(5.0, 6.0)) -> Layout:
 
 
 def _hold(ws: Worlds) -> np.ndarray:
-    return np.full((len(ws.worlds), ws.shape[1], 2), 0.5)  # network output 0.5 = wheels at rest
+    return np.full((ws.shape[0], ws.shape[1], 2), 0.5)  # network output 0.5 = wheels at rest
 
 
 def _box_travel(kind: int, n: int, steps: int = 60) -> float:
@@ -155,8 +155,10 @@ def test_bad_parameters_name_the_key(params, key):
 
 def test_numpy_drive_matches_pymunk_point_forces():
     """Batched wheel forces, torque and lateral grip vs pymunk's own point-force and impulse
-    calls, robot by robot (the reference loop), over 30 steps."""
-    from replication.tasks.gathering import world as gw
+    calls, robot by robot (the reference loop), over 30 steps: in the pymunk reference world,
+    whose drive code the production world shares (``tests/test_gathering_fast.py``)."""
+    from replication.references.gathering import world as gw
+    from replication.references.gathering.world import Worlds
 
     rng = np.random.default_rng(4)
     lay = gathering.random_layout(rng, ARENA, 5, ((2, 0), (0, 0), (0, 0)))
@@ -184,8 +186,10 @@ def test_numpy_drive_matches_pymunk_point_forces():
 
 def test_batch_read_and_write_reach_the_right_body_fields():
     """``Worlds.read`` and ``Worlds.drive`` go through ``pymunk.batch`` records: each column is
-    the body field it is meant to be (pymunk 7.4 changed the record layout: ``batch_columns``)."""
-    from replication.tasks.gathering import world as gw
+    the body field it is meant to be (pymunk 7.4 changed the record layout: ``batch_columns``);
+    the pymunk reference world."""
+    from replication.references.gathering import ReferenceWorlds as Worlds
+    from replication.references.gathering import world as gw
 
     rng = np.random.default_rng(5)
     lay = gathering.random_layout(rng, ARENA, 3, ((2, 0), (1, 0), (0, 0)))

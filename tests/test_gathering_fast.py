@@ -1,9 +1,13 @@
-"""The production gathering world against the pymunk reference it replaced
-(``replication/references/gathering``): the same bytes, step by step and episode by episode.
+"""The production gathering world (compiled engine and sensors) against the pymunk reference it
+replaced (``replication/references/gathering``).
 
-The production world keeps pymunk for the physics and compiles the sensors and the grip search
-(numba), in the reference's floating-point order; so every quantity is compared exactly:
-observations, body states, grips and collections after every step, and the rollout's results.
+- Where the model is deterministic without contacts (drive, lateral grip, ground friction,
+  damping, the gripping heuristic's arithmetic), the trajectories are the reference's bit for bit.
+- The sensors are the reference's bytes on any state.
+- With contacts (found by closed forms, solved in another pair order than Chipmunk's tree
+  gives), trajectories agree within 1e-6 m for a stated share of worlds over a stated horizon
+  under a closed-loop controller, and a task-level quantity (the score of fixed random
+  controllers) agrees episode by episode for most episodes and in the mean.
 """
 
 from __future__ import annotations
@@ -17,16 +21,15 @@ from replication.references.gathering import world as ref_world
 from replication.tasks.gathering import sensors as gs
 from replication.tasks.gathering import world as gw
 from replication.tasks.gathering.env import advance, observe, rollout
-from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Worlds, random_layout
+from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Layout, Worlds, random_layout
 
-QUICK = (Arena(8.0, 4.0, 1.6), 4, 1)  # the config's task_params: arena 8 m, 4 robots
-SOURCE = (Arena(40.0, 20.0, 8.0), 20, 2)  # the source's world: 40 m, 20 robots
+QUICK = Arena(8.0, 4.0, 1.6)  # the config's task_params: arena 8 m (4 robots)
+SOURCE = Arena(40.0, 20.0, 8.0)  # the source's world: 40 m, 20 robots
 
 
-def _layouts(scale, n, seed):
-    arena, n_r, env = scale
+def _layouts(arena, n_robots, env, n, seed):
     rng = np.random.default_rng(seed)
-    return [random_layout(rng, arena, n_r, ENVIRONMENTS[env]) for _ in range(n)]
+    return [random_layout(rng, arena, n_robots, ENVIRONMENTS[env]) for _ in range(n)]
 
 
 def _policy(seed: int):
@@ -35,36 +38,43 @@ def _policy(seed: int):
     return lambda obs: 1 / (1 + np.exp(-(obs @ w - 0.5)))
 
 
-def _state(ws) -> list[np.ndarray]:
-    return [ws.rpos, ws.rang, ws.rvel, ws.rom, ws.bpos, ws.bang, ws.bvel, ws.bom, ws.attached,
-            ws.n_attached, ws.collected, ws.locked, ws.waited, ws.cooldown, ws.active]
+def _pos_error(a, b) -> np.ndarray:
+    """Largest position difference of any robot or box, per world (m)."""
+    return np.maximum(np.abs(a.rpos - b.rpos).max(axis=(1, 2)), np.abs(a.bpos - b.bpos).max(axis=(1, 2)))
 
 
-@pytest.mark.parametrize("scale, n_worlds, steps", [(QUICK, 6, 150), (SOURCE, 2, 200)])
-def test_same_bytes_as_the_reference_every_step(scale, n_worlds, steps):
-    layouts = _layouts(scale, n_worlds, 3)
-    fast, ref = Worlds(layouts, scale[0], 10), ReferenceWorlds(layouts, scale[0], 10)
+def test_free_motion_is_the_reference_s_bit_for_bit():
+    """Robots far apart (no contact) under random wheel commands: drive, lateral grip, ground
+    friction joints and damping give the reference's positions, angles and velocities exactly."""
+    robots = np.array([[2.0, 5.0, 0.3], [5.0, 5.0, 2.0], [8.0, 6.0, -1.0], [5.0, 8.5, 3.0]])
+    lay = Layout(robots, np.array([[9.2, 9.2, 0.2]]), np.array([0]), np.array([False]))
+    arena = Arena(10.0, 5.0, 2.0)
+    fast, ref = Worlds([lay], arena, 30), ReferenceWorlds([lay], arena, 30)
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        out = rng.uniform(0.6, 1.0, (1, 4, 2))  # forward, turning
+        advance(fast, out)
+        advance(ref, out)
+        for a, b in ((fast.rpos, ref.rpos), (fast.rang, ref.rang), (fast.rvel, ref.rvel), (fast.rom, ref.rom)):
+            assert np.array_equal(a, b)
+    assert np.abs(fast.rpos - robots[None, :, :2]).max() > 0.3  # they did move
+
+
+def test_source_size_world_follows_the_reference_exactly_while_nothing_touches():
+    """The source's world (40 m, 20 robots, 15 boxes) under a closed-loop controller: until the
+    first contact of a world its trajectory, sensors and grips are the reference's bytes."""
+    layouts = _layouts(SOURCE, 20, 2, 2, 3)
+    fast, ref = Worlds(layouts, SOURCE, 30), ReferenceWorlds(layouts, SOURCE, 30)
     policy = _policy(1)
-    grips = 0
-    for _ in range(steps):
-        o_fast, o_ref = observe(fast), ref_sensors.observe(ref)
-        assert o_fast.tobytes() == o_ref.tobytes()
+    for _ in range(40):
+        o_fast, o_ref = observe(fast), observe(ref)
+        assert np.array_equal(o_fast, o_ref)
         advance(fast, policy(o_fast))
         advance(ref, policy(o_ref))
-        for a, b in zip(_state(fast), _state(ref)):
-            assert np.asarray(a).tobytes() == np.asarray(b).tobytes()
-        grips += int((fast.attached >= 0).sum())
-    assert grips > 0  # the comparison covered gripping, welds and releases
-
-
-def test_rollout_results_are_the_reference_s():
-    arena = QUICK[0]
-    layouts = _layouts(QUICK, 8, 11)
-    fast = rollout(_policy(2), layouts, arena, 30, 200)
-    ref = rollout(_policy(2), layouts, arena, 30, 200, worlds=ReferenceWorlds)
-    assert fast.keys() == ref.keys()
-    for key in fast:
-        assert np.asarray(fast[key]).tobytes() == np.asarray(ref[key]).tobytes(), key
+        if fast.n_arb.any():
+            break
+        assert np.array_equal(fast.rpos, ref.rpos) and np.array_equal(fast.bpos, ref.bpos)
+        assert np.array_equal(fast.attached, ref.attached)
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -78,12 +88,57 @@ def test_readings_of_random_scenes_are_the_reference_s(seed):
     assert (gs.observe(fast)[..., 6:] > 0).mean() > 0.3
 
 
+def test_contact_trajectories_agree_within_tolerance():
+    """100 quick-scale worlds (8 m, 4 robots, environment 1) under one closed-loop controller:
+    at least 95% of the worlds within 1e-6 m of the reference after 10 steps, 70% after 50 steps
+    and 50% after 150 (contacts are chaotic: a world that once differs drifts apart; measured
+    0.99, 0.79 and 0.63 when this was written)."""
+    layouts = _layouts(QUICK, 4, 1, 100, 5)
+    fast, ref = Worlds(layouts, QUICK, 30), ReferenceWorlds(layouts, QUICK, 30)
+    policy = _policy(7)
+    share = {}
+    contacts = 0
+    for t in range(1, 151):
+        advance(fast, policy(observe(fast)))
+        advance(ref, policy(observe(ref)))
+        contacts += int(fast.n_arb.sum())
+        if t in (10, 50, 150):
+            share[t] = float((_pos_error(fast, ref) < 1e-6).mean())
+    assert contacts > 1000  # the comparison is about contacts
+    assert share[10] >= 0.95 and share[50] >= 0.7 and share[150] >= 0.5, share
+
+
+@pytest.mark.parametrize("env", [1, 2, 3])
+def test_scores_of_random_controllers_agree(env):
+    """The task-level quantity: the scores of 60 fixed random controllers (one per layout, 150
+    steps) are the reference's in at least 90% of the episodes, and their means within 2 points."""
+    rng = np.random.default_rng(10 + env)
+    layouts = [random_layout(rng, QUICK, 4, ENVIRONMENTS[env]) for _ in range(60)]
+    w = rng.normal(size=(60, gs.N_OBS, 2)) * 3
+
+    def policy(obs):
+        return 1 / (1 + np.exp(-(np.einsum("wrj,wjk->wrk", obs, w) - 0.5)))
+
+    fast = rollout(policy, layouts, QUICK, 30, 150)
+    ref = rollout(policy, layouts, QUICK, 30, 150, worlds=ReferenceWorlds)
+    assert (fast["score"] == ref["score"]).mean() >= 0.9
+    assert abs(fast["score"].mean() - ref["score"].mean()) <= 2.0
+
+
+def test_same_seed_same_bytes():
+    layouts = _layouts(QUICK, 4, 1, 10, 2)
+    a = rollout(_policy(3), layouts, QUICK, 30, 120)
+    b = rollout(_policy(3), layouts, QUICK, 30, 120)
+    assert all(np.asarray(a[k]).tobytes() == np.asarray(b[k]).tobytes() for k in a)
+
+
 def test_constants_are_the_reference_s():
-    """The production world and sensors read the reference's constants (no silent drift)."""
+    """The production world and sensors use the reference's constants (no silent drift)."""
+    checked = 0
     for mod_fast, mod_ref in ((gw, ref_world), (gs, ref_sensors)):
         for name in dir(mod_ref):
-            if name.isupper() and hasattr(mod_fast, name) and not name.startswith("_"):
-                a, b = getattr(mod_fast, name), getattr(mod_ref, name)
-                if isinstance(b, (int, float, np.ndarray, tuple, dict)):
-                    assert np.array_equal(np.asarray(a, dtype=object), np.asarray(b, dtype=object)) \
-                        if isinstance(b, dict) else np.array_equal(a, b), name
+            b = getattr(mod_ref, name)
+            if name.isupper() and name in vars(mod_fast) and isinstance(b, (int, float, np.ndarray)):
+                assert np.array_equal(getattr(mod_fast, name), b), name
+                checked += 1
+    assert checked > 40

@@ -9,6 +9,7 @@ import numpy as np
 import pymunk
 import pytest
 
+from replication.references.gathering import ReferenceWorlds
 from replication.tasks.gathering import sensors as gs
 from replication.tasks.gathering.world import Arena, Layout, Worlds, random_layout
 
@@ -21,10 +22,17 @@ def _scene(seed: int) -> Worlds:
     return Worlds([random_layout(rng, ARENA, 6, ((8, 2), (4, 1), (4, 1)))], ARENA, 30)
 
 
+def _pymunk_of(ws: Worlds):
+    """The pymunk world of ``ws``'s layout (the reference's, in the same initial state)."""
+    lay = Layout(np.column_stack([ws.rpos[0], ws.rang[0]]), np.column_stack([ws.bpos[0], ws.bang[0]]),
+                 ws.kinds[0], ws.trash[0])
+    return ReferenceWorlds([lay], ARENA, 30).worlds[0]
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_rays_match_pymunk_segment_queries(seed):
     ws = _scene(seed)
-    world = ws.worlds[0]
+    world = _pymunk_of(ws)
     o, d = gs.rays(ws.rpos, ws.rang, gs.RAY_BEARING, gs.RAY_ANGLE)
     n_r, k = o.shape[1], o.shape[2]
     g = gs.sense(ws, ray_range=np.full(k, 12.0))  # whole rays: every one meets a wall at the latest
@@ -137,7 +145,7 @@ def test_rays_within_range_match_pymunk_segment_queries(seed):
     """The rays as the readings use them (cut at each sensor's range, far bodies skipped): a
     pymunk query over the range finds the same first hit, or none where the ray reads inf."""
     ws = _scene(20 + seed)
-    world = ws.worlds[0]
+    world = _pymunk_of(ws)
     o, d = gs.rays(ws.rpos, ws.rang, gs.RAY_BEARING, gs.RAY_ANGLE)
     t = gs.sense(ws)["t"][0]
     hits = 0

@@ -25,8 +25,10 @@ def test_world_state_after_80_steps_is_unchanged():
     ws = Worlds([lay] * 12, gathering.arena_of(p), 30)
     for _ in range(80):
         advance(ws, ctrl(observe(ws)))
-    assert hashlib.sha256(np.round(ws.rpos, 9).tobytes()).hexdigest()[:16] == "c8bef403646f5f5b"
-    assert float(ws.rpos.sum()) == 343.80344944841954
+    # the compiled engine's values; the pymunk world gave c8bef403646f5f5b and 343.80344944841954
+    # (the contacts differ in the 12th digit: tests/test_gathering_fast.py)
+    assert hashlib.sha256(np.round(ws.rpos, 9).tobytes()).hexdigest()[:16] == "8198716026c9e42a"
+    assert float(ws.rpos.sum()) == 343.8034494489932
     assert int((ws.attached >= 0).sum()) == 2
 
 

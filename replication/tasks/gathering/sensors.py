@@ -123,8 +123,8 @@ def camera_reading(n_robots: np.ndarray, n_needed: np.ndarray) -> np.ndarray:
 @numba.njit(cache=True)
 def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
                   half: np.ndarray, box_kind: np.ndarray, needs: np.ndarray, size: float,
-                  ray_bearing: np.ndarray, ray_angle: np.ndarray, ray_range: np.ndarray,
-                  cone_bearing: np.ndarray, cone_cos_half: np.ndarray, cone_reach: np.ndarray,
+                  offsets: np.ndarray, ray_origin: np.ndarray, ray_dir: np.ndarray, ray_range: np.ndarray,
+                  cone_at: np.ndarray, cone_cos_half: np.ndarray, cone_reach: np.ndarray,
                   t_out: np.ndarray, k_out: np.ndarray, cone_near: np.ndarray, cone_kind: np.ndarray,
                   cam_robots: np.ndarray, cam_needed: np.ndarray) -> None:
     """All sensor geometry of every robot of every world in one pass.
@@ -132,10 +132,14 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
     Per robot, the bodies that any of its sensors can reach are listed first (centre within the
     largest reach + its own radius + the body's extent); its rays (``ray_*``), its cones
     (``cone_*``: ultrasonic 0, +90, -90, colour; nearest body, ``cone_nearest``) and its camera
-    (the last cone entry) then test only those. The formulas are the reference's.
+    (the last cone entry) then test only those. Each distinct sensor angle (robot angle +
+    ``offsets[k]``, the reference's sums) has its cosine and sine taken once; ray j starts at
+    offset ``ray_origin[j]`` and points along ``ray_dir[j]``, cone q at ``cone_at[q]``. The
+    formulas are the reference's.
     """
     n_w, n_r, n_b = rpos.shape[0], rpos.shape[1], bpos.shape[1]
-    n_k, n_c = ray_angle.shape[0], cone_bearing.shape[0]
+    n_k, n_c, n_off = ray_dir.shape[0], cone_at.shape[0], offsets.shape[0]
+    cos_off, sin_off = np.empty(n_off), np.empty(n_off)
     rr = ROBOT_RADIUS * ROBOT_RADIUS
     max_reach = max(ray_range.max(), cone_reach.max()) + ROBOT_RADIUS + CULL_PAD
     cand = np.empty(n_r + n_b, dtype=np.int64)
@@ -145,6 +149,8 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
             bc[k], bs[k] = math.cos(bang[w, k]), math.sin(bang[w, k])
         for r in range(n_r):
             px, py, ang = rpos[w, r, 0], rpos[w, r, 1], rang[w, r]
+            for k in range(n_off):
+                cos_off[k], sin_off[k] = math.cos(ang + offsets[k]), math.sin(ang + offsets[k])
             n_cand = 0
             for m in range(n_r + n_b):
                 if m < n_r:
@@ -156,9 +162,9 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
                     cand[n_cand] = m
                     n_cand += 1
             for j in range(n_k):
-                th_o, th_d = ang + ray_bearing[j], ang + ray_angle[j]
-                ox, oy = px + ROBOT_RADIUS * math.cos(th_o), py + ROBOT_RADIUS * math.sin(th_o)
-                dx, dy = math.cos(th_d), math.sin(th_d)
+                ko, kd = ray_origin[j], ray_dir[j]
+                ox, oy = px + ROBOT_RADIUS * cos_off[ko], py + ROBOT_RADIUS * sin_off[ko]
+                dx, dy = cos_off[kd], sin_off[kd]
                 lim = ray_range[j] + CULL_PAD
                 tx = (size - ox) / dx if dx > 0 else (-ox / dx if dx < 0 else np.inf)
                 ty = (size - oy) / dy if dy > 0 else (-oy / dy if dy < 0 else np.inf)
@@ -212,9 +218,8 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
                 t_out[w, r, j] = min(best, tb)
                 k_out[w, r, j] = kind
             for q in range(n_c):
-                head = ang + cone_bearing[q]
-                ox, oy = px + ROBOT_RADIUS * math.cos(head), py + ROBOT_RADIUS * math.sin(head)
-                ch, sh = math.cos(head), math.sin(head)
+                ch, sh = cos_off[cone_at[q]], sin_off[cone_at[q]]
+                ox, oy = px + ROBOT_RADIUS * ch, py + ROBOT_RADIUS * sh
                 reach, cos_half = cone_reach[q], cone_cos_half[q]
                 best, kind = np.inf, ROBOT
                 count, needed = 0, 0.0
@@ -248,6 +253,25 @@ CONE_COS_HALF = np.array([math.cos(US_FOV / 2)] * 3 + [math.cos(COLOUR_FOV / 2),
 CONE_REACH = np.array([US_RANGE] * 3 + [COLOUR_RANGE, CAMERA_RANGE])
 
 
+def _angle_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Distinct sensor angle offsets, and the offset index of each ray's origin and direction and
+    of each cone (a one-ray sensor's direction, and a fan's middle ray, equal its bearing)."""
+    offsets: list[float] = []
+
+    def at(x: float) -> int:
+        if x not in offsets:
+            offsets.append(float(x))
+        return offsets.index(x)
+
+    origin = np.array([at(b) for b in RAY_BEARING])
+    direction = np.array([at(a) for a in RAY_ANGLE])
+    cones = np.array([at(b) for b in CONE_BEARING])
+    return np.array(offsets), origin, direction, cones
+
+
+OFFSETS, RAY_ORIGIN_AT, RAY_DIR_AT, CONE_AT = _angle_table()
+
+
 def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray]:
     """The geometry behind the readings (``_sense_kernel``): ray hits (W, R, K), the nearest
     body in each cone (W, R, 4), the camera's robot count and box needs (W, R).
@@ -261,7 +285,7 @@ def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray
            "cone_near": np.empty((n_w, n_r, n_c - 1)), "cone_kind": np.empty((n_w, n_r, n_c - 1), dtype=np.int64),
            "cam_robots": np.empty((n_w, n_r), dtype=np.int64), "cam_needed": np.empty((n_w, n_r))}
     _sense_kernel(ws.rpos, ws.rang, ws.bpos, ws.bang, ws.half, ws.box_kind, ws.needs.astype(np.float64),
-                  float(ws.arena.size), RAY_BEARING, RAY_ANGLE, np.asarray(ray_range, dtype=np.float64), CONE_BEARING, CONE_COS_HALF,
+                  float(ws.arena.size), OFFSETS, RAY_ORIGIN_AT, RAY_DIR_AT, np.asarray(ray_range, dtype=np.float64), CONE_AT, CONE_COS_HALF,
                   CONE_REACH, out["t"], out["kind"], out["cone_near"], out["cone_kind"],
                   out["cam_robots"], out["cam_needed"])
     return out

@@ -35,7 +35,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 import pymunk
-import pymunk.batch
+
+from replication.tasks.gathering import engine as eng
 
 DT = 0.1
 G = 9.81
@@ -59,41 +60,6 @@ GRIP_REACH = 0.1  # grip point (r + 0.05 ahead) within this distance of a box su
 COOLDOWN = 20  # steps a robot that gave up waiting cannot grip again
 STALL_SPEED = 0.02  # m/s: a gripped box slower than this "cannot be moved" (it waits)
 PLACE_PAD = 0.03
-F = pymunk.batch.BodyFields
-READ_FIELDS = F.POSITION | F.ANGLE | F.VELOCITY | F.ANGULAR_VELOCITY
-WRITE_FIELDS = F.VELOCITY | F.ANGULAR_VELOCITY | F.FORCE | F.TORQUE
-#: (field, floats) in the order pymunk < 7.4 packs a body's float record (flag-value order)
-_PACKING_BEFORE_7_4 = ((F.POSITION, 2), (F.ANGLE, 1), (F.VELOCITY, 2), (F.ANGULAR_VELOCITY, 1),
-                       (F.FORCE, 2), (F.TORQUE, 1))
-
-
-def batch_columns(fields: pymunk.batch.BodyFields, order: tuple) -> np.ndarray:
-    """Float-record columns of ``pymunk.batch`` holding ``order``'s fields, in ``order``'s order.
-
-    pymunk 7.4 changed the packing (ANGLE before POSITION) and added ``get_body_layout`` to
-    report it; earlier versions pack in flag-value order, POSITION first. Reading through these
-    columns gives the same numbers on both.
-    """
-    get_layout = getattr(pymunk.batch, "get_body_layout", None)
-    if get_layout is not None:
-        layout = get_layout(fields)
-        where = {f: layout[f] for f in order}
-    else:
-        where, at = {}, 0
-        for f, size in _PACKING_BEFORE_7_4:
-            if f in fields:
-                where[f], at = (at, size), at + size
-    cols: list[int] = []
-    for f in order:
-        offset, size = where[f]
-        cols += range(offset, offset + size)
-    return np.array(cols)
-
-
-#: columns of position (2), angle, velocity (2), angular velocity in a READ_FIELDS record
-READ_COLUMNS = batch_columns(READ_FIELDS, (F.POSITION, F.ANGLE, F.VELOCITY, F.ANGULAR_VELOCITY))
-#: columns of velocity (2), angular velocity, force (2), torque in a WRITE_FIELDS record
-WRITE_COLUMNS = batch_columns(WRITE_FIELDS, (F.VELOCITY, F.ANGULAR_VELOCITY, F.FORCE, F.TORQUE))
 #: Table 1: (resource, trash) counts of small, medium, large objects per environment
 ENVIRONMENTS = {1: ((8, 2), (4, 1), (0, 0)), 2: ((4, 1), (4, 1), (4, 1)), 3: ((0, 0), (4, 1), (8, 2))}
 
@@ -169,146 +135,78 @@ def random_layout(rng: np.random.Generator, arena: Arena, n_robots: int,
     return Layout(robots=full[len(kinds):], boxes=full[:len(kinds)], kinds=kinds, trash=trash)
 
 
-def _ground_friction(space: pymunk.Space, body: pymunk.Body, force: float, torque: float
-                     ) -> tuple[pymunk.Constraint, pymunk.Constraint]:
-    pivot = pymunk.PivotJoint(space.static_body, body, (0, 0), (0, 0))
-    gear = pymunk.GearJoint(space.static_body, body, 0.0, 1.0)
-    for c, f in ((pivot, force), (gear, torque)):
-        c.max_bias = 0.0  # velocity only: friction, not a spring back to the origin
-        c.max_force = f
-    space.add(pivot, gear)
-    return pivot, gear
-
-
-class World:
-    """One team episode: a pymunk space with walls, robots and boxes, and the grip joints."""
-
-    def __init__(self, layout: Layout, arena: Arena) -> None:
-        self.space = space = pymunk.Space()
-        space.damping = DAMPING
-        s = arena.size
-        for a, b in (((0, 0), (s, 0)), ((s, 0), (s, s)), ((s, s), (0, s)), ((0, s), (0, 0))):
-            wall = pymunk.Segment(space.static_body, a, b, 0.0)
-            wall.friction, wall.elasticity = WALL_FRICTION, WALL_ELASTICITY
-            space.add(wall)
-        self.robots: list[pymunk.Body] = []
-        self.robot_shapes: list[pymunk.Circle] = []
-        for k, (x, y, a) in enumerate(layout.robots):
-            body = pymunk.Body(ROBOT_MASS, pymunk.moment_for_circle(ROBOT_MASS, 0, ROBOT_RADIUS))
-            body.position, body.angle = (float(x), float(y)), float(a)
-            shape = pymunk.Circle(body, ROBOT_RADIUS)
-            shape.friction, shape.elasticity = ROBOT_FRICTION, ROBOT_ELASTICITY
-            shape.filter = pymunk.ShapeFilter(group=k + 1)  # one group per robot: self-exclusion in queries
-            space.add(body, shape)
-            _ground_friction(space, body, ROBOT_GROUND_COF * ROBOT_MASS * G,
-                             ROBOT_TORQUE_COF * ROBOT_MASS * G * ROBOT_RADIUS)
-            self.robots.append(body)
-            self.robot_shapes.append(shape)
-        self.boxes: list[pymunk.Body] = []
-        self.box_shapes: list[pymunk.Poly] = []
-        self.box_friction: list[tuple[pymunk.Constraint, pymunk.Constraint]] = []
-        self.box_free_force: list[tuple[float, float]] = []
-        for (x, y, a), kind in zip(layout.boxes, layout.kinds):
-            m, side = float(BOX_MASS[kind]), float(BOX_SIZE[kind])
-            body = pymunk.Body(m, pymunk.moment_for_box(m, (side, side)))
-            body.position, body.angle = (float(x), float(y)), float(a)
-            shape = pymunk.Poly.create_box(body, (side, side))
-            shape.friction, shape.elasticity = BOX_FRICTION, BOX_ELASTICITY
-            space.add(body, shape)
-            free = (BOX_GROUND_COF * m * G, BOX_TORQUE_COF * m * G * side / 2)
-            self.box_friction.append(_ground_friction(space, body, *free))
-            self.box_free_force.append(free)
-            self.boxes.append(body)
-            self.box_shapes.append(shape)
-        self.locked = np.zeros(len(self.boxes), dtype=bool)
-        self.joints: dict[int, tuple[pymunk.Constraint, pymunk.Constraint]] = {}
-        for b in range(len(self.boxes)):
-            self.set_locked(b, True)
-
-    def set_locked(self, b: int, locked: bool) -> None:
-        """Hold box ``b`` in place (too few pushers, or collected) or free it."""
-        if self.locked[b] == locked:
-            return
-        self.locked[b] = locked
-        for c, f in zip(self.box_friction[b], self.box_free_force[b]):
-            c.max_force = math.inf if locked else f
-        if locked:
-            self.boxes[b].velocity, self.boxes[b].angular_velocity = (0.0, 0.0), 0.0
-
-    def attach(self, r: int, b: int) -> None:
-        """Weld robot ``r`` to box ``b`` where it stands: two pivots (grip point and robot centre)."""
-        robot, box = self.robots[r], self.boxes[b]
-        grip = robot.local_to_world((ROBOT_RADIUS + 0.01, 0.0))
-        joints = (pymunk.PivotJoint(robot, box, grip), pymunk.PivotJoint(robot, box, robot.position))
-        self.space.add(*joints)
-        self.joints[r] = joints
-
-    def detach(self, r: int) -> None:
-        """Remove robot ``r``'s weld, if any."""
-        joints = self.joints.pop(r, None)
-        if joints is not None:
-            self.space.remove(*joints)
-
-
 class Worlds:
-    """Many worlds stepped together; numpy state arrays (W, R, ...) and (W, B, ...)."""
+    """Many worlds stepped together by the compiled engine (``gathering.engine``); state arrays
+    (W, R, ...) and (W, B, ...) are views of the engine's body array."""
 
     def __init__(self, layouts: list[Layout], arena: Arena, wait_steps: int) -> None:
         self.arena, self.wait_steps = arena, wait_steps
-        self.worlds = [World(lay, arena) for lay in layouts]
         n_w, n_r, n_b = len(layouts), len(layouts[0].robots), len(layouts[0].boxes)
+        n = n_r + n_b
         self.shape = (n_w, n_r, n_b)
         self.kinds = np.stack([lay.kinds for lay in layouts])
         self.trash = np.stack([lay.trash for lay in layouts])
         self.values = np.stack([lay.values for lay in layouts])
         self.half = BOX_SIZE[self.kinds] / 2
         self.needs = BOX_NEEDS[self.kinds]
-        # one state array (W, bodies, 6): position (2), angle, velocity (2), angular velocity
-        self.state = np.zeros((n_w, n_r + n_b, 6))
-        st = self.state
-        self.rpos, self.rang, self.rvel, self.rom = st[:, :n_r, 0:2], st[:, :n_r, 2], st[:, :n_r, 3:5], st[:, :n_r, 5]
-        self.bpos, self.bang, self.bvel, self.bom = st[:, n_r:, 0:2], st[:, n_r:, 2], st[:, n_r:, 3:5], st[:, n_r:, 5]
         self.box_kind = np.where(self.trash, 4, 3)  # the sensors' TRASH / RESOURCE codes
+        # bodies: position, angle, velocity, angular velocity first (the state views), then the rest
+        self.bod = bod = np.zeros((n_w, n, eng.N_BODY_FIELDS))
+        self.rpos, self.rang, self.rvel, self.rom = bod[:, :n_r, 0:2], bod[:, :n_r, 2], bod[:, :n_r, 3:5], bod[:, :n_r, 5]
+        self.bpos, self.bang, self.bvel, self.bom = bod[:, n_r:, 0:2], bod[:, n_r:, 2], bod[:, n_r:, 3:5], bod[:, n_r:, 5]
+        for w, lay in enumerate(layouts):
+            bod[w, :n_r, eng.PX:eng.ANG + 1] = lay.robots
+            bod[w, n_r:, eng.PX:eng.ANG + 1] = lay.boxes
+        bod[..., eng.COS], bod[..., eng.SIN] = np.cos(bod[..., eng.ANG]), np.sin(bod[..., eng.ANG])
+        box_mass = BOX_MASS[self.kinds]
+        side = BOX_SIZE[self.kinds]
+        bod[:, :n_r, eng.MINV] = 1.0 / ROBOT_MASS
+        bod[:, :n_r, eng.IINV] = 1.0 / pymunk.moment_for_circle(ROBOT_MASS, 0, ROBOT_RADIUS)
+        bod[:, n_r:, eng.MINV] = 1.0 / box_mass
+        bod[:, n_r:, eng.IINV] = 1.0 / (box_mass * (side * side + side * side) / 12.0)  # cpMomentForBox
+        # joints: per body a ground-friction pivot and gear to the static body, then the welds
+        cap = 2 * n + 2 * n_r
+        self.cf = np.zeros((n_w, cap, eng.N_CON_FIELDS))
+        self.ci = np.zeros((n_w, cap, 4), dtype=np.int64)
+        self.ncon = np.full(n_w, 2 * n, dtype=np.int64)
+        force = np.concatenate([np.full((n_w, n_r), ROBOT_GROUND_COF * ROBOT_MASS * G), BOX_GROUND_COF * box_mass * G], 1)
+        torque = np.concatenate([np.full((n_w, n_r), ROBOT_TORQUE_COF * ROBOT_MASS * G * ROBOT_RADIUS),
+                                 BOX_TORQUE_COF * box_mass * G * side / 2], 1)
+        self.free_force = np.stack([force[:, n_r:], torque[:, n_r:]], axis=-1)  # (W, B, 2)
+        for k, (kind, limit) in enumerate(((eng.PIVOT, force), (eng.GEAR, torque))):
+            self.ci[:, k:2 * n:2, eng.CTYPE] = kind
+            self.ci[:, k:2 * n:2, eng.CA] = -1
+            self.ci[:, k:2 * n:2, eng.CB] = np.arange(n)
+            self.cf[:, k:2 * n:2, eng.MAXF] = limit
+        self.cf[:, :2 * n, eng.MAXB] = 0.0  # velocity only: friction, not a spring back to the origin
+        # contacts of the last step (warm starting)
+        cap_arb = 6 * n + 16
+        self.arb = np.zeros((n_w, cap_arb, eng.N_ARB_FIELDS))
+        self.arb_shapes = np.zeros((n_w, cap_arb, 2), dtype=np.int64)
+        self.arb_counts = np.zeros((n_w, cap_arb), dtype=np.int64)
+        self.arb_hashes = np.zeros((n_w, cap_arb, eng.MAX_CONTACTS), dtype=np.int64)
+        self.arb_first = np.zeros((n_w, cap_arb), dtype=bool)
+        self.n_arb = np.zeros(n_w, dtype=np.int64)
+        self.prev_dt = np.zeros(n_w)
         self.attached = np.full((n_w, n_r), -1)  # box index or -1
         self.cooldown = np.zeros((n_w, n_r), dtype=int)
         self.n_attached = np.zeros((n_w, n_b), dtype=int)
         self.waited = np.zeros((n_w, n_b), dtype=int)  # steps its grippers have not moved it
         self.collected = np.zeros((n_w, n_b), dtype=bool)
         self.active = np.ones(n_w, dtype=bool)
-        self.locked = np.ones((n_w, n_b), dtype=bool)  # mirrors World.locked
-        self._buf = pymunk.batch.Buffer()
-        self._rows = [self._body_rows(world) for world in self.worlds]
-        # flat gather (read) and scatter (write) indices of each world's pymunk.batch record
-        self._read_at = [(rows[:-1, None] * 6 + READ_COLUMNS).ravel() for rows in self._rows]
-        self._write_at = [(rows[:-1, None] * 6 + WRITE_COLUMNS).ravel() for rows in self._rows]
-        self._write_buf = [np.zeros(6 * rows[-1]) for rows in self._rows]  # static body row stays 0
-        self._write_batch = [pymunk.batch.Buffer() for _ in self._rows]
-        for buf, full in zip(self._write_batch, self._write_buf):
-            buf.set_float_buf(full)  # the buffer reads this array in place at every write
-        self.read()
+        self.locked = np.zeros((n_w, n_b), dtype=bool)
+        for w in range(n_w):
+            for b in range(n_b):
+                self._lock(w, b, True)
         self.prev_bpos = self.bpos.copy()
 
-    def _body_rows(self, world: World) -> np.ndarray:
-        """Rows of the robots, then the boxes, in ``pymunk.batch``'s body order (it adds the static body)."""
-        self._buf.clear()
-        pymunk.batch.get_space_bodies(world.space, F.BODY_ID, self._buf)
-        ids = list(memoryview(self._buf.int_buf()).cast("P"))
-        return np.array([ids.index(b.id) for b in world.robots + world.boxes] + [len(ids)])
-
     def read(self) -> None:
-        """Copy body states of the active worlds into the arrays (``pymunk.batch``, one call a world)."""
-        n_bodies = self.state.shape[1]
-        for w in np.flatnonzero(self.active):
-            self._buf.clear()
-            pymunk.batch.get_space_bodies(self.worlds[w].space, READ_FIELDS, self._buf)
-            a = np.frombuffer(self._buf.float_buf(), dtype=np.float64)
-            self.state[w] = a[self._read_at[w]].reshape(n_bodies, 6)
+        """Nothing to copy: the state arrays are views of the engine's bodies."""
 
     def advance(self, wheels: np.ndarray) -> None:
         """One control step from wheel commands (W, R, 2) in [-1, 1]: grip, drive, step, collect."""
         self.drive(self.heuristic(wheels))
         self.step()
-        self.read()
         self.collect()
 
     def observe(self) -> np.ndarray:
@@ -343,14 +241,41 @@ class Worlds:
         self.collected |= new
 
     def _lock(self, w: int, b: int, locked: bool) -> None:
-        self.worlds[w].set_locked(b, locked)
+        """Hold box ``b`` in place (its friction joints get an infinite max force) or free it."""
+        if self.locked[w, b] == locked:
+            return
         self.locked[w, b] = locked
-        if locked:  # World.set_locked stopped the body: keep the mirrored velocity in step
+        q = 2 * (self.shape[1] + b)
+        self.cf[w, q:q + 2, eng.MAXF] = math.inf if locked else self.free_force[w, b]
+        if locked:
             self.bvel[w, b], self.bom[w, b] = 0.0, 0.0
+
+    def _attach(self, w: int, r: int, b: int) -> None:
+        """Weld robot ``r`` to box ``b`` where it stands: two pivots (grip point and robot centre)."""
+        n_r = self.shape[1]
+        rb, bb = self.bod[w, r], self.bod[w, n_r + b]
+        grip = (rb[eng.COS] * (ROBOT_RADIUS + 0.01) + -rb[eng.SIN] * 0.0 + rb[eng.PX],
+                rb[eng.SIN] * (ROBOT_RADIUS + 0.01) + rb[eng.COS] * 0.0 + rb[eng.PY])
+        for pivot in (grip, (rb[eng.PX], rb[eng.PY])):
+            q = self.ncon[w]
+            self.ci[w, q] = (eng.PIVOT, r, n_r + b, r + 1)
+            self.cf[w, q] = 0.0
+            self.cf[w, q, eng.AAX:eng.AAY + 1] = _world_to_local(rb, pivot)
+            self.cf[w, q, eng.ABX:eng.ABY + 1] = _world_to_local(bb, pivot)
+            self.cf[w, q, eng.MAXF] = self.cf[w, q, eng.MAXB] = math.inf
+            self.ncon[w] = q + 1
+
+    def _detach(self, w: int, r: int) -> None:
+        """Remove robot ``r``'s weld: each joint's slot takes the last joint (Chipmunk's array)."""
+        for _ in range(2):
+            q = int(np.flatnonzero(self.ci[w, :self.ncon[w], eng.CTAG] == r + 1)[0])
+            last = self.ncon[w] - 1
+            self.ci[w, q], self.cf[w, q] = self.ci[w, last], self.cf[w, last]
+            self.ncon[w] = last
 
     def _release(self, w: int, b: int, cooldown: int) -> None:
         for r in np.flatnonzero(self.attached[w] == b):
-            self.worlds[w].detach(r)
+            self._detach(w, r)
             self.attached[w, r] = -1
             self.cooldown[w, r] = cooldown
         self.n_attached[w, b] = 0
@@ -361,8 +286,7 @@ class Worlds:
         free = (self.attached < 0) & (self.cooldown == 0) & self.active[:, None]
         open_box = ~self.collected & (self.n_attached < self.needs)
         out = np.empty(self.attached.shape, dtype=np.int64)
-        _grip_kernel(self.rpos, self.rang, self.bpos, self.bang, self.half, open_box, free,
-                     ROBOT_RADIUS + 0.05, out)
+        _grip_kernel(self.bod, self.shape[1], self.half, open_box, free, ROBOT_RADIUS + 0.05, out)
         return out
 
     def heuristic(self, wheels: np.ndarray) -> np.ndarray:
@@ -378,7 +302,7 @@ class Worlds:
         for w, r in zip(*np.nonzero(cand >= 0)):
             b = cand[w, r]
             if self.n_attached[w, b] < self.needs[w, b]:  # re-check: earlier robots this step
-                self.worlds[w].attach(r, b)
+                self._attach(w, r, b)
                 self.attached[w, r] = b
                 self.n_attached[w, b] += 1
                 self.waited[w, b] = 0
@@ -400,7 +324,7 @@ class Worlds:
         return np.where((self.attached >= 0)[..., None], pull, wheels)
 
     def drive(self, wheels: np.ndarray) -> None:
-        """Wheel forces and lateral grip (numpy for all robots), written into the bodies."""
+        """Wheel forces and lateral grip (numpy for all robots), written into the active worlds' robots."""
         head = np.stack([np.cos(self.rang), np.sin(self.rang)], axis=-1)
         left = np.stack([-head[..., 1], head[..., 0]], axis=-1)
         v = np.sum(self.rvel * head, axis=-1)
@@ -411,44 +335,61 @@ class Worlds:
         impulse = LATERAL_GAIN * np.clip(-ROBOT_MASS * v_lat, -LATERAL_CAP, LATERAL_CAP)
         vel = self.rvel + (impulse / ROBOT_MASS)[..., None] * left
         om = self.rom * (1.0 - ANGULAR_GAIN)
-        n_w, n_r, n_b = self.shape
-        rows = np.zeros((n_w, n_r + n_b, 6))  # velocity, angular velocity, force, torque
-        rows[:, :n_r, 0:2], rows[:, :n_r, 2], rows[:, :n_r, 3:5], rows[:, :n_r, 5] = vel, om, f_total, torque
-        rows[:, n_r:, 0:2], rows[:, n_r:, 2] = self.bvel, self.bom  # boxes: unchanged, no force
-        for w in np.flatnonzero(self.active):
-            full = self._write_buf[w]
-            full[self._write_at[w]] = rows[w].ravel()
-            pymunk.batch.set_space_bodies(self.worlds[w].space, WRITE_FIELDS, self._write_batch[w])
+        n_r, on = self.shape[1], self.active
+        self.bod[on, :n_r, eng.VX:eng.VY + 1] = vel[on]
+        self.bod[on, :n_r, eng.OM] = om[on]
+        self.bod[on, :n_r, eng.FX:eng.FY + 1] = f_total[on]
+        self.bod[on, :n_r, eng.TQ] = torque[on]
 
     def step(self) -> None:
-        """Advance every active world by DT (boxes free during the step are read after it)."""
-        for w in np.flatnonzero(self.active):
-            self.worlds[w].space.step(DT)
+        """Advance every active world by DT (the compiled Chipmunk step, ``gathering.engine``)."""
+        ok = eng.step_worlds(self.bod, self.cf, self.ci, self.ncon, self.arb, self.arb_shapes,
+                             self.arb_counts, self.arb_hashes, self.n_arb, self.arb_first,
+                             self.prev_dt, self.active, self.shape[1], self.half, float(self.arena.size),
+                             ROBOT_RADIUS, FRICTIONS, ELASTICITIES, DT, DAMPING ** DT)
+        if ok < 0:
+            raise RuntimeError("gathering engine: more contacts in a world than its arbiter capacity")
+
+
+def _world_to_local(body: np.ndarray, point: tuple[float, float]) -> tuple[float, float]:
+    """Chipmunk's ``cpTransformPointInverse`` of a body's transform (rotation, position)."""
+    a, b, c, d = body[eng.COS], body[eng.SIN], -body[eng.SIN], body[eng.COS]
+    tx, ty = body[eng.PX], body[eng.PY]
+    inv_det = 1.0 / (a * d - c * b)
+    px, py = point[0] - tx, point[1] - ty
+    return (d * inv_det * px - c * inv_det * py, -b * inv_det * px + a * inv_det * py)
+
+
+#: friction and elasticity of robot, box and wall shapes (the engine multiplies a pair's)
+FRICTIONS = np.array([ROBOT_FRICTION, BOX_FRICTION, WALL_FRICTION])
+ELASTICITIES = np.array([ROBOT_ELASTICITY, BOX_ELASTICITY, WALL_ELASTICITY])
 
 
 @numba.njit(cache=True)
-def _grip_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
-                 half: np.ndarray, open_box: np.ndarray, free: np.ndarray, ahead: float,
-                 out: np.ndarray) -> None:
+def _grip_kernel(bod: np.ndarray, n_r: int, half: np.ndarray, open_box: np.ndarray, free: np.ndarray,
+                 ahead: float, out: np.ndarray) -> None:
     """Nearest open box whose surface lies within ``GRIP_REACH`` of each free robot's grip point
-    (``ahead`` in front of its centre), first of equals; -1 if none. Same operations as the
-    reference's numpy ``grip_candidates``."""
-    n_w, n_r, n_b = rpos.shape[0], rpos.shape[1], bpos.shape[1]
+    (``ahead`` in front of its centre), first of equals; -1 if none. The reference's numpy
+    ``grip_candidates`` in the same operations (the engine's cosines and sines of the angles)."""
+    n_w, n_b = bod.shape[0], bod.shape[1] - n_r
     for w in range(n_w):
         for r in range(n_r):
             out[w, r] = -1
             if not free[w, r]:
                 continue
-            gx = rpos[w, r, 0] + ahead * math.cos(rang[w, r])
-            gy = rpos[w, r, 1] + ahead * math.sin(rang[w, r])
+            gx = bod[w, r, eng.PX] + ahead * bod[w, r, eng.COS]
+            gy = bod[w, r, eng.PY] + ahead * bod[w, r, eng.SIN]
             best = np.inf
             for b in range(n_b):
                 if not open_box[w, b]:
                     continue
-                dx, dy = gx - bpos[w, b, 0], gy - bpos[w, b, 1]
-                c, s = math.cos(bang[w, b]), math.sin(bang[w, b])
-                lx, ly = c * dx + s * dy, -s * dx + c * dy
+                i = n_r + b
+                dx, dy = gx - bod[w, i, eng.PX], gy - bod[w, i, eng.PY]
                 h = half[w, b]
+                if abs(dx) > 2.0 * h + GRIP_REACH + 1.0 or abs(dy) > 2.0 * h + GRIP_REACH + 1.0:
+                    continue  # far: the gap exceeds the reach
+                c, s = bod[w, i, eng.COS], bod[w, i, eng.SIN]
+                lx, ly = c * dx + s * dy, -s * dx + c * dy
                 gap = math.hypot(max(abs(lx) - h, 0.0), max(abs(ly) - h, 0.0))
                 if gap <= GRIP_REACH and gap < best:
                     best, out[w, r] = gap, b
