@@ -85,6 +85,7 @@ def test_readings_of_random_scenes_are_the_reference_s(seed):
     layouts = [random_layout(rng, arena, 8, ((4, 2), (3, 1), (2, 1))) for _ in range(4)]
     fast, ref = Worlds(layouts, arena, 30), ReferenceWorlds(layouts, arena, 30)
     assert gs.observe(fast).tobytes() == ref_sensors.observe(ref).tobytes()
+    assert gs.observe(fast).tobytes() == gs.observe_numpy(fast).tobytes()  # compiled = numpy readings
     assert (gs.observe(fast)[..., 6:] > 0).mean() > 0.3
 
 

@@ -190,9 +190,10 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
                         k = m - n_r
                         rx, ry = bpos[w, k, 0] - ox, bpos[w, k, 1] - oy
                         h = half[w, k]
-                        near = lim + BOX_EXTENT * h
-                        if rx * rx + ry * ry > near * near:
-                            continue
+                        ext = BOX_EXTENT * h + CULL_PAD
+                        along = rx * dx + ry * dy
+                        if along < -ext or along > lim + ext or abs(rx * dy - ry * dx) > ext:
+                            continue  # the ray passes the box's bounding circle by
                         c, s = bc[k], bs[k]
                         qx, qy = -rx, -ry
                         bx, by = c * qx + s * qy, -s * qx + c * qy
@@ -291,8 +292,71 @@ def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray
     return out
 
 
+IR_SCALE = 0.2 / IR_RANGE  # ir_reading's factor (m -> the curve's 0.2 m scale)
+IR_NORM = math.gamma(2.5) * 2.0 ** 2.5  # ir_curve's Gamma(k = 2.5, theta = 2) normaliser
+
+
+@numba.njit(cache=True)
+def _ir_curve(x_mm: float) -> float:
+    """``ir_curve`` for one value (same operations)."""
+    x = min(max(x_mm, 0.0), 1e6)
+    return min(6.64 * (x ** 1.5 * math.exp(-x / 2.0) / IR_NORM), 1.0)
+
+
+@numba.njit(cache=True)
+def _readings_kernel(t: np.ndarray, kind: np.ndarray, cone_near: np.ndarray, cone_kind: np.ndarray,
+                     cam_robots: np.ndarray, cam_needed: np.ndarray, rpos: np.ndarray, rang: np.ndarray,
+                     ray_range: np.ndarray, ray_sensor: np.ndarray, home: np.ndarray, obs: np.ndarray) -> None:
+    """The reading functions (``ir_reading``, ``floor_reading``, ``us_reading``, the colour rule,
+    ``camera_reading``) of every robot, from ``_sense_kernel``'s geometry; same operations."""
+    n_w, n_r, n_k = t.shape
+    x0, y0, x1, y1 = home[0], home[1], home[2], home[3]
+    best = np.empty(9)
+    for w in range(n_w):
+        for r in range(n_r):
+            best[:] = np.inf
+            t_ray, k_ray = np.inf, -1
+            for j in range(n_k):
+                tj = t[w, r, j] if t[w, r, j] <= ray_range[j] else np.inf
+                s = ray_sensor[j]
+                best[s] = min(best[s], tj)
+                if s == 8 and (k_ray < 0 or tj < t_ray):  # the colour rays' argmin (first of equals)
+                    t_ray, k_ray = tj, kind[w, r, j]
+            for s in range(5):
+                d = best[s]
+                obs[w, r, s] = _ir_curve(d * IR_SCALE * 1000.0) if d <= IR_RANGE else 0.0
+            px = rpos[w, r, 0] + FLOOR_OFFSET * math.cos(rang[w, r])
+            py = rpos[w, r, 1] + FLOOR_OFFSET * math.sin(rang[w, r])
+            dx = max(max(x0 - px, px - x1), 0.0)
+            dy = max(max(y0 - py, py - y1), 0.0)
+            obs[w, r, 5] = _ir_curve(1000.0 * math.hypot(dx, dy) + 2.5)
+            for j in range(3):
+                d = min(best[5 + j], cone_near[w, r, j])
+                if d <= US_MIN:
+                    obs[w, r, 6 + j] = 1.0
+                elif d <= US_RANGE:
+                    obs[w, r, 6 + j] = 1.0 - (d - US_MIN) / (US_RANGE - US_MIN)
+                else:
+                    obs[w, r, 6 + j] = 0.0
+            body, k_body = cone_near[w, r, 3], cone_kind[w, r, 3]
+            k_near = k_body if body < t_ray else k_ray
+            obs[w, r, 9] = COLOUR_OF[k_near] if np.isfinite(min(t_ray, body)) else 0.0
+            n_rob, n_need = 1.0 + cam_robots[w, r], cam_needed[w, r]
+            obs[w, r, 10] = n_rob / max(n_need, 1.0) if n_need > 0 and n_rob <= n_need else 0.0
+
+
 def observe(ws: Worlds) -> np.ndarray:
     """Sensor readings (W, R, 11) of every robot, all in [0, 1] (the reference's reading functions)."""
+    n_w, n_r, _ = ws.shape
+    g = sense(ws)
+    obs = np.empty((n_w, n_r, N_OBS))
+    _readings_kernel(g["t"], g["kind"], g["cone_near"], g["cone_kind"], g["cam_robots"], g["cam_needed"],
+                     ws.rpos, ws.rang, RAY_RANGE, RAY_SENSOR, np.array(ws.arena.home, dtype=np.float64), obs)
+    return obs
+
+
+def observe_numpy(ws: Worlds) -> np.ndarray:
+    """``observe`` with the readings in numpy, as the reference writes them (a test's cross-check)."""
     n_w, n_r, _ = ws.shape
     g = sense(ws)
     t, kind = g["t"], g["kind"]
