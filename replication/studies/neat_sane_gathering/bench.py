@@ -160,7 +160,7 @@ def run(quick: bool = False) -> dict[str, float]:
         out[f"source_world_share_{part}"] = p[part] / p["total"]
     out["paper_world_us_per_step"] = 1e6 * per_step
     out["paper_scale_core_hours"] = PAPER_WORLD_STEPS * per_step / 3600.0
-    for name, teams, n_steps, params in (("source", 8 if quick else 20, 20 if quick else 40, source),
+    for name, teams, n_steps, params in (("source", 8 if quick else 100, 20 if quick else 30, source),
                                          ("quick", 20 if quick else 100, 30 if quick else 100,
                                           {"environment": 1, "n_robots": 4, "arena_size": 8.0})):
         cmp = world_vs_reference(teams, n_steps, **params)

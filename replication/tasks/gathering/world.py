@@ -227,7 +227,8 @@ class Worlds:
 
     def in_home(self) -> np.ndarray:
         """(W, B): the box's AABB lies inside the home AABB."""
-        ext = self.half * (np.abs(np.cos(self.bang)) + np.abs(np.sin(self.bang)))
+        n_r = self.shape[1]  # the engine's cosines and sines of the box angles (np.cos's values)
+        ext = self.half * (np.abs(self.bod[:, n_r:, eng.COS]) + np.abs(self.bod[:, n_r:, eng.SIN]))
         x0, y0, x1, y1 = self.arena.home
         x, y = self.bpos[..., 0], self.bpos[..., 1]
         return (x - ext >= x0) & (x + ext <= x1) & (y - ext >= y0) & (y + ext <= y1)
@@ -325,7 +326,7 @@ class Worlds:
 
     def drive(self, wheels: np.ndarray) -> None:
         """Wheel forces and lateral grip (numpy for all robots), written into the active worlds' robots."""
-        head = np.stack([np.cos(self.rang), np.sin(self.rang)], axis=-1)
+        head = self.bod[:, :self.shape[1], eng.COS:eng.SIN + 1]  # (cos, sin) of the robots' angles
         left = np.stack([-head[..., 1], head[..., 0]], axis=-1)
         v = np.sum(self.rvel * head, axis=-1)
         force = wheels * WHEEL_FMAX * drive_ramp(v[..., None], wheels)
@@ -335,11 +336,13 @@ class Worlds:
         impulse = LATERAL_GAIN * np.clip(-ROBOT_MASS * v_lat, -LATERAL_CAP, LATERAL_CAP)
         vel = self.rvel + (impulse / ROBOT_MASS)[..., None] * left
         om = self.rom * (1.0 - ANGULAR_GAIN)
-        n_r, on = self.shape[1], self.active
-        self.bod[on, :n_r, eng.VX:eng.VY + 1] = vel[on]
-        self.bod[on, :n_r, eng.OM] = om[on]
-        self.bod[on, :n_r, eng.FX:eng.FY + 1] = f_total[on]
-        self.bod[on, :n_r, eng.TQ] = torque[on]
+        n_r = self.shape[1]
+        on = slice(None) if self.active.all() else np.flatnonzero(self.active)
+        robots = self.bod[:, :n_r]
+        robots[on, :, eng.VX:eng.VY + 1] = vel[on]
+        robots[on, :, eng.OM] = om[on]
+        robots[on, :, eng.FX:eng.FY + 1] = f_total[on]
+        robots[on, :, eng.TQ] = torque[on]
 
     def step(self) -> None:
         """Advance every active world by DT (the compiled Chipmunk step, ``gathering.engine``)."""
