@@ -49,12 +49,12 @@ N_CF = 11
 N_ARB_FIELDS = 4 + MAX_CONTACTS * N_CF
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _get(bod, w, i, f):
     return bod[w, i, f] if i >= 0 else 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _apply_impulses(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy):
     """Chipmunk's ``apply_impulses``: -j on body a at r1, +j on body b at r2."""
     if a >= 0:
@@ -69,7 +69,7 @@ def _apply_impulses(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy):
         bod[w, b, OM] += i * (r2x * jy - r2y * jx)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _apply_bias_impulses(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy):
     if a >= 0:
         m, i = bod[w, a, MINV], bod[w, a, IINV]
@@ -83,7 +83,7 @@ def _apply_bias_impulses(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy):
         bod[w, b, WB] += i * (r2x * jy - r2y * jx)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _rel_vel(bod, w, a, b, r1x, r1y, r2x, r2y):
     """Chipmunk's ``relative_velocity``: (v_b + w_b perp(r2)) - (v_a + w_a perp(r1))."""
     wa, wb = _get(bod, w, a, OM), _get(bod, w, b, OM)
@@ -92,7 +92,7 @@ def _rel_vel(bod, w, a, b, r1x, r1y, r2x, r2y):
     return v2x - v1x, v2y - v1y
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _clamp_vec(x, y, length):
     """Chipmunk's ``cpvclamp``."""
     if x * x + y * y > length * length:
@@ -101,7 +101,7 @@ def _clamp_vec(x, y, length):
     return x, y
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _k_scalar(bod, w, a, b, r1x, r1y, r2x, r2y, nx, ny):
     rcn1 = r1x * ny - r1y * nx
     rcn2 = r2x * ny - r2y * nx
@@ -109,7 +109,7 @@ def _k_scalar(bod, w, a, b, r1x, r1y, r2x, r2y, nx, ny):
         (_get(bod, w, b, MINV) + _get(bod, w, b, IINV) * rcn2 * rcn2)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _push(arb, ai, k, p1x, p1y, p2x, p2y, hsh, hashes):
     base = 4 + k * N_CF
     arb[ai, base + C_R1X], arb[ai, base + C_R1Y] = p1x, p1y
@@ -117,7 +117,7 @@ def _push(arb, ai, k, p1x, p1y, p2x, p2y, hsh, hashes):
     hashes[ai, k] = hsh
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _box_verts(bod, w, i, h, vx, vy, nx, ny):
     """World vertices and plane normals of square body i, in ``Poly.create_box``'s order."""
     c, s, px, py = bod[w, i, COS], bod[w, i, SIN], bod[w, i, PX], bod[w, i, PY]
@@ -132,7 +132,7 @@ def _box_verts(bod, w, i, h, vx, vy, nx, ny):
         ny[k] = s * lnx[k] + c * lny[k]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _support_edge_poly(vx, vy, pnx, pny, nx, ny, hash0):
     """Chipmunk's ``SupportEdgeForPoly``: (ax, ay, bx, by, hash a, hash b)."""
     i1, best = 0, -np.inf
@@ -146,7 +146,7 @@ def _support_edge_poly(vx, vy, pnx, pny, nx, ny, hash0):
     return vx[i1], vy[i1], vx[i2], vy[i2], hash0 + i1, hash0 + i2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _contact_points(e1, e2, nx, ny, arb, ai, hashes):
     """Chipmunk's ``ContactPoints`` for two edges of radius 0 and the normal n: up to 2 contacts."""
     a1x, a1y, b1x, b1y, h1a, h1b = e1
@@ -175,7 +175,7 @@ def _contact_points(e1, e2, nx, ny, arb, ai, hashes):
     return count
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _collide(bod, w, n_r, half, size, r_robot, fric, elast, arb, shapes, counts, hashes):
     """All contacts of world w into ``arb`` (absolute contact points); returns the arbiter count.
 
@@ -313,12 +313,12 @@ def _collide(bod, w, n_r, half, size, r_robot, fric, elast, arb, shapes, counts,
     return na
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _body_of(shape, n):
     return shape if shape < n else -1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def step_worlds(bod, cf, ci, ncon, arb, shapes, counts, hashes, n_arb, first, prev_dt, active,
                 n_r, half, size, r_robot, fric, elast, dt, damping) -> int:
     """Advance every active world by ``dt`` (Chipmunk's ``cpSpaceStep``); -1 on arbiter overflow.

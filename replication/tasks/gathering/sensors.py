@@ -77,7 +77,7 @@ BOX_EXTENT = math.sqrt(2.0)  # a square's corner lies at sqrt(2) x its half side
 CULL_PAD = 1e-6  # m: a body this much beyond a sensor's reach is skipped (it cannot be seen)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def in_cone(px: float, py: float, ox: float, oy: float, ch: float, sh: float, cos_half: float,
             reach: float) -> bool:
     """Point (px, py) lies in the cone at (ox, oy) looking along (ch, sh) = (cos, sin) of its
@@ -120,7 +120,7 @@ def camera_reading(n_robots: np.ndarray, n_needed: np.ndarray) -> np.ndarray:
         return np.where((n_needed > 0) & (r <= n_needed), r / np.maximum(n_needed, 1), 0.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
                   half: np.ndarray, box_kind: np.ndarray, needs: np.ndarray, size: float,
                   offsets: np.ndarray, ray_origin: np.ndarray, ray_dir: np.ndarray, ray_range: np.ndarray,
@@ -222,6 +222,7 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
                 ch, sh = cos_off[cone_at[q]], sin_off[cone_at[q]]
                 ox, oy = px + ROBOT_RADIUS * ch, py + ROBOT_RADIUS * sh
                 reach, cos_half = cone_reach[q], cone_cos_half[q]
+                lim_sq = (reach * (1.0 + 1e-9) + CULL_PAD) ** 2
                 best, kind = np.inf, ROBOT
                 count, needed = 0, 0.0
                 for i in range(n_cand):
@@ -231,8 +232,9 @@ def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np
                     else:
                         k = m - n_r
                         cx, cy, rad, km = bpos[w, k, 0], bpos[w, k, 1], half[w, k], box_kind[w, k]
-                    if not in_cone(cx, cy, ox, oy, ch, sh, cos_half, reach):
-                        continue
+                    rx, ry = cx - ox, cy - oy
+                    if rx * rx + ry * ry > lim_sq or not in_cone(cx, cy, ox, oy, ch, sh, cos_half, reach):
+                        continue  # (beyond the reach for certain, or outside the cone)
                     if q == n_c - 1:  # the camera
                         if m < n_r:
                             count += 1
@@ -296,14 +298,14 @@ IR_SCALE = 0.2 / IR_RANGE  # ir_reading's factor (m -> the curve's 0.2 m scale)
 IR_NORM = math.gamma(2.5) * 2.0 ** 2.5  # ir_curve's Gamma(k = 2.5, theta = 2) normaliser
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _ir_curve(x_mm: float) -> float:
     """``ir_curve`` for one value (same operations)."""
     x = min(max(x_mm, 0.0), 1e6)
     return min(6.64 * (x ** 1.5 * math.exp(-x / 2.0) / IR_NORM), 1.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _readings_kernel(t: np.ndarray, kind: np.ndarray, cone_near: np.ndarray, cone_kind: np.ndarray,
                      cam_robots: np.ndarray, cam_needed: np.ndarray, rpos: np.ndarray, rang: np.ndarray,
                      ray_range: np.ndarray, ray_sensor: np.ndarray, home: np.ndarray, obs: np.ndarray) -> None:

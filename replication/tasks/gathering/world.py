@@ -368,7 +368,7 @@ FRICTIONS = np.array([ROBOT_FRICTION, BOX_FRICTION, WALL_FRICTION])
 ELASTICITIES = np.array([ROBOT_ELASTICITY, BOX_ELASTICITY, WALL_ELASTICITY])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _grip_kernel(bod: np.ndarray, n_r: int, half: np.ndarray, open_box: np.ndarray, free: np.ndarray,
                  ahead: float, out: np.ndarray) -> None:
     """Nearest open box whose surface lies within ``GRIP_REACH`` of each free robot's grip point
