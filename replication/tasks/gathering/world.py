@@ -316,33 +316,14 @@ class Worlds:
         want = self.collected | (self.n_attached < self.needs)
         for w, b in zip(*np.nonzero((want != self.locked) & self.active[:, None])):
             self._lock(w, b, bool(want[w, b]))
-        home = np.array(self.arena.home)
-        target = np.array([(home[0] + home[2]) / 2, (home[1] + home[3]) / 2])
-        rel = target - self.rpos
-        theta = np.arctan2(rel[..., 1], rel[..., 0]) - self.rang
-        theta = (theta + np.pi) % (2 * np.pi) - np.pi
-        pull = wheels_for_angle(theta)
-        return np.where((self.attached >= 0)[..., None], pull, wheels)
+        return wheels  # an attached robot's wheels are set in ``drive`` (``_drive_kernel``)
 
     def drive(self, wheels: np.ndarray) -> None:
-        """Wheel forces and lateral grip (numpy for all robots), written into the active worlds' robots."""
-        head = self.bod[:, :self.shape[1], eng.COS:eng.SIN + 1]  # (cos, sin) of the robots' angles
-        left = np.stack([-head[..., 1], head[..., 0]], axis=-1)
-        v = np.sum(self.rvel * head, axis=-1)
-        force = wheels * WHEEL_FMAX * drive_ramp(v[..., None], wheels)
-        f_total = (force[..., 0] + force[..., 1])[..., None] * head
-        torque = WHEEL_OFFSET * (force[..., 1] - force[..., 0])  # right wheel at -y turns left
-        v_lat = np.sum(self.rvel * left, axis=-1)
-        impulse = LATERAL_GAIN * np.clip(-ROBOT_MASS * v_lat, -LATERAL_CAP, LATERAL_CAP)
-        vel = self.rvel + (impulse / ROBOT_MASS)[..., None] * left
-        om = self.rom * (1.0 - ANGULAR_GAIN)
-        n_r = self.shape[1]
-        on = slice(None) if self.active.all() else np.flatnonzero(self.active)
-        robots = self.bod[:, :n_r]
-        robots[on, :, eng.VX:eng.VY + 1] = vel[on]
-        robots[on, :, eng.OM] = om[on]
-        robots[on, :, eng.FX:eng.FY + 1] = f_total[on]
-        robots[on, :, eng.TQ] = torque[on]
+        """Wheel forces and lateral grip of every robot of the active worlds (``_drive_kernel``);
+        an attached robot drives to the home centre (``wheels_for_angle``) whatever ``wheels`` says."""
+        x0, y0, x1, y1 = self.arena.home
+        _drive_kernel(self.bod, self.shape[1], np.ascontiguousarray(wheels, dtype=np.float64),
+                      self.attached, self.active, (x0 + x1) / 2, (y0 + y1) / 2)
 
     def step(self) -> None:
         """Advance every active world by DT (the compiled Chipmunk step, ``gathering.engine``)."""
@@ -396,6 +377,55 @@ def _grip_kernel(bod: np.ndarray, n_r: int, half: np.ndarray, open_box: np.ndarr
                 gap = math.hypot(max(abs(lx) - h, 0.0), max(abs(ly) - h, 0.0))
                 if gap <= GRIP_REACH and gap < best:
                     best, out[w, r] = gap, b
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _sign(x: float) -> float:
+    return 1.0 if x > 0 else (-1.0 if x < 0 else x)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _clip(x: float, lo: float, hi: float) -> float:
+    return min(max(x, lo), hi)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _drive_kernel(bod: np.ndarray, n_r: int, wheels: np.ndarray, attached: np.ndarray,
+                  active: np.ndarray, tx: float, ty: float) -> None:
+    """``drive`` for every robot of the active worlds: an attached robot's wheels from
+    ``wheels_for_angle`` towards (tx, ty), then ``drive_ramp``'s wheel forces, the torque, the
+    lateral grip impulse and the angular damping, written into the bodies. The operations of
+    the reference's numpy ``heuristic`` (its last lines) and ``drive``, one robot at a time."""
+    half_pi = np.pi / 2
+    for w in range(bod.shape[0]):
+        if not active[w]:
+            continue
+        for r in range(n_r):
+            c, s = bod[w, r, eng.COS], bod[w, r, eng.SIN]
+            u0, u1 = wheels[w, r, 0], wheels[w, r, 1]
+            if attached[w, r] >= 0:  # wheels_for_angle
+                theta = math.atan2(ty - bod[w, r, eng.PY], tx - bod[w, r, eng.PX]) - bod[w, r, eng.ANG]
+                theta = (theta + np.pi) % (2 * np.pi) - np.pi
+                a = abs(theta)
+                dev = a if a <= half_pi else np.pi - a
+                slow = (half_pi - dev) / half_pi
+                if a <= half_pi:
+                    u0, u1 = (slow, 1.0) if theta >= 0 else (1.0, slow)
+                else:
+                    u0, u1 = (-slow, -1.0) if theta >= 0 else (-1.0, -slow)
+            vx, vy = bod[w, r, eng.VX], bod[w, r, eng.VY]
+            v = vx * c + vy * s
+            f0 = u0 * WHEEL_FMAX * _clip((RAMP_ZERO - v * _sign(u0)) / (RAMP_ZERO - RAMP_FLAT), 0.0, 1.0)
+            f1 = u1 * WHEEL_FMAX * _clip((RAMP_ZERO - v * _sign(u1)) / (RAMP_ZERO - RAMP_FLAT), 0.0, 1.0)
+            lx, ly = -s, c
+            v_lat = vx * lx + vy * ly
+            impulse = LATERAL_GAIN * _clip(-ROBOT_MASS * v_lat, -LATERAL_CAP, LATERAL_CAP)
+            bod[w, r, eng.VX] = vx + (impulse / ROBOT_MASS) * lx
+            bod[w, r, eng.VY] = vy + (impulse / ROBOT_MASS) * ly
+            bod[w, r, eng.OM] = bod[w, r, eng.OM] * (1.0 - ANGULAR_GAIN)
+            bod[w, r, eng.FX] = (f0 + f1) * c
+            bod[w, r, eng.FY] = (f0 + f1) * s
+            bod[w, r, eng.TQ] = WHEEL_OFFSET * (f1 - f0)  # right wheel at -y turns left
 
 
 def drive_ramp(v: np.ndarray, u: np.ndarray) -> np.ndarray:
