@@ -495,7 +495,18 @@ def step_worlds(bod, cf, ci, ncon, arb, shapes, counts, hashes, n_arb, first, pr
                     _apply_impulses(bod, w, ba, bb, r1x, r1y, r2x, r2y, nx * djn - ny * djt, nx * djt + ny * djn)
             for q in range(ncon[w]):
                 a, b = ci[w, q, CA], ci[w, q, CB]
-                if ci[w, q, CTYPE] == PIVOT:
+                if ci[w, q, CTYPE] == PIVOT and a < 0 and ci[w, q, CTAG] == 0:
+                    # ground friction: static body a, anchors at the centre (r1 = r2 = 0), no bias;
+                    # the general branch's values (only the signs of zero terms are skipped)
+                    ex, ey = -bod[w, b, VX], -bod[w, b, VY]
+                    jx, jy = cf[w, q, K11] * ex, cf[w, q, K22] * ey
+                    ox, oy = cf[w, q, JX], cf[w, q, JY]
+                    nxj, nyj = _clamp_vec(ox + jx, oy + jy, cf[w, q, MAXF] * dt)
+                    cf[w, q, JX], cf[w, q, JY] = nxj, nyj
+                    m = bod[w, b, MINV]
+                    bod[w, b, VX] += (nxj - ox) * m
+                    bod[w, b, VY] += (nyj - oy) * m
+                elif ci[w, q, CTYPE] == PIVOT:
                     r1x, r1y, r2x, r2y = cf[w, q, R1X], cf[w, q, R1Y], cf[w, q, R2X], cf[w, q, R2Y]
                     vrx, vry = _rel_vel(bod, w, a, b, r1x, r1y, r2x, r2y)
                     ex, ey = cf[w, q, BIX] - vrx, cf[w, q, BIY] - vry
