@@ -1,6 +1,6 @@
 """Collective gathering (Jang 2015, NEAT vs SANE): a batched population evaluator and ``TASK``.
 
-The world is ``gathering.world`` (pymunk, numba), the sensors ``gathering.sensors``, the score and
+The world is ``gathering.world`` (Chipmunk's step compiled, ``gathering.engine``), the sensors ``gathering.sensors``, the score and
 the gymnasium env ``replication/Gathering-v0`` ``gathering_env``. One controller is copied to
 every robot of a team (homogeneous teams, sec. 3.5): the controller sees the robots as the
 episode axis, ``obs (P, E * R, 11) -> outputs (P, E * R, 2)`` (individual p, episode e, robot
@@ -152,5 +152,5 @@ TASK = TaskSpec(
     env_id=ENV_ID,
     counters=COUNTERS,
     worst_fitness=worst_fitness,
-    description="Collective gathering with 1/2/3-pusher boxes and trash (Jang 2015), pymunk",
+    description="Collective gathering with 1/2/3-pusher boxes and trash (Jang 2015), Chipmunk's solver compiled",
 )

@@ -1,18 +1,15 @@
-"""The collective-gathering world on pymunk: arena, Khepera-like robots, boxes, gripping.
+"""The collective-gathering world: arena, Khepera-like robots, boxes, gripping, many worlds at once.
 
 Source: Jang (2015), "An empirical evaluation of evolutionary controller design methods for
 collective gathering task" (NEAT vs SANE), which extends Hewland's JBox2D/MASON
 ``hons-simulator``. Constants below are the simulator's (traced in the study README); the
-places where this world departs from it are listed there. One ``pymunk.Space`` per team
-episode (:class:`World`); :class:`Worlds` steps many of them per call in a Python loop over
-worlds (one ``pymunk.batch`` read and one write of all bodies per world and step, each a single
-precomputed gather/scatter) while every per-robot quantity (drive forces, lateral grip, the
-gripping heuristic) is computed for all robots of all worlds as numpy arrays, the grip-zone
-search compiled with numba. This is the former world (now
-``replication/references/gathering/world.py``, the reference) with the Python overhead around
-pymunk taken out; the physics and every number it produces are the same bytes
-(``tests/test_gathering_fast.py``); ``tests/test_gathering.py`` checks the batched drive
-against pymunk's own per-body point forces and impulses.
+places where this world departs from it are listed there. The model is a pymunk (Chipmunk 7)
+space per team, as in the former world, now ``replication/references/gathering/world.py`` (the
+reference); :class:`Worlds` steps every team of an evaluation in one compiled call of
+``gathering.engine`` (Chipmunk's step in numba) and keeps the state arrays as views of the
+engine's bodies. The gripping heuristic's bookkeeping is numpy for all robots of all worlds,
+its grip search and the drive compiled, all in the reference's floating-point order:
+``tests/test_gathering_fast.py`` shows free motion bit for bit and contacts within a tolerance.
 
 Physics (top-down, no gravity, dt = 0.1 s):
     ground friction: a velocity-only ``PivotJoint`` + ``GearJoint`` to the static body per
