@@ -3,8 +3,8 @@ and the speed of the production world against the pymunk reference it replaced.
 
 ``python -m replication bench neat_sane_gathering``. One population of SANE networks (100
 blueprints, as a generation of either method) plays one episode each, all teams stepped
-together; the time of each step is split between physics (pymunk stepping plus the drive, grip
-and collection code around it), sensors and networks. ``source_world_*`` plays the same teams on
+together; the time of each step is split between physics (the compiled engine's step plus the
+drive, grip and collection code around it), sensors and networks. ``source_world_*`` plays the same teams on
 the same layouts of a world of the source's size (40 m arena, 20 robots, environment 2: the
 source's 15 objects) in the production world and in the reference
 (``replication/references/gathering``), one after the other in this run, and gives both costs
