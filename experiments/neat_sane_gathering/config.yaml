@@ -53,6 +53,6 @@ budgets:
   smoke:
     gathering: {runs: 2, max_generations: 2, episodes: 1, max_steps: 20, seeds_per_job: 2}
   quick:
-    gathering: {runs: 10, max_generations: 6, episodes: 1, max_steps: 150, seeds_per_job: 5}
+    gathering: {runs: 10, max_generations: 12, episodes: 1, max_steps: 150, seeds_per_job: 5}
   paper:
     gathering: {runs: 20, max_generations: 250, episodes: 5, max_steps: 10000, seeds_per_job: 1}
