@@ -10,6 +10,7 @@ import sys
 from snakemake.utils import validate
 
 from replication.codehash import code_digest
+from replication.paths import EXPERIMENTS
 from replication.studies import STUDIES
 from replication.versions import startup_line
 
@@ -50,6 +51,8 @@ localrules:
 rule report:
     input:
         [f"{PAPER}/{s}/claims.csv" for s in STUDIES],
+        # the summary's testable_at column reads every study's scales.csv
+        [str(EXPERIMENTS / s / "scales.csv") for s in STUDIES],
     output:
         # kept (and restored) by Snakemake if the report fails: the previous report stays whole
         update(f"{PAPER}/replication.md"),

@@ -75,6 +75,24 @@ def test_analysis_inputs_are_made_by_a_rule(tmp_path):
         assert t in res.stdout, t
 
 
+
+def test_an_edit_to_a_study_data_table_reruns_its_analysis_and_the_report(tmp_path):
+    """The source's values, the scales and the figure list are inputs of the study's analysis,
+    and every scales.csv an input of the report (its testable_at column): an edited table can
+    never leave a report made from the old one."""
+    res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-F", "-s", str(ROOT / "Snakefile"),
+                          "--directory", str(tmp_path), "--cores", "1", "--config", "scale=smoke",
+                          "--", "report"], capture_output=True, text=True)
+    assert res.returncode == 0, (res.stdout + res.stderr)[-2000:]
+    jobs = {m.group(1): m.group(2) for m in re.finditer(r"rule (\w+):\n\s+input: ([^\n]*)", res.stdout)}
+    for s in STUDIES:
+        tables = sorted(p for p in (EXPERIMENTS / s).glob("*.csv") if p.name != "rates.csv")
+        assert {"original.csv", "scales.csv"} <= {p.name for p in tables}, s
+        for p in tables:
+            assert str(p) in jobs[f"{s}_analyse"].split(", "), (s, p.name)
+        assert str(EXPERIMENTS / s / "scales.csv") in jobs["report"].split(", "), s
+
+
 # -- private helpers stay private ----------------------------------------------------------------
 def _module_name(path: Path) -> str:
     parts = list(path.relative_to(ROOT).with_suffix("").parts)

@@ -9,6 +9,7 @@ import sys
 from replication.analysis.report import figure_labels as _figure_labels
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
+from replication.paths import EXPERIMENTS as _EXPERIMENTS
 from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
 
 SCALE = config.get("scale", "quick")
@@ -21,6 +22,10 @@ CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS.values() for 
 EXTRA_INPUTS = [f"{RESULTS}/{name}" for name in SPEC.analysis_inputs]
 if SPEC.has("settings"):
     EXTRA_INPUTS.append(f"{RESULTS}/settings")
+# the study's data tables the analysis reads (the source's values, the scales that would test a
+# claim, the figure list): an edit to one reruns the analysis, never a stale report
+# (rates.csv only feeds the cost table, not the report)
+STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv") if p.name != "rates.csv")
 
 
 def _fingerprint(conds):
@@ -104,6 +109,7 @@ rule:
     input:
         CHUNKS,
         EXTRA_INPUTS,
+        STUDY_DATA,
     # report(): the items of `snakemake --report report.html`, a section (category) per study;
     # a figure's labels (source figure, claim, verdict) are read when the report is built
     output:
