@@ -139,3 +139,6 @@ def test_deterministic_and_thread_independent() -> None:
 def test_unknown_reward_param() -> None:
     with pytest.raises(TypeError):
         a1.evaluate(_controller(0, 1, 0.0), np.random.default_rng(0), 1, 2, beta=1.0)
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("a1")]

@@ -298,7 +298,8 @@ def _snakemake(tmp_path: Path, exp: Path, *extra: str) -> subprocess.CompletedPr
                           capture_output=True, text=True, env=_env(exp))
 
 
-@pytest.mark.parametrize("case", SNAKEMAKE_CASES, ids=[c.name for c in SNAKEMAKE_CASES])
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.name, marks=[pytest.mark.exhaustive] if i else [])
+                                  for i, c in enumerate(SNAKEMAKE_CASES)])
 def test_snakemake_dry_run_fails_at_parse_time(tmp_path, case):
     exp = _experiments(tmp_path)
     _edit(exp, case)
@@ -311,6 +312,7 @@ def test_snakemake_dry_run_fails_at_parse_time(tmp_path, case):
     assert not (tmp_path / "work" / "results").exists()
 
 
+@pytest.mark.exhaustive
 def test_snakemake_dry_run_fails_on_a_missing_data_file(tmp_path):
     exp = _experiments(tmp_path)
     (exp / "eant2_servoing" / "tasks_train.npz").unlink()
@@ -319,6 +321,7 @@ def test_snakemake_dry_run_fails_on_a_missing_data_file(tmp_path):
     assert res.returncode != 0 and "tasks_train.npz is missing" in res.stdout + res.stderr
 
 
+@pytest.mark.exhaustive
 def test_snakemake_missing_configfile_names_it(tmp_path):
     """Snakemake reads ``--configfile`` before any Snakefile runs: its own traceback, whose last
     line names the file, and a non-zero exit; nothing of ours can run first."""

@@ -7,7 +7,7 @@ from scipy import stats
 from replication.studies.neat_a1.bench import batched_vs_serial
 
 
-@pytest.mark.slow
+@pytest.mark.exhaustive
 def test_batched_and_serial_neat_cartpole_agree():
     df = batched_vs_serial(list(range(100, 130)))
     b = df[df.pipeline == "batched"].set_index("seed")

@@ -75,6 +75,7 @@ def test_missing_results_file_names_it_and_writes_no_report(tmp_path, capsys):
     assert not paper.exists()
 
 
+@pytest.mark.exhaustive
 def test_snakemake_rejects_unknown_scale_and_config_key(tmp_path):
     for bad in ("scale=huge", "scael=quick"):
         res = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-n",

@@ -84,6 +84,7 @@ def test_every_registered_method_is_used_by_a_study():
     assert set(METHODS) <= set(_first_conditions())
 
 
+@pytest.mark.exhaustive
 @pytest.mark.parametrize("method", sorted(METHODS))
 def test_same_seed_same_bytes_and_sigkill_resumes(experiments, tmp_path, method):
     if method not in _first_conditions():
@@ -107,6 +108,7 @@ def test_same_seed_same_bytes_and_sigkill_resumes(experiments, tmp_path, method)
     assert _digests(tmp_path / "k") == reference
 
 
+@pytest.mark.exhaustive
 def test_one_and_two_snakemake_cores_give_the_same_bytes(experiments, tmp_path):
     methods = sorted(_first_conditions())
     targets = [f"results/conformance/smoke/{m}/chunk_0.json" for m in methods]
@@ -124,3 +126,6 @@ def test_one_and_two_snakemake_cores_give_the_same_bytes(experiments, tmp_path):
         digests.append({str(p.relative_to(work)): hashlib.sha256(p.read_bytes()).hexdigest()
                         for p in files})
     assert len(digests[0]) >= 4 * len(methods) and digests[0] == digests[1]
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("conformance")]

@@ -163,3 +163,6 @@ def test_cli_prints_the_table_with_the_total_last(capsys):
     out = capsys.readouterr().out.strip().splitlines()
     assert out[-1].startswith("paper_core_hours_total ")
     assert sum(line.startswith("| `neat_sane_gathering` |") for line in out) == 3
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("costs")]

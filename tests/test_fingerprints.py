@@ -61,6 +61,7 @@ def test_servoing_task_file_edit_changes_exactly_the_servoing_fingerprints(exper
     assert {k.split("/")[0] for k in changed} == {"eant2_servoing"}
 
 
+@pytest.mark.exhaustive
 def test_servoing_trial_reruns_after_its_task_file_changed(experiments_copy, tmp_path):
     """A real trial, twice (the second is reused), then the task file is edited: it reruns."""
     out = tmp_path / "out"
@@ -165,3 +166,6 @@ def test_study_rules_carry_the_digest_of_the_code_they_run(study, rule_name, mod
     named = [m.strip().strip("\"'") for m in found[0].split(",") if m.strip()]
     assert module in named and all(importlib.util.find_spec(m) for m in named)
     assert re.fullmatch(r"[0-9a-f]{16}", code_digest(named))
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("fingerprints")]

@@ -219,3 +219,6 @@ def test_power_follows_the_noise():
     # no spread measured: the simulated tables are null tables, rho significant in about alpha
     assert flat.attrs["kruskal_p"] > 0.01 and flat.attrs["sd_between"] == 0
     assert (flat.p_rho_significant < 0.1).all()
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("ga_pso_robot_ball_analysis")]

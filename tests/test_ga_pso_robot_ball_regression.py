@@ -172,3 +172,6 @@ def _record() -> None:
 if __name__ == "__main__":
     _record()
     sys.exit(0)
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("ga_pso_robot_ball_regression")]

@@ -51,6 +51,7 @@ def _evaluate(monkeypatch, workers: int, controller, n_episodes: int = 2, max_st
     return gathering.evaluate(controller, np.random.default_rng(11), n_episodes, max_steps=max_steps, **TASK)
 
 
+@pytest.mark.exhaustive
 @pytest.mark.parametrize("make", [lambda: _sane(7), _neat, lambda: _linear(8)], ids=["sane", "neat", "linear"])
 def test_evaluate_is_byte_identical_for_1_and_2_workers(monkeypatch, make):
     one, two = _evaluate(monkeypatch, 1, make()), _evaluate(monkeypatch, 2, make())
@@ -69,6 +70,7 @@ def test_the_comparison_sees_something_happen(monkeypatch):
     assert ev.terms["resources_home"].sum() > 0 and ev.steps == 8 * 2 * 120
 
 
+@pytest.mark.exhaustive
 def test_short_trial_writes_the_same_files_with_1_and_2_workers(monkeypatch, tmp_path):
     # smoke's 20-step episodes score nothing; at 150 steps seed 1 brings a box home (seen once)
     cond = dataclasses.replace(condition("neat_sane_gathering", "neat_env1", "smoke"), max_steps=150)

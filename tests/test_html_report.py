@@ -96,3 +96,6 @@ def test_every_figure_caption_names_the_source_figure_and_the_verdict(report_htm
                 assert label["verdict"] == claims.loc[label["claim"], "verdict"]
                 assert f"<strong>{label['verdict']}</strong>" in r["caption"]
         assert categories[study]["claims"] == [str(ROOT / "paper" / study / "claims.csv")]
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("html_report"), pytest.mark.exhaustive]

@@ -355,3 +355,6 @@ def test_outputs_follow_the_umask(tmp_path, umask, mode):
         os.umask(old)
     assert (tmp_path / "f.csv").stat().st_mode & 0o777 == mode
     assert (tmp_path / "g.csv").stat().st_mode & 0o777 == mode
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("integrity")]

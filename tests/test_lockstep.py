@@ -129,3 +129,6 @@ def test_lockstep_of_unstackable_controllers_matches_alone(tmp_path):
         for key in ("log", "champion"):
             assert (getattr(TrialPaths(tmp_path / "a", s), key).read_bytes()
                     == getattr(TrialPaths(tmp_path / "b", s), key).read_bytes())
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("lockstep")]

@@ -108,3 +108,6 @@ def test_claim_a1_radical_settings_grow_bigger_networks():
         sizes[name] = [len(g.nodes) - 12 for g in algo.ask()]
     res = stats.mannwhitneyu(sizes["radical"], sizes["conservative"], alternative="greater")
     assert res.pvalue < 0.01, {k: np.mean(v) for k, v in sizes.items()}
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("neat_a1_regression")]

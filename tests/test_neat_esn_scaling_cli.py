@@ -67,6 +67,7 @@ def test_input_count_below_the_observations_is_refused(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.exhaustive
 def test_snakemake_stops_on_a_broken_config_before_any_job(tmp_path):
     exp = _broken_copy(tmp_path, r"spectral_radius: 0.9", "spectral_radius: 0")
     env = dict(os.environ, REPLICATION_EXPERIMENTS=str(exp))

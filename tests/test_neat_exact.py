@@ -122,3 +122,6 @@ def test_taken_rows_give_the_stacks_bits(cartpole_runs):
         assert after(x[rows]).tobytes() == want[rows].tobytes()
         assert before(x[rows]).tobytes() == want[rows].tobytes()
         assert after.take(sub)(x[rows][sub]).tobytes() == want[rows][sub].tobytes()
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("neat_exact")]

@@ -76,6 +76,7 @@ def _ties(gen, genomes):  # many equal fitness values: the key tie-breaks must a
     return np.floor(np.random.default_rng(1000 + gen).uniform(0.0, 8.0, len(genomes)))
 
 
+@pytest.mark.exhaustive
 def test_500_inputs_full_start_identical_to_neat_python():
     """The neat_esn_scaling INI at 500 inputs, full_direct start (population 50 to keep it short)."""
     plain, fast = _pair(SCALING_INI, {"NEAT": {"pop_size": 50},
@@ -100,7 +101,7 @@ def test_500_inputs_many_species_and_hidden_nodes_identical():
 @pytest.mark.parametrize("ini,generations", [
     (EXPERIMENTS / "neat_a1" / "neat-cartpole.ini", 150),
     (SCALING_INI, 60),
-    (EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini", 6),
+    pytest.param(EXPERIMENTS / "neat_a1" / "neat-a1-radical.ini", 6, marks=pytest.mark.exhaustive),
 ])
 @pytest.mark.parametrize("path", ["arrays", "small"])
 def test_study_inis_identical_over_many_generations(ini, generations, path, monkeypatch):

@@ -136,3 +136,6 @@ if __name__ == "__main__":  # print REFERENCE (seeds 0..19 of the budget above)
             print(f"        {k!r}: [{cells}],")
         print("    },")
     print("}")
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("neat_sane_gathering_regression")]

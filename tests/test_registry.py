@@ -75,6 +75,7 @@ def test_bad_method_or_task_parameter_is_named(tmp_path, old, new, message):
     assert message in str(exc.value) and str(path) in str(exc.value)
 
 
+@pytest.mark.exhaustive
 def test_bad_ini_value_fails_the_dry_run_naming_file_key_and_value(tmp_path):
     """`pop_size = many` stops `snakemake -n` at parse time, before any job starts."""
     exp = _copy_study(tmp_path)
@@ -207,6 +208,7 @@ def test_study_analyses_import_no_task_method_or_network_module():
 
 
 # -- a fresh clone ----------------------------------------------------------------------------
+@pytest.mark.exhaustive
 def test_fresh_clone_snakemake_plans_the_trials(tmp_path):
     """No results/: a plain `snakemake -n` plans every study's trials, the report and the comparison."""
     files = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard"],

@@ -18,7 +18,6 @@ from replication.studies import STUDIES
 ROOT = Path(__file__).resolve().parents[1]
 CHECKED = ("mem_mb", "runtime", "cpus_per_task")
 
-pytestmark = pytest.mark.cluster
 
 
 def _jobs(text: str) -> list[dict]:
@@ -87,3 +86,6 @@ def test_analysis_is_not_a_cluster_job():
     root = (ROOT / "Snakefile").read_text().split("localrules:", 1)[1].split("\n\n", 1)[0]
     for rule in ["all", "report", "compare", "publish"]:
         assert re.search(rf"^\s+{rule},$", root, re.M), rule
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("slurm_profile"), pytest.mark.cluster, pytest.mark.exhaustive]

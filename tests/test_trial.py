@@ -109,6 +109,7 @@ def test_sigkilled_subprocess_resumes_to_identical_bytes(tmp_path):
     assert _bytes(killed, 0) == _bytes(tmp_path / "clean", 0)
 
 
+@pytest.mark.exhaustive
 def test_one_core_and_two_cores_give_the_same_bytes(tmp_path):
     targets = [f"results/neat_a1/smoke/{c}/chunk_0.json" for c in ("cartpole_plain", "cartpole_discount")]
     digests = []
