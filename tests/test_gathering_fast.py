@@ -134,12 +134,17 @@ def test_same_seed_same_bytes():
 
 
 def test_constants_are_the_reference_s():
-    """The production world and sensors use the reference's constants (no silent drift)."""
+    """The reference imports the production world's and sensors' definitions (constants, arena,
+    layout, drive formulas, sensor table, reading functions): the same objects, no silent drift."""
     checked = 0
     for mod_fast, mod_ref in ((gw, ref_world), (gs, ref_sensors)):
         for name in dir(mod_ref):
             b = getattr(mod_ref, name)
             if name.isupper() and name in vars(mod_fast) and isinstance(b, (int, float, np.ndarray)):
-                assert np.array_equal(getattr(mod_fast, name), b), name
+                assert getattr(mod_fast, name) is b, name
                 checked += 1
     assert checked > 40
+    shared = {gw: (ref_world, ("Arena", "Layout", "drive_ramp", "wheels_for_angle")),
+              gs: (ref_sensors, ("rays", "ir_reading", "us_reading", "floor_reading", "camera_reading"))}
+    for mod_fast, (mod_ref, names) in shared.items():
+        assert all(getattr(mod_ref, name) is getattr(mod_fast, name) for name in names)

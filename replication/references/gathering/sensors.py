@@ -1,18 +1,16 @@
-"""The 11 sensor readings of every robot of every world at once (numpy rays and cones).
+"""The 11 sensor readings of every robot of every world at once: the reference's numpy geometry.
 
-Jang (2015) Table 2 with the simulator's reading functions (study README): 5 infrared, 3
-ultrasonic, one colour and one low-resolution camera sensor, plus the home floor sensor. A cone
-sensor sits on the body's perimeter at bearing beta and looks along beta (orientation 0). Its
-distance-type reading uses the nearest robot, box or wall met by ``RAYS`` rays fanned evenly
-over the field of view or, for the wide ultrasonic and colour cones, a body whose centre lies
-in the cone (distance to its inscribed circle), whichever is nearer: an approximation of the
-JBox2D cone fixture that cannot miss a body between two rays. The camera counts bodies whose
-centre lies in the cone. ``tests/test_gathering_sensors.py`` checks the rays
-against ``pymunk.Space.segment_query_first`` and the cone membership against pymunk's
-``point_query`` on a polygonal sector, on random scenes.
-
-Input order (the study's later phenotype): IR +40, -40, +140, -140, 180, floor, US 0, +90,
--90, colour, camera.
+The sensors (Jang 2015 Table 2, the simulator's reading functions, the cone approximation, the
+input order) are the ones described in ``replication/tasks/gathering/sensors.py``, and their
+*definitions* are imported from there, not repeated: the sensor table (bearings, fields of
+view, ranges, the rays' fan ``RAY_*``), the rays' origins and directions (``rays``) and the
+reading functions (``ir_reading``, ``us_reading``, ``floor_reading``, ``camera_reading``, the
+colour code ``COLOUR_OF``). What is this module's own is the former implementation of the
+geometry, in numpy over all rays and bodies at once: the ray casts (:func:`cast`), the cone
+membership (:func:`in_cone`) and the nearest body in a cone (:func:`cone_nearest`), composed
+into the readings by :func:`observe`. ``tests/test_gathering_sensors.py`` checks the
+production rays against ``pymunk.Space.segment_query_first`` and its cones against pymunk's
+``point_query``; ``tests/test_gathering_fast.py`` the production readings against these bytes.
 """
 
 from __future__ import annotations
@@ -22,48 +20,33 @@ import math
 import numpy as np
 
 from replication.references.gathering.world import ROBOT_RADIUS, Worlds
-
-N_OBS = 11
-NONE, WALL, ROBOT, RESOURCE, TRASH = 0, 1, 2, 3, 4
-IR_BEARINGS = np.radians([40.0, -40.0, 140.0, -140.0, 180.0])
-IR_FOV, IR_RANGE = 0.2, 0.2  # the simulator's code range (Table 2 says 1.0; README)
-US_BEARINGS = np.radians([0.0, 90.0, -90.0])
-US_FOV, US_MIN, US_RANGE = 1.22, 0.2, 4.0
-COLOUR_BEARING, CAMERA_BEARING = math.radians(15.0), math.radians(-15.0)
-COLOUR_FOV, COLOUR_RANGE = 1.5, 3.0
-CAMERA_FOV, CAMERA_RANGE = 1.5, 3.0
-FLOOR_OFFSET = 0.95 * ROBOT_RADIUS
-RAYS = {"ir": 1, "us": 3, "colour": 3}
-#: colour reading of the nearest thing in the cone (the study's ColourRangedSensor)
-COLOUR_OF = np.array([0.0, 1.0, 0.5, 0.0, 1.0])  # none, wall, robot, resource, trash
-
-
-def _fan(bearing: float, fov: float, n: int) -> np.ndarray:
-    return bearing + (np.linspace(-fov / 2, fov / 2, n) if n > 1 else np.zeros(1))
-
-
-def ray_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Per ray: sensor bearing, ray angle (robot frame), range, sensor index (0-4 IR, 5-7 US, 8 colour)."""
-    bearing, angle, rng, idx = [], [], [], []
-    sensors = ([(b, IR_FOV, IR_RANGE, RAYS["ir"]) for b in IR_BEARINGS]
-               + [(b, US_FOV, US_RANGE, RAYS["us"]) for b in US_BEARINGS]
-               + [(COLOUR_BEARING, COLOUR_FOV, COLOUR_RANGE, RAYS["colour"])])
-    for k, (b, fov, r, n) in enumerate(sensors):
-        for a in _fan(b, fov, n):
-            bearing.append(b), angle.append(a), rng.append(r), idx.append(k)
-    return np.array(bearing), np.array(angle), np.array(rng), np.array(idx)
-
-
-RAY_BEARING, RAY_ANGLE, RAY_RANGE, RAY_SENSOR = ray_table()
-
-
-def rays(rpos: np.ndarray, rang: np.ndarray, bearing: np.ndarray, angle: np.ndarray
-         ) -> tuple[np.ndarray, np.ndarray]:
-    """World origins and unit directions (W, R, K, 2) of rays given in the robot frame."""
-    th_o = rang[..., None] + bearing
-    th_d = rang[..., None] + angle
-    o = rpos[:, :, None, :] + ROBOT_RADIUS * np.stack([np.cos(th_o), np.sin(th_o)], axis=-1)
-    return o, np.stack([np.cos(th_d), np.sin(th_d)], axis=-1)
+from replication.tasks.gathering.sensors import (
+    CAMERA_BEARING,
+    CAMERA_FOV,
+    CAMERA_RANGE,
+    COLOUR_BEARING,
+    COLOUR_FOV,
+    COLOUR_OF,
+    COLOUR_RANGE,
+    FLOOR_OFFSET,
+    N_OBS,
+    RAY_ANGLE,
+    RAY_BEARING,
+    RAY_RANGE,
+    RAY_SENSOR,
+    RESOURCE,
+    ROBOT,
+    TRASH,
+    US_BEARINGS,
+    US_FOV,
+    US_RANGE,
+    WALL,
+    camera_reading,
+    floor_reading,
+    ir_reading,
+    rays,
+    us_reading,
+)
 
 
 def cast(o: np.ndarray, d: np.ndarray, rpos: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
@@ -159,37 +142,6 @@ def cone_nearest(ws: Worlds, bearing: float, fov: float, reach: float) -> tuple[
     near = np.take_along_axis(dist, arg[..., None], axis=2)[..., 0]
     return near, np.take_along_axis(kinds, arg, axis=1)
 
-
-def ir_curve(x_mm: np.ndarray) -> np.ndarray:
-    """Khepera IR response: min(6.64 * GammaPDF(x; k=2.5, theta=2), 1), x in mm (simulator)."""
-    x = np.minimum(np.maximum(x_mm, 0.0), 1e6)
-    pdf = x ** 1.5 * np.exp(-x / 2.0) / (math.gamma(2.5) * 2.0 ** 2.5)
-    return np.minimum(6.64 * pdf, 1.0)
-
-
-def ir_reading(d: np.ndarray) -> np.ndarray:
-    """IR value from the nearest distance (m); 0 beyond range."""
-    return np.where(d <= IR_RANGE, ir_curve(d * (0.2 / IR_RANGE) * 1000.0), 0.0)
-
-
-def us_reading(d: np.ndarray) -> np.ndarray:
-    """Ultrasonic: 1 inside 0.2 m, linear to 0 at 4 m, 0 if nothing in range."""
-    return np.where(d <= US_MIN, 1.0, np.where(d <= US_RANGE, 1.0 - (d - US_MIN) / (US_RANGE - US_MIN), 0.0))
-
-
-def floor_reading(point: np.ndarray, home: tuple[float, float, float, float]) -> np.ndarray:
-    """Home floor sensor: IR curve at (distance to the home AABB + 2.5 mm)."""
-    x0, y0, x1, y1 = home
-    dx = np.maximum(np.maximum(x0 - point[..., 0], point[..., 0] - x1), 0.0)
-    dy = np.maximum(np.maximum(y0 - point[..., 1], point[..., 1] - y1), 0.0)
-    return ir_curve(1000.0 * np.hypot(dx, dy) + 2.5)
-
-
-def camera_reading(n_robots: np.ndarray, n_needed: np.ndarray) -> np.ndarray:
-    """Density ratio: R = 1 + robots in the cone, N = robots the boxes in it need; R/N if N > 0 and R <= N."""
-    r = 1.0 + n_robots
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where((n_needed > 0) & (r <= n_needed), r / np.maximum(n_needed, 1), 0.0)
 
 
 def observe(ws: Worlds) -> np.ndarray:

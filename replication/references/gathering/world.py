@@ -1,59 +1,60 @@
-"""The collective-gathering world on pymunk: arena, Khepera-like robots, boxes, gripping.
+"""The collective-gathering world on pymunk (the reference): its physics and gripping implementation.
 
-Source: Jang (2015), "An empirical evaluation of evolutionary controller design methods for
-collective gathering task" (NEAT vs SANE), which extends Hewland's JBox2D/MASON
-``hons-simulator``. Constants below are the simulator's (traced in the study README); the
-places where this world departs from it are listed there. One ``pymunk.Space`` per team
-episode (:class:`World`); :class:`Worlds` steps many of them per call in a Python loop over
-worlds (one ``pymunk.batch`` read and one write of all bodies per world and step) while every
-per-robot quantity (drive forces, lateral grip, the gripping heuristic) is computed for all
-robots of all worlds as numpy arrays; ``tests/test_gathering.py`` checks the batched drive
-against pymunk's own per-body point forces and impulses.
-
-Physics (top-down, no gravity, dt = 0.1 s):
-    ground friction: a velocity-only ``PivotJoint`` + ``GearJoint`` to the static body per
-        body (pymunk's top-down idiom), max force = kinetic COF * m * g, max torque =
-        torque COF * m * g * (body radius), the JBox2D ``TopDownFrictionJoint`` in kinetic mode.
-    drive: two wheel forces at local (0, +-0.75 r) along the heading, F = u * 2.5 N * ramp(v),
-        ramp 1 below 0.2 m/s, linear to 0 at 0.5 m/s, 1 when v opposes the drive; v is the
-        forward speed (the simulator used world-x velocity, a bug).
-    lateral grip: impulse -m v_lat (|.| <= 1) x 0.8 and angular impulse -0.08 I w per step.
-The 1/2/3-pusher rule: a box whose attached robots number fewer than it needs is *held*
-(its ground-friction joints get infinite max force), so no count of unattached robots and no
-lone robot can move a medium or large box; with enough robots attached it is a free body.
+The model (Jang 2015 after Hewland's JBox2D ``hons-simulator``: ground friction, drive, lateral
+grip, the 1/2/3-pusher rule) is the one described in ``replication/tasks/gathering/world.py``,
+and its *definitions* are imported from there, not repeated: the physical constants, ``Arena``,
+``Layout`` (objects placed from the seed by that module's ``random_layout``), and the drive's
+formulas ``drive_ramp`` and ``wheels_for_angle``. What is this module's own is the former
+implementation of the step: one ``pymunk.Space`` per team episode (:class:`World`) with
+velocity-only ``PivotJoint`` + ``GearJoint`` ground friction and pivot welds for the grips;
+:class:`Worlds` steps many of them per call in a Python loop over worlds (one ``pymunk.batch``
+read and one write of all bodies per world and step) while every per-robot quantity (drive
+forces, lateral grip, the gripping heuristic) is computed for all robots of all worlds as numpy
+arrays; ``tests/test_gathering.py`` checks the batched drive against pymunk's own per-body
+point forces and impulses.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pymunk
 import pymunk.batch
 
-DT = 0.1
-G = 9.81
-ROBOT_RADIUS, ROBOT_MASS = 0.15, 0.7
-ROBOT_FRICTION, ROBOT_ELASTICITY = 0.7, 1.0
-ROBOT_GROUND_COF, ROBOT_TORQUE_COF = 0.2, 0.06
-WHEEL_FMAX = 2.5  # N per wheel (tau_max 0.075 N m / wheel radius 0.03 m)
-WHEEL_OFFSET = 0.75 * ROBOT_RADIUS
-RAMP_FLAT, RAMP_ZERO = 0.2, 0.5  # m/s
-LATERAL_CAP, LATERAL_GAIN, ANGULAR_GAIN = 1.0, 0.8, 0.08
-BOX_SIZE = np.array([0.4, 0.6, 0.8])
-BOX_MASS = np.array([1.0, 3.0, 6.0])
-BOX_VALUE = np.array([1.0, 2.0, 3.0])
-BOX_NEEDS = np.array([1, 2, 3])  # robots that must push together
-BOX_FRICTION, BOX_ELASTICITY = 0.3, 0.4
-BOX_GROUND_COF, BOX_TORQUE_COF = 0.1, 0.01
-WALL_FRICTION, WALL_ELASTICITY = 0.8, 1.0
-LINEAR_DAMPING = 0.1  # Box2D: v *= 1 / (1 + dt c) per step -> pymunk's per-second factor
-DAMPING = (1.0 / (1.0 + DT * LINEAR_DAMPING)) ** (1.0 / DT)
-GRIP_REACH = 0.1  # grip point (r + 0.05 ahead) within this distance of a box surface
-COOLDOWN = 20  # steps a robot that gave up waiting cannot grip again
-STALL_SPEED = 0.02  # m/s: a gripped box slower than this "cannot be moved" (it waits)
-PLACE_PAD = 0.03
+from replication.tasks.gathering.world import (
+    ANGULAR_GAIN,
+    BOX_ELASTICITY,
+    BOX_FRICTION,
+    BOX_GROUND_COF,
+    BOX_MASS,
+    BOX_NEEDS,
+    BOX_SIZE,
+    BOX_TORQUE_COF,
+    COOLDOWN,
+    DAMPING,
+    DT,
+    GRIP_REACH,
+    LATERAL_CAP,
+    LATERAL_GAIN,
+    ROBOT_ELASTICITY,
+    ROBOT_FRICTION,
+    ROBOT_GROUND_COF,
+    ROBOT_MASS,
+    ROBOT_RADIUS,
+    ROBOT_TORQUE_COF,
+    STALL_SPEED,
+    WALL_ELASTICITY,
+    WALL_FRICTION,
+    WHEEL_FMAX,
+    WHEEL_OFFSET,
+    Arena,
+    G,
+    Layout,
+    drive_ramp,
+    wheels_for_angle,
+)
+
 F = pymunk.batch.BodyFields
 READ_FIELDS = F.POSITION | F.ANGLE | F.VELOCITY | F.ANGULAR_VELOCITY
 WRITE_FIELDS = F.VELOCITY | F.ANGULAR_VELOCITY | F.FORCE | F.TORQUE
@@ -89,79 +90,6 @@ def batch_columns(fields: pymunk.batch.BodyFields, order: tuple) -> np.ndarray:
 READ_COLUMNS = batch_columns(READ_FIELDS, (F.POSITION, F.ANGLE, F.VELOCITY, F.ANGULAR_VELOCITY))
 #: columns of velocity (2), angular velocity, force (2), torque in a WRITE_FIELDS record
 WRITE_COLUMNS = batch_columns(WRITE_FIELDS, (F.VELOCITY, F.ANGULAR_VELOCITY, F.FORCE, F.TORQUE))
-#: Table 1: (resource, trash) counts of small, medium, large objects per environment
-ENVIRONMENTS = {1: ((8, 2), (4, 1), (0, 0)), 2: ((4, 1), (4, 1), (4, 1)), 3: ((0, 0), (4, 1), (8, 2))}
-
-
-@dataclass(frozen=True)
-class Arena:
-    """A square arena of side ``size`` (m) with the home strip along the south wall."""
-
-    size: float = 10.0
-    home_width: float = 5.0  # span 0.5 of the side (simulator)
-    home_depth: float = 2.0  # 0.2 of the side (simulator default 20 m arena: 4 m)
-
-    @property
-    def home(self) -> tuple[float, float, float, float]:
-        """Home AABB (x0, y0, x1, y1)."""
-        c = self.size / 2
-        return (c - self.home_width / 2, 0.0, c + self.home_width / 2, self.home_depth)
-
-
-@dataclass(frozen=True)
-class Layout:
-    """Initial positions: robots (R, 3) and boxes (B, 3) as (x, y, angle); box kinds and trash."""
-
-    robots: np.ndarray
-    boxes: np.ndarray
-    kinds: np.ndarray  # (B,) 0 small, 1 medium, 2 large
-    trash: np.ndarray  # (B,) bool
-
-    @property
-    def values(self) -> np.ndarray:
-        """Signed value per box: resources +1/2/3, trash -(same-size value)."""
-        return box_values(self.kinds, self.trash)
-
-
-def box_values(kinds: np.ndarray, trash: np.ndarray) -> np.ndarray:
-    """Signed value per box of ``kinds`` and ``trash`` flags (see ``Layout.values``)."""
-    return np.where(trash, -1.0, 1.0) * BOX_VALUE[kinds]
-
-
-def object_list(counts: tuple[tuple[int, int], ...]) -> tuple[np.ndarray, np.ndarray]:
-    """Kinds and trash flags from ((res, trash) small, medium, large) counts."""
-    kinds, trash = [], []
-    for kind, (n_res, n_trash) in enumerate(counts):
-        kinds += [kind] * (n_res + n_trash)
-        trash += [False] * n_res + [True] * n_trash
-    return np.array(kinds, dtype=int), np.array(trash, dtype=bool)
-
-
-def random_layout(rng: np.random.Generator, arena: Arena, n_robots: int,
-                  counts: tuple[tuple[int, int], ...]) -> Layout:
-    """Uniform, non-overlapping placement outside home (rejection sampling), random headings.
-
-    Boxes first (largest first), then robots; overlap test on bounding circles plus a pad.
-    """
-    kinds, trash = object_list(counts)
-    radii = np.concatenate([BOX_SIZE[kinds] * math.sqrt(0.5), np.full(n_robots, ROBOT_RADIUS)])
-    order = np.concatenate([np.argsort(-kinds, kind="stable"), len(kinds) + np.arange(n_robots)])
-    pos = np.zeros((len(radii), 2))
-    placed: list[int] = []
-    lo_y = arena.home_depth
-    for i in order:
-        r = radii[i] + PLACE_PAD
-        for _ in range(10000):
-            p = np.array([rng.uniform(r, arena.size - r), rng.uniform(lo_y + r, arena.size - r)])
-            if all(np.hypot(*(p - pos[j])) >= r + radii[j] + PLACE_PAD for j in placed):
-                break
-        else:
-            raise ValueError("objects: too many objects/robots to place in the arena")
-        pos[i] = p
-        placed.append(i)
-    angles = rng.uniform(-math.pi, math.pi, len(radii))
-    full = np.column_stack([pos, angles])
-    return Layout(robots=full[len(kinds):], boxes=full[:len(kinds)], kinds=kinds, trash=trash)
 
 
 def _ground_friction(space: pymunk.Space, body: pymunk.Body, force: float, torque: float
@@ -408,26 +336,3 @@ class Worlds:
         """Advance every active world by DT (boxes free during the step are read after it)."""
         for w in np.flatnonzero(self.active):
             self.worlds[w].space.step(DT)
-
-
-def drive_ramp(v: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Torque factor of a wheel driving with command ``u`` at forward speed ``v``."""
-    along = v * np.sign(u)
-    return np.clip((RAMP_ZERO - along) / (RAMP_ZERO - RAMP_FLAT), 0.0, 1.0)
-
-
-def wheels_for_angle(theta: np.ndarray) -> np.ndarray:
-    """Wheels (L, R) that move a robot towards a target at angle ``theta`` (robot frame).
-
-    Target ahead: the simulator's ``wheelDriveForTargetAngle`` quadrant rule, e.g. front-left
-    L = (pi/2 - theta)/(pi/2), R = 1. Target behind: the same rule in reverse, about the rear
-    (our choice: a robot gripping a box at its front cannot turn round on the spot; README).
-    """
-    a = np.abs(theta)
-    ahead = a <= np.pi / 2
-    dev = np.where(ahead, a, np.pi - a)  # deviation from the front or from the rear
-    slow = (np.pi / 2 - dev) / (np.pi / 2)
-    left_side = theta >= 0
-    fwd_l, fwd_r = np.where(left_side, slow, 1.0), np.where(left_side, 1.0, slow)
-    rev_l, rev_r = np.where(left_side, -slow, -1.0), np.where(left_side, -1.0, -slow)
-    return np.stack([np.where(ahead, fwd_l, rev_l), np.where(ahead, fwd_r, rev_r)], axis=-1)
