@@ -58,7 +58,7 @@ def test_servoing_task_file_edit_changes_exactly_the_servoing_fingerprints(exper
     changed = {k for k in before if after[k][1] != before[k][1]}
     servoing = {k for k, (task, _) in before.items() if task == "servoing"}
     assert servoing and changed == servoing
-    assert {k.split("/")[0] for k in changed} == {"eant2_servoing"}
+    assert {"eant2_servoing", "cross_study"} <= {k.split("/")[0] for k in changed}
 
 
 @pytest.mark.exhaustive

@@ -8,7 +8,7 @@ import pytest
 from conftest import EXPERIMENTS, ROOT
 
 from replication.analysis import report
-from replication.studies import STUDIES
+from replication.studies import STUDIES, get_study
 from replication.studies.neat_a1 import analysis as a1
 
 PAPER = ROOT / "paper"
@@ -24,8 +24,10 @@ def test_readme_summary_block_is_what_the_committed_paper_gives():
 def test_summary_rows_count_every_claim_and_name_the_replicated_ones():
     prov = json.loads((PAPER / "PROVENANCE.json").read_text())
     rows = report.summary_rows(prov["studies"], prov["scale"], PAPER)
-    assert list(rows.study) == [f"`{s}`" for s in prov["studies"]]
-    for row, study in zip(rows.to_dict("records"), prov["studies"]):
+    with_claims = [s for s in prov["studies"] if not get_study(s).findings]  # findings: no row
+    assert with_claims != prov["studies"] or not any(get_study(s).findings for s in STUDIES)
+    assert list(rows.study) == [f"`{s}`" for s in with_claims]
+    for row, study in zip(rows.to_dict("records"), with_claims):
         claims = pd.read_csv(PAPER / study / "claims.csv")
         counts = [int((claims.verdict == v).sum()) for v in report.VERDICTS]
         assert [row[v] for v in report.VERDICTS] == counts
