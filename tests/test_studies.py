@@ -63,28 +63,32 @@ def test_wall_clock_globs_match_committed_outputs(study):
         assert list(folder.glob(pattern)), f"{study}: wall_clock {pattern!r} matches nothing in {folder}"
 
 
-def test_analysis_inputs_are_made_by_a_rule(tmp_path):
-    """``snakemake -n`` plans every declared analysis input (it fails naming a file no rule makes)."""
+@pytest.fixture(scope="module")
+def dry_run_of_the_report(tmp_path_factory) -> str:
+    """``snakemake -n -F report`` at smoke scale: every job the report needs, with its inputs."""
+    res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-F", "-s", str(ROOT / "Snakefile"),
+                          "--directory", str(tmp_path_factory.mktemp("work")), "--cores", "1",
+                          "--config", "scale=smoke", "--", "report"], capture_output=True, text=True)
+    assert res.returncode == 0, (res.stdout + res.stderr)[-2000:]
+    return res.stdout
+
+
+def test_analysis_inputs_are_made_by_a_rule(dry_run_of_the_report):
+    """The dry run plans every declared analysis input as some rule's output (it fails naming a
+    file no rule makes)."""
     targets = [f"results/{s}/smoke/{name}" for s in STUDIES for name in get_study(s).analysis_inputs]
     assert targets
-    res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile"),
-                          "--directory", str(tmp_path), "--cores", "1", "--config", "scale=smoke",
-                          "--", *targets], capture_output=True, text=True)
-    assert res.returncode == 0, (res.stdout + res.stderr)[-2000:]
+    outputs = re.findall(r"\n\s+output: ([^\n]*)", dry_run_of_the_report)
     for t in targets:
-        assert t in res.stdout, t
+        assert any(t in o.split(", ") for o in outputs), t
 
 
-
-def test_an_edit_to_a_study_data_table_reruns_its_analysis_and_the_report(tmp_path):
+def test_an_edit_to_a_study_data_table_reruns_its_analysis_and_the_report(dry_run_of_the_report):
     """The source's values, the scales and the figure list are inputs of the study's analysis,
     and every scales.csv an input of the report (its testable_at column): an edited table can
     never leave a report made from the old one."""
-    res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-F", "-s", str(ROOT / "Snakefile"),
-                          "--directory", str(tmp_path), "--cores", "1", "--config", "scale=smoke",
-                          "--", "report"], capture_output=True, text=True)
-    assert res.returncode == 0, (res.stdout + res.stderr)[-2000:]
-    jobs = {m.group(1): m.group(2) for m in re.finditer(r"rule (\w+):\n\s+input: ([^\n]*)", res.stdout)}
+    jobs = {m.group(1): m.group(2)
+            for m in re.finditer(r"rule (\w+):\n\s+input: ([^\n]*)", dry_run_of_the_report)}
     for s in STUDIES:
         tables = sorted(p for p in (EXPERIMENTS / s).glob("*.csv") if p.name != "rates.csv")
         assert {"original.csv", "scales.csv"} <= {p.name for p in tables}, s
@@ -271,3 +275,7 @@ def test_ga_pso_tables_are_the_sources():
         table = pd.read_csv(EXPERIMENTS / "ga_pso_robot_ball" / name, dtype=str)
         for row in table.itertuples(index=False):
             assert f"({row[0]},{row[1]}) {' '.join(row[2:])}" in orig[claim], (name, row)
+
+
+# its module-scoped fixtures run once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("studies")]
