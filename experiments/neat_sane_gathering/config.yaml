@@ -2,7 +2,8 @@ study: neat_sane_gathering
 description: >
   Jang 2015: NEAT (neat-python) vs hierarchical SANE evolving one controller for a team of
   Khepera-like robots that gather resources (and avoid trash) needing 1, 2 or 3 pushers, in
-  the three object mixes of Table 1; pymunk world, reduced in size (README.md).
+  the three object mixes of Table 1; a compiled rigid-body world (Chipmunk 7's solver in numba, checked
+  against pymunk), reduced in size (README.md).
 conditions:
   neat_env1:
     description: NEAT, environment 1 (mostly small objects; Table 1)
