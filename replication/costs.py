@@ -2,9 +2,9 @@
 
 Each study's ``costs`` module (``replication/studies/<study>/costs.py``) declares its work units
 (``UNITS``: one :class:`Unit` per kind of work, e.g. gathering world-steps) and counts them per
-condition and scale from ``config.yaml`` (``work(scale) -> list[Work]``), with the helpers
-here. Each unit's rate (units per core-second) is measured by the study's benchmark
-(``bench.rates``) and kept in ``experiments/<study>/rates.csv`` (``unit, per_core_second,
+condition by naming the unit of each condition (``unit_of(condition) -> str``); :func:`work`
+counts them per condition and scale from ``config.yaml``. Each unit's rate (units per
+core-second) is measured by the study's benchmark (``bench.rates``) and kept in ``experiments/<study>/rates.csv`` (``unit, per_core_second,
 bench_key, machine, date``), written by ``python -m replication bench [<study>] --write-rates``,
 never by hand. Core-hours = units / rate / 3600.
 
@@ -26,7 +26,7 @@ import math
 import os
 import platform
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -109,15 +109,18 @@ def count(cond: Condition, kind: str) -> float:
     return float(evaluations * cond.max_steps)
 
 
-def study_work(study: str, scale: str, units: Mapping[str, Unit],
-               unit_of: Callable[[Condition], str], experiments: Path | None = None) -> list[Work]:
-    """Each condition's :class:`Work` in the unit ``unit_of(condition)`` names."""
+def work(study: str, scale: str, experiments: Path | None = None) -> list[Work]:
+    """Each condition's :class:`Work` at ``scale``, in the unit the study's
+    ``costs.unit_of(condition)`` names (one of its ``costs.UNITS``)."""
+    from replication.studies import get_study
+
+    part = get_study(study).part("costs")
     out = []
     for cond in conditions(study, scale, experiments):
-        name = unit_of(cond)
-        if name not in units:
-            raise ValueError(f"{study}/{cond.name}: unit {name!r} is none of {', '.join(units)}")
-        out.append(Work(study, scale, cond.name, name, cond.runs, count(cond, units[name].kind)))
+        name = part.unit_of(cond)
+        if name not in part.UNITS:
+            raise ValueError(f"{study}/{cond.name}: unit {name!r} is none of {', '.join(part.UNITS)}")
+        out.append(Work(study, scale, cond.name, name, cond.runs, count(cond, part.UNITS[name].kind)))
     return out
 
 
@@ -260,7 +263,7 @@ def cost_rows(studies: Iterable[str] | None = None, scales: Iterable[str] = SCAL
         rates = read_rates(study, part.UNITS, experiments)
         for scale in scales:
             totals: dict[str, list] = {}
-            for w in part.work(scale):
+            for w in work(study, scale, experiments):
                 t = totals.setdefault(w.unit, [0, 0.0])
                 t[0] += w.trials
                 t[1] += w.units

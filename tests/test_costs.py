@@ -31,9 +31,7 @@ def test_gathering_counts_by_hand(tmp_path):
                                "seeds_per_job: 1}")
     text = text.replace("n_blueprints: 100", "n_blueprints: 20", 1)  # sane_env1
     path.write_text(text)
-    part = get_study("neat_sane_gathering").part("costs")
-    work = {w.condition: w for w in costs.study_work("neat_sane_gathering", "smoke", part.UNITS,
-                                                     part.unit_of, exp)}
+    work = {w.condition: w for w in costs.work("neat_sane_gathering", "smoke", exp)}
     assert {w.unit for w in work.values()} == {"world_steps"}
     assert {n: (w.trials, w.units) for n, w in work.items()} == {
         "neat_env1": (3, 3 * 4 * 100 * 2 * 7), "neat_env2": (3, 16800), "neat_env3": (3, 16800),
@@ -43,15 +41,14 @@ def test_gathering_counts_by_hand(tmp_path):
 def test_evaluation_caps_and_generations_by_hand(tmp_path):
     """eant2_servoing's budgets cap evaluations (runs x max_evaluations); neat_a1's CartPole work
     is counted in generations (runs x max_generations), its A1 work in steps."""
-    part = get_study("eant2_servoing").part("costs")
-    work = {w.condition: w for w in part.work("paper")}
+    work = {w.condition: w for w in costs.work("eant2_servoing", "paper")}
     assert {n: (w.unit, w.trials, w.units) for n, w in work.items()} == {
         "eant2": ("cma_evaluations", 5, 5 * 15_000_000), "eant2_long": ("cma_evaluations", 1, 100_000_000),
         "neat_sparse_30": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_sparse_150": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_dense_150": ("neat_evaluations", 5, 5 * 450_000),
         "cmaes_linear": ("cma_evaluations", 5, 5 * 15_000_000)}
-    a1 = {w.condition: w for w in get_study("neat_a1").part("costs").work("smoke")}
+    a1 = {w.condition: w for w in costs.work("neat_a1", "smoke")}
     assert (a1["cartpole_plain"].unit, a1["cartpole_plain"].units) == ("cartpole_generations", 4 * 30)
     from replication.algorithms.neat.config import load_config
 
@@ -65,9 +62,9 @@ def test_paper_counts_agree_with_the_studies_own_figures():
     """The gathering README's 1.5e11 world-steps and the robot-ball bench's PAPER_STEPS."""
     from replication.studies.ga_pso_robot_ball.bench import PAPER_STEPS
 
-    g = get_study("neat_sane_gathering").part("costs").work("paper")
+    g = costs.work("neat_sane_gathering", "paper")
     assert sum(w.units for w in g) == 6 * 20 * 250 * 100 * 5 * 10000 == 1.5e11
-    r = get_study("ga_pso_robot_ball").part("costs").work("paper")
+    r = costs.work("ga_pso_robot_ball", "paper")
     assert sum(w.units for w in r if w.unit == "robot_steps") == PAPER_STEPS
 
 
@@ -134,7 +131,7 @@ def test_every_study_declares_its_units_and_rates(study):
     assert callable(spec.part("bench").rates)
     assert set(costs.read_rates(study, part.UNITS)) == set(part.UNITS)  # the committed rates.csv
     for scale in ("smoke", "quick", "paper"):
-        work = part.work(scale)
+        work = costs.work(study, scale)
         assert {w.condition for w in work} == set(read_study(study)["conditions"])
         assert all(w.units > 0 and w.trials > 0 for w in work)
 

@@ -82,6 +82,32 @@ def test_every_committed_figure_has_a_caption_row_with_its_claims_verdict(study)
         report.figure_label(study, PAPER / study / "claims.csv", "nope")
 
 
+def _claims_of(study: str, verdict_of) -> list[dict]:
+    shown = {r["claim_id"] for r in report.figure_rows(study).values()
+             if r["claim_id"] and not r["source_figure"].startswith("none")}
+    return [{"claim_id": c, "verdict": verdict_of(c)} for c in sorted(shown)]
+
+
+@pytest.mark.parametrize("study", ["eant2_servoing", "ga_pso_robot_ball", "neat_esn_scaling",
+                                   "neat_sane_gathering"])
+def test_the_figures_claim_combines_the_verdicts_of_the_claims_its_figures_show(study):
+    """One rule for every study's ``figures`` row, from ``figures.csv``, not from code."""
+    def row(verdict_of):
+        return report.figures_claim(study, _claims_of(study, verdict_of), "o", "r", "a note")
+
+    assert row(lambda c: "replicated")["verdict"] == "replicated"
+    assert row(lambda c: "not replicated")["verdict"] == "not replicated"
+    assert row(lambda c: "not testable at this scale")["verdict"] == "not testable at this scale"
+    first = _claims_of(study, str)[0]["claim_id"]
+    mixed = row(lambda c: "not replicated" if c == first else "replicated")
+    assert mixed["verdict"] == "partly" and f"({first}): not replicated" in mixed["detail"]
+    assert mixed["detail"].endswith("; a note")
+    untested = row(lambda c: "not testable at this scale" if c == first else "replicated")
+    assert untested["verdict"] == "replicated" and "not testable, left out" in untested["detail"]
+    with pytest.raises(ValueError, match="figures.csv: claims .* have no claim row"):
+        report.figures_claim(study, _claims_of(study, str)[1:], "o", "r")
+
+
 def _sweep(means, censored=(0, 0, 0), half=5.0):
     return pd.DataFrame({"alpha": [0.01, 0.1, 1.0], "generations_mean": means, "ci_95_low":
                          [m - half for m in means], "ci_95_high": [m + half for m in means],

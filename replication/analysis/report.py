@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from replication.analysis import stats as st
 from replication.analysis.files import read_csv
 from replication.atomic import atomic_write
 from replication.config import SCALES
@@ -304,6 +305,35 @@ def figure_rows(study: str) -> dict[str, dict]:
             raise ValueError(f"{path}: figure {r['figure']!r}: claim_id {r['claim_id']!r} "
                              "not in original.csv")
     return rows
+
+
+def figures_claim(study: str, rows: list[dict], original: str, replicated: str, note: str = "") -> dict:
+    """The claim row ``figures``: a regenerated figure shows what the source's figure shows when
+    the claim it shows replicates, so the row combines the verdicts of the claims that the
+    figures of a source figure show (``figures.csv``; rows whose ``source_figure`` is "none ..."
+    are figures beyond the source). Parts "not testable at this scale" are left out, as in
+    ``stats.combine_verdicts``; ``note`` is appended to the detail."""
+    verdict_of = {r["claim_id"]: r["verdict"] for r in rows}
+    shown: dict[str, list[str]] = {}
+    for r in figure_rows(study).values():
+        if r["claim_id"] and not str(r["source_figure"]).startswith("none"):
+            figs = shown.setdefault(r["claim_id"], [])
+            if r["source_figure"] not in figs:
+                figs.append(r["source_figure"])
+    missing = sorted(set(shown) - set(verdict_of))
+    if missing:
+        raise ValueError(f"{EXPERIMENTS / study / 'figures.csv'}: claims {missing} have no claim row")
+    parts = [(" + ".join(figs), claim, verdict_of[claim]) for claim, figs in shown.items()]
+    untested = sum(v == "not testable at this scale" for *_, v in parts)
+    detail = " / ".join(f"{figs} ({claim}): {v}" for figs, claim, v in parts)
+    if untested and untested < len(parts):
+        detail += f" [{untested} part(s) not testable, left out]"
+    if note:
+        detail += f"; {note}"
+    return {"claim_id": "figures", "original": original, "replicated": replicated, "ci_95": "",
+            "n": f"{len(parts)} parts", "test": "verdicts of the claims each figure shows",
+            "p": float("nan"), "effect": None,
+            "verdict": st.combine_verdicts([v for *_, v in parts]), "detail": detail}
 
 
 def figure_label(study: str, claims_csv: Path, figure: str) -> dict[str, str]:

@@ -25,9 +25,10 @@ assumption), and the package ``replication/studies/<name>/`` holds its code:
     rates of the study's work units (``costs.UNITS``), which ``bench --write-rates`` keeps
     in ``experiments/<name>/rates.csv``.
 ``costs.py``
-    ``UNITS`` ({name: ``replication.costs.Unit``}) and ``work(scale) -> list[Work]``: each
-    condition's trials and work units, counted from ``config.yaml``; with the rates, the cost
-    table of ``python -m replication budgets --cost``.
+    ``UNITS`` ({name: ``replication.costs.Unit``}) and ``unit_of(condition) -> str``: the unit
+    each condition's work is counted in. ``replication.costs.work`` counts each condition's
+    trials and units from ``config.yaml``; with the rates, the cost table of
+    ``python -m replication budgets --cost``.
 
 Every study declares its wall-clock outputs, so the comparison with the committed ``paper/``
 shows them beside and never counts them as differences. ``tests/test_studies.py`` checks that
@@ -51,7 +52,7 @@ STUDIES: tuple[str, ...] = ("neat_a1", "neat_esn_scaling", "eant2_servoing", "ga
 
 #: the module of each part of a study package, and the function it must define
 PARTS: Mapping[str, str] = {"analysis": "analyse", "settings": "tables", "bench": "run",
-                            "costs": "work"}
+                            "costs": "unit_of"}
 
 Results = Mapping[str, tuple[pd.DataFrame, pd.DataFrame]]
 Analyse = Callable[[Results, str, Path, Path], None]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from replication.config import Condition
-from replication.costs import Unit, Work, study_work
+from replication.costs import Unit
 
 STUDY = "cross_study"
 #: the tasks of the study, each with its own unit (their evaluations cost very differently)
@@ -25,7 +25,3 @@ def unit_of(cond: Condition) -> str:
     """The unit a condition's work is counted in: by its task."""
     return f"{cond.task}_{KIND[cond.task]}"
 
-
-def work(scale: str) -> list[Work]:
-    """Each condition's trials and work units at ``scale``."""
-    return study_work(STUDY, scale, UNITS, unit_of)

@@ -20,7 +20,13 @@ import pandas as pd
 from scipy.stats import binomtest
 
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row, original_number, original_numbers, original_text
+from replication.analysis.report import (
+    claim_row,
+    figures_claim,
+    original_number,
+    original_numbers,
+    original_text,
+)
 
 STUDY = "eant2_servoing"
 EANT2, LONG, DENSE = "eant2", "eant2_long", "neat_dense_150"
@@ -228,10 +234,9 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
                                      "as given; camera, markers, pose sampling, badness size, "
                                      "activations and NEAT's unlisted keys are choices (README.md)"),
                           "see quantity", "as configured"))
-    rows.append(claim_row(st.Verdict("figures", "not testable at this scale", "visual comparison", math.nan,
-                                     math.nan, None, "", "Figs 6, 7a, 7b, 8 are drawn from this "
-                                     "run's tables (figures/); the source's curves are not tabulated"),
-                          "Figs 6-8", "figures/"))
+    rows.append(figures_claim(STUDY, rows, "Figs 6-8", "figures/fig6_best_fitness, fig7a_size, fig7b_long_run, "
+                              "fig8_train_test", "the source's curves are not tabulated: each figure is "
+                              "judged by the claim it shows"))
     notes = _notes(final, base, gens, dev, scale)
     return rows, notes
 

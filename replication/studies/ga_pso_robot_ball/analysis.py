@@ -20,7 +20,14 @@ from scipy import stats
 
 from replication.analysis import figures
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row, claims_table, original_table, original_text, write_table
+from replication.analysis.report import (
+    claim_row,
+    claims_table,
+    figures_claim,
+    original_table,
+    original_text,
+    write_table,
+)
 from replication.atomic import atomic_write
 
 STUDY = "ga_pso_robot_ball"
@@ -395,10 +402,11 @@ def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd
         "w 1.4->0.4, CTRNN ranges, 4 balls, Eqs. 7.1-7.4); the simulator's unstated constants, the "
         "operators' distributions, n, m and the arena are choices (study README)"),
         "see quantity", "as configured"))
-    rows.append(claim_row(st.Verdict(
-        "figures", "not testable at this scale", "visual comparison", np.nan, np.nan, None, "",
-        "the source's figure images are lost (captions only); Tables 7.1-7.3 and Figs 7.3-7.4 are "
-        "regenerated in paper/ga_pso_robot_ball/"), "see quantity", "regenerated"))
+    rows.append(figures_claim(STUDY, rows, "see quantity", "figures/fig7_3_best_fitness, fig7_4_small, "
+                              "fig7_4_medium, fig7_4_large; tables/table7_1_ga_tuning, table7_2_pso_tuning, table7_3_settings",
+                              "the source's figure images are lost (captions only): each figure is judged "
+                              "by the claim it shows; Tables 7.1-7.2 are the claims ga_tuning and "
+                              "pso_tuning, Table 7.3 the setup"))
     return rows, t1, t2
 
 

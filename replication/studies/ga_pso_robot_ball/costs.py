@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from replication.config import Condition
-from replication.costs import Unit, Work, study_work
+from replication.costs import Unit
 
 STUDY = "ga_pso_robot_ball"
 UNITS = {
@@ -23,7 +23,3 @@ def unit_of(cond: Condition) -> str:
     """The unit a condition's work is counted in: by its task."""
     return "xor_generations" if cond.task == "xor" else "robot_steps"
 
-
-def work(scale: str) -> list[Work]:
-    """Each condition's trials and work units at ``scale``."""
-    return study_work(STUDY, scale, UNITS, unit_of)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from replication.config import Condition
-from replication.costs import Unit, Work, study_work
+from replication.costs import Unit
 
 STUDY = "neat_a1"
 UNITS = {
@@ -24,7 +24,3 @@ def unit_of(cond: Condition) -> str:
     """The unit a condition's work is counted in: by its task."""
     return "a1_steps" if cond.task == "a1" else "cartpole_generations"
 
-
-def work(scale: str) -> list[Work]:
-    """Each condition's trials and work units at ``scale``."""
-    return study_work(STUDY, scale, UNITS, unit_of)

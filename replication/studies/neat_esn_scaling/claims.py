@@ -18,7 +18,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row, original_number, original_text
+from replication.analysis.report import claim_row, figures_claim, original_number, original_text
 from replication.studies.neat_esn_scaling.analysis import (
     IC_ORDER,
     INPUT_COUNTS,
@@ -342,12 +342,8 @@ def claim_rows(runs: pd.DataFrame, scale: str) -> tuple[list[dict], dict[str, pd
                            "0.92 (its crossover drops genes that would close a cycle); "
                            + ("100 runs per scenario." if full else
                               f"scale {scale}: fewer runs than the text's 100 per scenario (README.md).")})
-    figs = {r["claim_id"]: r["verdict"] for r in rows}
-    shown = ["random_inputs_slow_down", "esn_combined_recovers", "esn_only_trend", "bipedal_order"]
-    fv = _combine("figures", [(f"Fig. {i + 1} ({c})", st.Verdict(c, figs[c], "", math.nan, math.nan, None, "", ""))
-                              for i, c in enumerate(shown)], "verdicts of the claims each figure shows")
-    rows.append(claim_row(fv, "Figs 1-4", "figures/fig1_random_inputs, fig2_combined_inputs, fig3_esn_only_inputs "
-                                      "(+ fig3b_reservoir_sizes), fig4_bipedal (+ fig4b_bipedal_final)"))
+    rows.append(figures_claim(STUDY, rows, "Figs 1-4", "figures/fig1_random_inputs, fig2_combined_inputs, "
+                              "fig3_esn_only_inputs (+ fig3b_reservoir_sizes), fig4_bipedal (+ fig4b_bipedal_final)"))
     win = cp[cp.solved & (cp.scheme == "random")]
     test = (win.groupby(["n_inputs", "initial_connection"])
                .agg(winners=("seed", "size"), extra_inputs_used_mean=("extra_inputs_used", "mean"),

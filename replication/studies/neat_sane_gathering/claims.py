@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import stats as st
-from replication.analysis.report import claim_row, original_number
+from replication.analysis.report import claim_row, figures_claim, original_number
 
 STUDY = "neat_sane_gathering"
 MIN_RUNS = 10
@@ -174,26 +174,29 @@ def difficulty_claim(runs: pd.DataFrame) -> dict:
     return claim_row(v, "env1 > env2 > env3 for both methods", "; ".join(rep))
 
 
-def setup_rows(scale: str, runs: pd.DataFrame) -> list[dict]:
-    """The configuration and figure rows (reviewed, not tested)."""
+def setup_row() -> dict:
+    """The configuration row (reviewed, not tested)."""
+    return {"claim_id": "setup", "original": "see quantity", "replicated": "as configured (tables 1-4)",
+            "ci_95": "", "n": "", "test": "configuration review", "p": float("nan"), "effect": None,
+            "verdict": "partly",
+            "detail": "objects, sensors, network sizes, NEAT (Table 3 mapped onto neat-python) and SANE "
+                      "(Table 4) as given; the world is smaller (8 m arena, 4 robots) and episodes shorter "
+                      "than the source's (its team size and episode length are not stated); neat-python "
+                      "cannot express Encog's one-operator-per-child scheme or a 30% elite fraction "
+                      "(README.md)"}
+
+
+def figures_row(rows: list[dict], scale: str, runs: pd.DataFrame) -> dict:
+    """The figures row: the verdicts of the claims Figs 10-11 show (Tables 1-4 are the setup)."""
     gens = int(runs.generations.max()) if len(runs) else 0
-    return [
-        {"claim_id": "setup", "original": "see quantity", "replicated": "as configured (tables 1-4)",
-         "ci_95": "", "n": "", "test": "configuration review", "p": float("nan"), "effect": None,
-         "verdict": "partly",
-         "detail": "objects, sensors, network sizes, NEAT (Table 3 mapped onto neat-python) and SANE "
-                   "(Table 4) as given; the world is smaller (8 m arena, 4 robots) and episodes shorter than "
-                   "the source's (its team size and episode length are not stated); neat-python cannot "
-                   "express Encog's one-operator-per-child scheme or a 30% elite fraction (README.md)"},
-        {"claim_id": "figures", "original": "Fig 10, Fig 11, Tables 1-4", "replicated":
-         "fig10_convergence_env1, fig11_best, fig11_final_mean, tables table1-table4",
-         "ci_95": "", "n": "", "test": "produced", "p": float("nan"), "effect": None, "verdict": "partly",
-         "detail": f"produced at scale {scale} ({gens} generations per run, not {source_generations()}); "
-                   "Fig. 10 shows the median and IQR over runs (the source does not say whether its "
-                   "curves are one run or a mean)"},
-    ]
+    return figures_claim(STUDY, rows, "Fig 10, Fig 11, Tables 1-4",
+                         "fig10_convergence_env1, fig11_best, fig11_final_mean, tables table1-table4",
+                         f"drawn at scale {scale} ({gens} generations per run, not {source_generations()}); "
+                         "Fig. 10 shows the median and IQR over runs (the source does not say whether its "
+                         "curves are one run or a mean); Tables 1-4 are the setup")
 
 
 def all_claims(runs: pd.DataFrame, scale: str, rng: np.random.Generator) -> list[dict]:
     """Every claim row of the study."""
-    return number_claims(runs, rng) + relation_claims(runs) + setup_rows(scale, runs)
+    rows = number_claims(runs, rng) + relation_claims(runs) + [setup_row()]
+    return rows + [figures_row(rows, scale, runs)]

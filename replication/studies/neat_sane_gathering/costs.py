@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from replication.config import Condition
-from replication.costs import Unit, Work, study_work
+from replication.costs import Unit
 
 STUDY = "neat_sane_gathering"
 UNITS = {
@@ -19,7 +19,3 @@ def unit_of(cond: Condition) -> str:
     """The unit a condition's work is counted in: every condition steps the same world."""
     return "world_steps"
 
-
-def work(scale: str) -> list[Work]:
-    """Each condition's trials and work units at ``scale``."""
-    return study_work(STUDY, scale, UNITS, unit_of)
