@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -17,12 +19,20 @@ CONDS = {"eant2": -0.15, "eant2_long": -0.14, "neat_sparse_30": -0.30, "neat_spa
          "neat_dense_150": -0.6, "cmaes_linear": -0.17}
 
 
-def _results(runs: int, tmp_path, long_only: bool = False):
-    """Synthetic results; ``long_only``: the ``eant2`` runs stay in generation 0 (the quick
-    scale) and only the long run completes generations and has a populations file."""
+@pytest.fixture(scope="module")
+def settings(tmp_path_factory) -> Path:
+    """The settings tables as the rule `settings` writes them (once: the baselines take ~15 s)."""
     from replication.studies import write_settings
 
-    write_settings("eant2_servoing", tmp_path / "settings")  # the rule `settings` does this
+    out = tmp_path_factory.mktemp("eant2_settings") / "settings"
+    write_settings("eant2_servoing", out)
+    return out
+
+
+def _results(runs: int, tmp_path, settings: Path, long_only: bool = False):
+    """Synthetic results; ``long_only``: the ``eant2`` runs stay in generation 0 (the quick
+    scale) and only the long run completes generations and has a populations file."""
+    shutil.copytree(settings, tmp_path / "settings")
     rng = np.random.default_rng(0)
     results = {}
     for cond, level in CONDS.items():
@@ -54,9 +64,9 @@ def _results(runs: int, tmp_path, long_only: bool = False):
     return results
 
 
-def test_analysis_writes_every_claim_and_figure(tmp_path):
+def test_analysis_writes_every_claim_and_figure(tmp_path, settings):
     paper = tmp_path / "paper"
-    study.analyse(_results(5, tmp_path), "quick", paper, tmp_path)
+    study.analyse(_results(5, tmp_path, settings), "quick", paper, tmp_path)
     out = paper / "eant2_servoing"
     claims = pd.read_csv(out / "claims.csv").set_index("claim_id")
     orig = pd.read_csv(study.Path(__file__).parents[1] / "experiments" / "eant2_servoing" / "original.csv")
@@ -75,9 +85,9 @@ def test_analysis_writes_every_claim_and_figure(tmp_path):
     assert "Baselines" in (out / "notes.md").read_text()
 
 
-def test_too_few_runs_are_not_testable(tmp_path):
+def test_too_few_runs_are_not_testable(tmp_path, settings):
     paper = tmp_path / "paper"
-    study.analyse(_results(2, tmp_path), "smoke", paper, tmp_path)
+    study.analyse(_results(2, tmp_path, settings), "smoke", paper, tmp_path)
     claims = pd.read_csv(paper / "eant2_servoing" / "claims.csv").set_index("claim_id")
     assert claims.loc["eant2_better_than_neat", "verdict"] == "not testable at this scale"
     assert claims.loc["both_beat_jacobian", "verdict"] == "not testable at this scale"
@@ -91,11 +101,11 @@ def test_on_grid_takes_the_last_row_before_each_point():
     assert grid.best_so_far.tolist() == pytest.approx([-1.0, -0.5, -0.2])
 
 
-def test_generation_claims_fall_back_to_the_long_run(tmp_path):
+def test_generation_claims_fall_back_to_the_long_run(tmp_path, settings):
     """No ``eant2`` run left generation 0 (quick scale): the generation-5 values and Fig 8 come
     from the long run, and say so; generation 15 stays not testable."""
     paper = tmp_path / "paper"
-    study.analyse(_results(5, tmp_path, long_only=True), "quick", paper, tmp_path)
+    study.analyse(_results(5, tmp_path, settings, long_only=True), "quick", paper, tmp_path)
     out = paper / "eant2_servoing"
     claims = pd.read_csv(out / "claims.csv").set_index("claim_id")
     for cid in ("eant2_fitness_gen5", "eant2_size_gen5", "long_run_size_gen7", "train_test_mean_dev"):
@@ -114,3 +124,7 @@ def test_last_generation_of_a_finished_run_is_complete():
                         "eant_generation": [0, 1, 1]})
     assert study.eant_generations(log).complete.tolist() == [True, False]
     assert study.eant_generations(log, {("eant2", 0): 2}).complete.tolist() == [True, True]
+
+
+# its module-scoped fixture runs once: every test of the file on one xdist worker
+pytestmark = [pytest.mark.xdist_group("eant2_servoing_analysis")]

@@ -17,6 +17,7 @@ from scipy import stats
 
 from replication.algorithms.neat.algorithm import NeatPopulation, load_config
 from replication.config import condition
+from replication.lockstep import run_trials
 from replication.trial import TrialPaths, run_trial
 
 REFERENCE = ROOT / "paper" / "neat_a1" / "tables" / "cartpole_trials.csv"
@@ -54,8 +55,8 @@ def fresh(tmp_path_factory) -> pd.DataFrame:
     for name, seeds in FRESH.items():
         cond = condition("neat_a1", name, "quick")
         out = tmp_path_factory.mktemp(name)
-        for seed in seeds:
-            t = run_trial(cond, seed, out, log=lambda m: None)
+        # in lockstep, as a Snakemake job runs a chunk's seeds (byte-identical: test_lockstep.py)
+        for seed, t in zip(seeds, run_trials(cond, list(seeds), out, log=lambda m: None)):
             uses_x = any(c["in"] == -1 and c["enabled"] for c in t["champion"]["genome"]["connections"])
             rows.append({"condition": name, "seed": seed, "generations": t["generations"],
                          "solved": t["solved"], "num_n": t["nodes"], "num_c": t["connections"],
