@@ -120,137 +120,7 @@ def camera_reading(n_robots: np.ndarray, n_needed: np.ndarray) -> np.ndarray:
         return np.where((n_needed > 0) & (r <= n_needed), r / np.maximum(n_needed, 1), 0.0)
 
 
-@numba.njit(cache=True, error_model="numpy")
-def _sense_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
-                  half: np.ndarray, box_kind: np.ndarray, needs: np.ndarray, size: float,
-                  offsets: np.ndarray, ray_origin: np.ndarray, ray_dir: np.ndarray, ray_range: np.ndarray,
-                  cone_at: np.ndarray, cone_cos_half: np.ndarray, cone_reach: np.ndarray,
-                  t_out: np.ndarray, k_out: np.ndarray, cone_near: np.ndarray, cone_kind: np.ndarray,
-                  cam_robots: np.ndarray, cam_needed: np.ndarray) -> None:
-    """All sensor geometry of every robot of every world in one pass.
-
-    Per robot, the bodies that any of its sensors can reach are listed first (centre within the
-    largest reach + its own radius + the body's extent); its rays (``ray_*``), its cones
-    (``cone_*``: ultrasonic 0, +90, -90, colour; nearest body, ``cone_nearest``) and its camera
-    (the last cone entry) then test only those. Each distinct sensor angle (robot angle +
-    ``offsets[k]``, the reference's sums) has its cosine and sine taken once; ray j starts at
-    offset ``ray_origin[j]`` and points along ``ray_dir[j]``, cone q at ``cone_at[q]``. The
-    formulas are the reference's.
-    """
-    n_w, n_r, n_b = rpos.shape[0], rpos.shape[1], bpos.shape[1]
-    n_k, n_c, n_off = ray_dir.shape[0], cone_at.shape[0], offsets.shape[0]
-    cos_off, sin_off = np.empty(n_off), np.empty(n_off)
-    rr = ROBOT_RADIUS * ROBOT_RADIUS
-    max_reach = max(ray_range.max(), cone_reach.max()) + ROBOT_RADIUS + CULL_PAD
-    cand = np.empty(n_r + n_b, dtype=np.int64)
-    bc, bs = np.empty(n_b), np.empty(n_b)
-    for w in range(n_w):
-        for k in range(n_b):
-            bc[k], bs[k] = math.cos(bang[w, k]), math.sin(bang[w, k])
-        for r in range(n_r):
-            px, py, ang = rpos[w, r, 0], rpos[w, r, 1], rang[w, r]
-            for k in range(n_off):
-                cos_off[k], sin_off[k] = math.cos(ang + offsets[k]), math.sin(ang + offsets[k])
-            n_cand = 0
-            for m in range(n_r + n_b):
-                if m < n_r:
-                    cx, cy, ext = rpos[w, m, 0], rpos[w, m, 1], ROBOT_RADIUS
-                else:
-                    cx, cy, ext = bpos[w, m - n_r, 0], bpos[w, m - n_r, 1], BOX_EXTENT * half[w, m - n_r]
-                lim = max_reach + ext
-                if m != r and (cx - px) * (cx - px) + (cy - py) * (cy - py) <= lim * lim:
-                    cand[n_cand] = m
-                    n_cand += 1
-            for j in range(n_k):
-                ko, kd = ray_origin[j], ray_dir[j]
-                ox, oy = px + ROBOT_RADIUS * cos_off[ko], py + ROBOT_RADIUS * sin_off[ko]
-                dx, dy = cos_off[kd], sin_off[kd]
-                lim = ray_range[j] + CULL_PAD
-                tx = (size - ox) / dx if dx > 0 else (-ox / dx if dx < 0 else np.inf)
-                ty = (size - oy) / dy if dy > 0 else (-oy / dy if dy < 0 else np.inf)
-                best = min(tx, ty)
-                kind = WALL
-                tr, tb, kb = np.inf, np.inf, 0
-                for i in range(n_cand):
-                    m = cand[i]
-                    if m < n_r:
-                        ocx, ocy = rpos[w, m, 0] - ox, rpos[w, m, 1] - oy
-                        cc0 = ocx * ocx + ocy * ocy
-                        near = lim + ROBOT_RADIUS
-                        if cc0 > near * near:
-                            continue
-                        b = ocx * dx + ocy * dy
-                        cc = cc0 - rr
-                        disc = b * b - cc
-                        if disc >= 0 and cc > 1e-12:
-                            t = b - math.sqrt(disc)
-                            if t >= 0 and t < tr:
-                                tr = t
-                    else:
-                        k = m - n_r
-                        rx, ry = bpos[w, k, 0] - ox, bpos[w, k, 1] - oy
-                        h = half[w, k]
-                        ext = BOX_EXTENT * h + CULL_PAD
-                        along = rx * dx + ry * dy
-                        if along < -ext or along > lim + ext or abs(rx * dy - ry * dx) > ext:
-                            continue  # the ray passes the box's bounding circle by
-                        c, s = bc[k], bs[k]
-                        qx, qy = -rx, -ry
-                        bx, by = c * qx + s * qy, -s * qx + c * qy
-                        lx, ly = c * dx + s * dy, -s * dx + c * dy
-                        if abs(lx) < 1e-12:
-                            lx = 1e-12
-                        if abs(ly) < 1e-12:
-                            ly = 1e-12
-                        x1, x2 = (-h - bx) / lx, (h - bx) / lx
-                        y1, y2 = (-h - by) / ly, (h - by) / ly
-                        tmin = max(min(x1, x2), min(y1, y2))
-                        tmax = min(max(x1, x2), max(y1, y2))
-                        if tmax >= tmin and tmin >= 0:
-                            if tmin < tb:
-                                tb, kb = tmin, box_kind[w, k]
-                            elif tmin == tb:
-                                kb = box_kind[w, k]
-                if tr < best:
-                    kind = ROBOT
-                best = min(best, tr)
-                if tb < best:
-                    kind = kb
-                t_out[w, r, j] = min(best, tb)
-                k_out[w, r, j] = kind
-            for q in range(n_c):
-                ch, sh = cos_off[cone_at[q]], sin_off[cone_at[q]]
-                ox, oy = px + ROBOT_RADIUS * ch, py + ROBOT_RADIUS * sh
-                reach, cos_half = cone_reach[q], cone_cos_half[q]
-                lim_sq = (reach * (1.0 + 1e-9) + CULL_PAD) ** 2
-                best, kind = np.inf, ROBOT
-                count, needed = 0, 0.0
-                for i in range(n_cand):
-                    m = cand[i]
-                    if m < n_r:
-                        cx, cy, rad, km = rpos[w, m, 0], rpos[w, m, 1], ROBOT_RADIUS, ROBOT
-                    else:
-                        k = m - n_r
-                        cx, cy, rad, km = bpos[w, k, 0], bpos[w, k, 1], half[w, k], box_kind[w, k]
-                    rx, ry = cx - ox, cy - oy
-                    if rx * rx + ry * ry > lim_sq or not in_cone(cx, cy, ox, oy, ch, sh, cos_half, reach):
-                        continue  # (beyond the reach for certain, or outside the cone)
-                    if q == n_c - 1:  # the camera
-                        if m < n_r:
-                            count += 1
-                        else:
-                            needed += needs[w, m - n_r]
-                        continue
-                    dist = max(math.hypot(cx - ox, cy - oy) - rad, 0.0)
-                    if dist < best:
-                        best, kind = dist, km
-                if q == n_c - 1:
-                    cam_robots[w, r], cam_needed[w, r] = count, needed
-                else:
-                    cone_near[w, r, q], cone_kind[w, r, q] = best, kind
-
-
-#: the cone sensors in ``_sense_kernel``'s order: ultrasonic 0, +90, -90, colour, then the camera
+#: the cone sensors: ultrasonic 0, +90, -90, colour, then the camera
 CONE_BEARING = np.array([*US_BEARINGS, COLOUR_BEARING, CAMERA_BEARING])
 CONE_COS_HALF = np.array([math.cos(US_FOV / 2)] * 3 + [math.cos(COLOUR_FOV / 2), math.cos(CAMERA_FOV / 2)])
 CONE_REACH = np.array([US_RANGE] * 3 + [COLOUR_RANGE, CAMERA_RANGE])
@@ -274,86 +144,292 @@ def _angle_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
 
 OFFSETS, RAY_ORIGIN_AT, RAY_DIR_AT, CONE_AT = _angle_table()
 
+#: the views: sensors 0-8 of ``RAY_SENSOR`` (IR 0-4, US 5-7, colour 8), then the camera (9); each
+#: one's bearing, half field of view, reach, cone (``CONE_*`` index, -1: rays only) and rays (a
+#: slice of ``RAY_*``). In ``observe`` a view that no body and no wall can reach reads "nothing"
+#: without its geometry being computed.
+VIEW_BEARING = np.array([*IR_BEARINGS, *US_BEARINGS, COLOUR_BEARING, CAMERA_BEARING])
+VIEW_HALF = np.array([IR_FOV / 2] * 5 + [US_FOV / 2] * 3 + [COLOUR_FOV / 2, CAMERA_FOV / 2])
+VIEW_REACH = np.array([IR_RANGE] * 5 + [US_RANGE] * 3 + [COLOUR_RANGE, CAMERA_RANGE])
+VIEW_CONE = np.array([-1] * 5 + [0, 1, 2, 3, 4])
+VIEW_RAYS = np.array([[np.flatnonzero(RAY_SENSOR == v)[0], np.flatnonzero(RAY_SENSOR == v)[-1] + 1]
+                      if v < 9 else [0, 0] for v in range(10)])
+#: each view's bearing in ``OFFSETS``: the origin of its rays, the axis of its cone
+VIEW_AT = np.array([RAY_ORIGIN_AT[VIEW_RAYS[v, 0]] for v in range(9)] + [CONE_AT[4]])
+VIEW_PAD = 1e-3  # m: the view test's margin, far above its rounding (it only decides what is computed)
+assert np.all(np.diff(RAY_SENSOR) >= 0) and np.all(VIEW_HALF < math.pi / 2)
+assert all(np.all(RAY_RANGE[RAY_SENSOR == v] <= VIEW_REACH[v]) for v in range(9))
+assert np.all(np.abs(RAY_ANGLE - RAY_BEARING) <= VIEW_HALF[RAY_SENSOR]) and np.all(CONE_REACH <= VIEW_REACH[5:])
+assert all(np.all(RAY_ORIGIN_AT[a:b] == VIEW_AT[v]) for v, (a, b) in enumerate(VIEW_RAYS[:9]))
+assert np.all(CONE_AT == VIEW_AT[5:]) and np.all(VIEW_CONE[5:] == np.arange(5))
 
-def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray]:
-    """The geometry behind the readings (``_sense_kernel``): ray hits (W, R, K), the nearest
-    body in each cone (W, R, 4), the camera's robot count and box needs (W, R).
 
-    A ray's hit is exact within its ``ray_range`` (the tests pass a longer one to cast whole
-    rays); beyond it, the distance may be a farther body's or the wall's.
-    """
-    n_w, n_r, _ = ws.shape
-    k, n_c = len(RAY_ANGLE), len(CONE_BEARING)
-    out = {"t": np.empty((n_w, n_r, k)), "kind": np.empty((n_w, n_r, k), dtype=np.int64),
-           "cone_near": np.empty((n_w, n_r, n_c - 1)), "cone_kind": np.empty((n_w, n_r, n_c - 1), dtype=np.int64),
-           "cam_robots": np.empty((n_w, n_r), dtype=np.int64), "cam_needed": np.empty((n_w, n_r))}
-    _sense_kernel(ws.rpos, ws.rang, ws.bpos, ws.bang, ws.half, ws.box_kind, ws.needs.astype(np.float64),
-                  float(ws.arena.size), OFFSETS, RAY_ORIGIN_AT, RAY_DIR_AT, np.asarray(ray_range, dtype=np.float64), CONE_AT, CONE_COS_HALF,
-                  CONE_REACH, out["t"], out["kind"], out["cone_near"], out["cone_kind"],
-                  out["cam_robots"], out["cam_needed"])
-    return out
+def _view_table() -> np.ndarray:
+    """Per view, in the robot frame: its origin on the perimeter, its axis and the two edges of
+    its field of view (unit vectors), the cosine of its half field of view, its reach."""
+    def unit(a: float) -> list[float]:
+        return [math.cos(a), math.sin(a)]
+
+    return np.array([[ROBOT_RADIUS * math.cos(b), ROBOT_RADIUS * math.sin(b), *unit(b), *unit(b - h), *unit(b + h),
+                      math.cos(h), r] for b, h, r in zip(VIEW_BEARING, VIEW_HALF, VIEW_REACH)])
 
 
+VIEWS = _view_table()
 IR_SCALE = 0.2 / IR_RANGE  # ir_reading's factor (m -> the curve's 0.2 m scale)
 IR_NORM = math.gamma(2.5) * 2.0 ** 2.5  # ir_curve's Gamma(k = 2.5, theta = 2) normaliser
 
 
 @numba.njit(cache=True, error_model="numpy")
 def _ir_curve(x_mm: float) -> float:
-    """``ir_curve`` for one value (same operations)."""
+    """``ir_curve`` for one value (same operations; once exp underflows to 0 the value is 0
+    whatever the power, so the power is not taken)."""
     x = min(max(x_mm, 0.0), 1e6)
-    return min(6.64 * (x ** 1.5 * math.exp(-x / 2.0) / IR_NORM), 1.0)
+    e = math.exp(-x / 2.0)
+    if e == 0.0:
+        return 0.0  # = min(6.64 * (x ** 1.5 * 0.0 / IR_NORM), 1.0) for the finite x ** 1.5
+    return min(6.64 * (x ** 1.5 * e / IR_NORM), 1.0)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _readings_kernel(t: np.ndarray, kind: np.ndarray, cone_near: np.ndarray, cone_kind: np.ndarray,
-                     cam_robots: np.ndarray, cam_needed: np.ndarray, rpos: np.ndarray, rang: np.ndarray,
-                     ray_range: np.ndarray, ray_sensor: np.ndarray, home: np.ndarray, obs: np.ndarray) -> None:
-    """The reading functions (``ir_reading``, ``floor_reading``, ``us_reading``, the colour rule,
-    ``camera_reading``) of every robot, from ``_sense_kernel``'s geometry; same operations."""
-    n_w, n_r, n_k = t.shape
+def _sensor_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: np.ndarray, half: np.ndarray,
+                   box_kind: np.ndarray, needs: np.ndarray, size: float, home: np.ndarray, ray_range: np.ndarray,
+                   every: bool, obs: np.ndarray, t_out: np.ndarray, k_out: np.ndarray, cone_near_out: np.ndarray,
+                   cone_kind_out: np.ndarray, cam_robots: np.ndarray, cam_needed: np.ndarray) -> None:
+    """All sensors of every robot of every world in one pass: the geometry (ray casts, cones, the
+    camera) and the readings (``ir_reading``, ``floor_reading``, ``us_reading``, the colour rule,
+    ``camera_reading``) into ``obs`` (W, R, 11), the reference's formulas in its floating-point order.
+
+    Per robot, the bodies that any of its sensors can reach are listed first (centre within the
+    largest reach + its own radius + the body's extent); each view (``VIEW_*``: the sensor's rays,
+    then its cone) tests only those. ``every``: every view is computed and its geometry written to
+    ``t_out``/``k_out`` (ray hits, exact within ``ray_range``), ``cone_near_out``/``cone_kind_out``
+    (the nearest body in each cone) and ``cam_*`` (``sense``). Otherwise (``observe``) a view whose
+    sector (origin, field of view, reach + ``VIEW_PAD``) meets no wall and no candidate's bounding
+    circle is skipped: its distances stay infinite and its counts zero, which is what its geometry
+    gives within range, so the readings are the same bytes (``tests/test_gathering_fast.py``). The
+    cosine and sine of a sensor angle (robot angle + ``OFFSETS[k]``, the reference's sums) are
+    taken where a view needs them.
+    """
+    n_w, n_r, n_b = rpos.shape[0], rpos.shape[1], bpos.shape[1]
+    rr = ROBOT_RADIUS * ROBOT_RADIUS
+    max_reach = max(ray_range.max(), CONE_REACH.max()) + ROBOT_RADIUS + CULL_PAD
+    cand = np.empty(n_r + n_b, dtype=np.int64)
+    bc, bs = np.empty(n_b), np.empty(n_b)
+    best, cone_near, cone_kind = np.empty(9), np.empty(4), np.empty(4, dtype=np.int64)
     x0, y0, x1, y1 = home[0], home[1], home[2], home[3]
-    best = np.empty(9)
     for w in range(n_w):
+        for k in range(n_b):
+            bc[k], bs[k] = math.cos(bang[w, k]), math.sin(bang[w, k])
         for r in range(n_r):
-            best[:] = np.inf
+            px, py, ang = rpos[w, r, 0], rpos[w, r, 1], rang[w, r]
+            c, s = math.cos(ang), math.sin(ang)
+            n_cand = 0
+            clear = np.inf  # the nearest candidate's bounding circle from the centre
+            for m in range(n_r + n_b):
+                if m < n_r:
+                    cx, cy, ext = rpos[w, m, 0], rpos[w, m, 1], ROBOT_RADIUS
+                else:
+                    cx, cy, ext = bpos[w, m - n_r, 0], bpos[w, m - n_r, 1], BOX_EXTENT * half[w, m - n_r]
+                lim = max_reach + ext
+                if m != r and (cx - px) * (cx - px) + (cy - py) * (cy - py) <= lim * lim:
+                    cand[n_cand] = m
+                    n_cand += 1
+                    clear = min(clear, math.sqrt((cx - px) * (cx - px) + (cy - py) * (cy - py)) - ext)
+            clear_walls = min(clear, px, py, size - px, size - py)
+            for k in range(9):
+                best[k] = np.inf
+            for k in range(4):
+                cone_near[k], cone_kind[k] = np.inf, ROBOT
             t_ray, k_ray = np.inf, -1
-            for j in range(n_k):
-                tj = t[w, r, j] if t[w, r, j] <= ray_range[j] else np.inf
-                s = ray_sensor[j]
-                best[s] = min(best[s], tj)
-                if s == 8 and (k_ray < 0 or tj < t_ray):  # the colour rays' argmin (first of equals)
-                    t_ray, k_ray = tj, kind[w, r, j]
-            for s in range(5):
-                d = best[s]
-                obs[w, r, s] = _ir_curve(d * IR_SCALE * 1000.0) if d <= IR_RANGE else 0.0
-            px = rpos[w, r, 0] + FLOOR_OFFSET * math.cos(rang[w, r])
-            py = rpos[w, r, 1] + FLOOR_OFFSET * math.sin(rang[w, r])
-            dx = max(max(x0 - px, px - x1), 0.0)
-            dy = max(max(y0 - py, py - y1), 0.0)
+            count, needed = 0, 0.0
+            for v in range(VIEWS.shape[0]):
+                far = VIEWS[v, 9] + VIEW_PAD
+                if not every and (clear_walls if v < 9 else clear) <= ROBOT_RADIUS + far + VIEW_PAD:
+                    # the view's sector in the world (the rotated table), then what it may meet
+                    ox = px + (c * VIEWS[v, 0] - s * VIEWS[v, 1])
+                    oy = py + (s * VIEWS[v, 0] + c * VIEWS[v, 1])
+                    ux, uy = c * VIEWS[v, 2] - s * VIEWS[v, 3], s * VIEWS[v, 2] + c * VIEWS[v, 3]
+                    ax, ay = c * VIEWS[v, 4] - s * VIEWS[v, 5], s * VIEWS[v, 4] + c * VIEWS[v, 5]
+                    bx, by = c * VIEWS[v, 6] - s * VIEWS[v, 7], s * VIEWS[v, 6] + c * VIEWS[v, 7]
+                    cos_half = VIEWS[v, 8]
+                    seen = False
+                    if v < 9:  # walls: the sector's farthest reach along each outward normal
+                        for nx, ny, wall in ((1.0, 0.0, size), (-1.0, 0.0, 0.0), (0.0, 1.0, size), (0.0, -1.0, 0.0)):
+                            along = 1.0 if nx * ux + ny * uy >= cos_half else max(nx * ax + ny * ay, nx * bx + ny * by, 0.0)
+                            seen |= nx * ox + ny * oy + far * along >= wall - VIEW_PAD
+                    for i in range(n_cand):
+                        m = cand[i]
+                        if m < n_r:
+                            vx, vy, e = rpos[w, m, 0] - ox, rpos[w, m, 1] - oy, ROBOT_RADIUS + VIEW_PAD
+                        else:
+                            vx, vy = bpos[w, m - n_r, 0] - ox, bpos[w, m - n_r, 1] - oy
+                            e = BOX_EXTENT * half[w, m - n_r] + VIEW_PAD
+                        d2 = vx * vx + vy * vy
+                        if seen or d2 > (far + e) * (far + e):
+                            continue
+                        seen = (d2 <= e * e or vx * ux + vy * uy >= math.sqrt(d2) * cos_half  # centre in the cone
+                                or (vx * ax + vy * ay > 0 and abs(vx * ay - vy * ax) <= e)  # the circle meets an edge
+                                or (vx * bx + vy * by > 0 and abs(vx * by - vy * bx) <= e))
+                    if not seen:
+                        continue
+                elif not every:
+                    continue  # the sector lies in a disc about the centre that nothing reaches
+                ko = VIEW_AT[v]
+                cb, sb = math.cos(ang + OFFSETS[ko]), math.sin(ang + OFFSETS[ko])
+                ox, oy = px + ROBOT_RADIUS * cb, py + ROBOT_RADIUS * sb
+                for j in range(VIEW_RAYS[v, 0], VIEW_RAYS[v, 1]):  # the rays (the reference's ``cast``)
+                    kd = RAY_DIR_AT[j]
+                    dx, dy = (cb, sb) if kd == ko else (math.cos(ang + OFFSETS[kd]), math.sin(ang + OFFSETS[kd]))
+                    lim = ray_range[j] + CULL_PAD
+                    tx = (size - ox) / dx if dx > 0 else (-ox / dx if dx < 0 else np.inf)
+                    ty = (size - oy) / dy if dy > 0 else (-oy / dy if dy < 0 else np.inf)
+                    t_hit = min(tx, ty)
+                    kind = WALL
+                    tr, tb, kb = np.inf, np.inf, 0
+                    for i in range(n_cand):
+                        m = cand[i]
+                        if m < n_r:
+                            ocx, ocy = rpos[w, m, 0] - ox, rpos[w, m, 1] - oy
+                            cc0 = ocx * ocx + ocy * ocy
+                            near = lim + ROBOT_RADIUS
+                            if cc0 > near * near:
+                                continue
+                            b = ocx * dx + ocy * dy
+                            cc = cc0 - rr
+                            disc = b * b - cc
+                            if disc >= 0 and cc > 1e-12:
+                                t = b - math.sqrt(disc)
+                                if t >= 0 and t < tr:
+                                    tr = t
+                        else:
+                            k = m - n_r
+                            rx, ry = bpos[w, k, 0] - ox, bpos[w, k, 1] - oy
+                            h = half[w, k]
+                            ext = BOX_EXTENT * h + CULL_PAD
+                            along = rx * dx + ry * dy
+                            if along < -ext or along > lim + ext or abs(rx * dy - ry * dx) > ext:
+                                continue  # the ray passes the box's bounding circle by
+                            qx, qy = -rx, -ry
+                            bx, by = bc[k] * qx + bs[k] * qy, -bs[k] * qx + bc[k] * qy
+                            lx, ly = bc[k] * dx + bs[k] * dy, -bs[k] * dx + bc[k] * dy
+                            if abs(lx) < 1e-12:
+                                lx = 1e-12
+                            if abs(ly) < 1e-12:
+                                ly = 1e-12
+                            xa, xb = (-h - bx) / lx, (h - bx) / lx
+                            ya, yb = (-h - by) / ly, (h - by) / ly
+                            tmin = max(min(xa, xb), min(ya, yb))
+                            tmax = min(max(xa, xb), max(ya, yb))
+                            if tmax >= tmin and tmin >= 0:
+                                if tmin < tb:
+                                    tb, kb = tmin, box_kind[w, k]
+                                elif tmin == tb:
+                                    kb = box_kind[w, k]
+                    if tr < t_hit:
+                        kind = ROBOT
+                    t_hit = min(t_hit, tr)
+                    if tb < t_hit:
+                        kind = kb
+                    t_hit = min(t_hit, tb)
+                    if every:
+                        t_out[w, r, j], k_out[w, r, j] = t_hit, kind
+                    tj = t_hit if t_hit <= ray_range[j] else np.inf
+                    best[v] = min(best[v], tj)
+                    if v == 8 and (k_ray < 0 or tj < t_ray):  # the colour rays' argmin (first of equals)
+                        t_ray, k_ray = tj, kind
+                q = VIEW_CONE[v]
+                if q < 0:
+                    continue
+                reach, cos_half = CONE_REACH[q], CONE_COS_HALF[q]  # the cone (``cone_nearest``, the camera)
+                lim_sq = (reach * (1.0 + 1e-9) + CULL_PAD) ** 2
+                near, kind = np.inf, ROBOT
+                n_in, need = 0, 0.0
+                for i in range(n_cand):
+                    m = cand[i]
+                    if m < n_r:
+                        cx, cy, rad, km = rpos[w, m, 0], rpos[w, m, 1], ROBOT_RADIUS, ROBOT
+                    else:
+                        k = m - n_r
+                        cx, cy, rad, km = bpos[w, k, 0], bpos[w, k, 1], half[w, k], box_kind[w, k]
+                    rx, ry = cx - ox, cy - oy
+                    if rx * rx + ry * ry > lim_sq or not in_cone(cx, cy, ox, oy, cb, sb, cos_half, reach):
+                        continue  # (beyond the reach for certain, or outside the cone)
+                    if q == 4:  # the camera
+                        if m < n_r:
+                            n_in += 1
+                        else:
+                            need += needs[w, m - n_r]
+                        continue
+                    dist = max(math.hypot(cx - ox, cy - oy) - rad, 0.0)
+                    if dist < near:
+                        near, kind = dist, km
+                if q == 4:
+                    count, needed = n_in, need
+                    if every:
+                        cam_robots[w, r], cam_needed[w, r] = n_in, need
+                else:
+                    cone_near[q], cone_kind[q] = near, kind
+                    if every:
+                        cone_near_out[w, r, q], cone_kind_out[w, r, q] = near, kind
+            # the readings
+            for v in range(5):
+                d = best[v]
+                obs[w, r, v] = _ir_curve(d * IR_SCALE * 1000.0) if d <= IR_RANGE else 0.0
+            fx, fy = px + FLOOR_OFFSET * c, py + FLOOR_OFFSET * s
+            dx = max(max(x0 - fx, fx - x1), 0.0)
+            dy = max(max(y0 - fy, fy - y1), 0.0)
             obs[w, r, 5] = _ir_curve(1000.0 * math.hypot(dx, dy) + 2.5)
             for j in range(3):
-                d = min(best[5 + j], cone_near[w, r, j])
+                d = min(best[5 + j], cone_near[j])
                 if d <= US_MIN:
                     obs[w, r, 6 + j] = 1.0
                 elif d <= US_RANGE:
                     obs[w, r, 6 + j] = 1.0 - (d - US_MIN) / (US_RANGE - US_MIN)
                 else:
                     obs[w, r, 6 + j] = 0.0
-            body, k_body = cone_near[w, r, 3], cone_kind[w, r, 3]
+            body, k_body = cone_near[3], cone_kind[3]
             k_near = k_body if body < t_ray else k_ray
             obs[w, r, 9] = COLOUR_OF[k_near] if np.isfinite(min(t_ray, body)) else 0.0
-            n_rob, n_need = 1.0 + cam_robots[w, r], cam_needed[w, r]
+            n_rob, n_need = 1.0 + count, needed
             obs[w, r, 10] = n_rob / max(n_need, 1.0) if n_need > 0 and n_rob <= n_need else 0.0
+
+
+def _run(ws: Worlds, ray_range: np.ndarray, every: bool, obs: np.ndarray, geometry: dict[str, np.ndarray]) -> None:
+    """``_sensor_kernel`` on the state of ``ws``."""
+    _sensor_kernel(ws.rpos, ws.rang, ws.bpos, ws.bang, ws.half, ws.box_kind, ws.needs.astype(np.float64),
+                   float(ws.arena.size), np.array(ws.arena.home, dtype=np.float64),
+                   np.asarray(ray_range, dtype=np.float64), every, obs, geometry["t"], geometry["kind"],
+                   geometry["cone_near"], geometry["cone_kind"], geometry["cam_robots"], geometry["cam_needed"])
+
+
+def _geometry(n_w: int, n_r: int) -> dict[str, np.ndarray]:
+    k, n_c = len(RAY_ANGLE), len(CONE_BEARING)
+    return {"t": np.empty((n_w, n_r, k)), "kind": np.empty((n_w, n_r, k), dtype=np.int64),
+            "cone_near": np.empty((n_w, n_r, n_c - 1)), "cone_kind": np.empty((n_w, n_r, n_c - 1), dtype=np.int64),
+            "cam_robots": np.empty((n_w, n_r), dtype=np.int64), "cam_needed": np.empty((n_w, n_r))}
+
+
+_NO_GEOMETRY = _geometry(0, 0)  # what ``observe`` passes: it writes no geometry
+
+
+def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray]:
+    """The geometry behind the readings (``_sensor_kernel`` with every view): ray hits (W, R, K),
+    the nearest body in each cone (W, R, 4), the camera's robot count and box needs (W, R).
+
+    A ray's hit is exact within its ``ray_range`` (the tests pass a longer one to cast whole
+    rays); beyond it, the distance may be a farther body's or the wall's.
+    """
+    n_w, n_r, _ = ws.shape
+    out = _geometry(n_w, n_r)
+    _run(ws, ray_range, True, np.empty((n_w, n_r, N_OBS)), out)
+    return out
 
 
 def observe(ws: Worlds) -> np.ndarray:
     """Sensor readings (W, R, 11) of every robot, all in [0, 1] (the reference's reading functions)."""
     n_w, n_r, _ = ws.shape
-    g = sense(ws)
     obs = np.empty((n_w, n_r, N_OBS))
-    _readings_kernel(g["t"], g["kind"], g["cone_near"], g["cone_kind"], g["cam_robots"], g["cam_needed"],
-                     ws.rpos, ws.rang, RAY_RANGE, RAY_SENSOR, np.array(ws.arena.home, dtype=np.float64), obs)
+    _run(ws, RAY_RANGE, False, obs, _NO_GEOMETRY)
     return obs
 
 
