@@ -33,7 +33,8 @@ TIME_BONUS = 20.0
 
 def advance(ws: GatheringWorlds, outputs: np.ndarray) -> None:
     """One control step of every active world from sigmoid outputs (W, R, 2) in [0, 1]."""
-    out = np.clip(np.nan_to_num(outputs, nan=0.5), 0.0, 1.0)
+    out = np.clip(outputs, 0.0, 1.0)  # (+-inf to 1 / 0; NaN stays NaN, then 0.5: nan_to_num's values)
+    out[np.isnan(out)] = 0.5
     ws.advance(2.0 * out - 1.0)  # u = 2 o - 1 (the study's phenotypes)
 
 

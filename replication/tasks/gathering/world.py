@@ -191,10 +191,10 @@ class Worlds:
         self.waited = np.zeros((n_w, n_b), dtype=int)  # steps its grippers have not moved it
         self.collected = np.zeros((n_w, n_b), dtype=bool)
         self.active = np.ones(n_w, dtype=bool)
-        self.locked = np.zeros((n_w, n_b), dtype=bool)
-        for w in range(n_w):
-            for b in range(n_b):
-                self._lock(w, b, True)
+        # every box starts held (``_lock``): its friction joints get an infinite max force
+        self.locked = np.ones((n_w, n_b), dtype=bool)
+        self.cf[:, 2 * n_r:2 * n, eng.MAXF] = math.inf
+        self.bvel[...], self.bom[...] = 0.0, 0.0
         self.prev_bpos = self.bpos.copy()
 
     def read(self) -> None:
@@ -213,26 +213,23 @@ class Worlds:
         return observe(self)
 
     def faults(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per world: a non-finite state; a body outside the walls (pushed through)."""
-        nan = ~(np.isfinite(self.rpos).all(axis=(1, 2)) & np.isfinite(self.bpos).all(axis=(1, 2))
-                & np.isfinite(self.rang).all(axis=1) & np.isfinite(self.bang).all(axis=1))
-        s = self.arena.size
-        with np.errstate(invalid="ignore"):
-            out = (((self.rpos < 0) | (self.rpos > s)).any(axis=(1, 2))
-                   | ((self.bpos < 0) | (self.bpos > s)).any(axis=(1, 2)))
-        return nan, out & ~nan
+        """Per world: a non-finite state (position or angle); a body outside the walls (pushed
+        through), for a finite state (``_faults_kernel``)."""
+        nan, out = np.empty(self.shape[0], dtype=bool), np.empty(self.shape[0], dtype=bool)
+        _faults_kernel(self.bod, float(self.arena.size), nan, out)
+        return nan, out
 
     def in_home(self) -> np.ndarray:
-        """(W, B): the box's AABB lies inside the home AABB."""
-        n_r = self.shape[1]  # the engine's cosines and sines of the box angles (np.cos's values)
-        ext = self.half * (np.abs(self.bod[:, n_r:, eng.COS]) + np.abs(self.bod[:, n_r:, eng.SIN]))
-        x0, y0, x1, y1 = self.arena.home
-        x, y = self.bpos[..., 0], self.bpos[..., 1]
-        return (x - ext >= x0) & (x + ext <= x1) & (y - ext >= y0) & (y + ext <= y1)
+        """(W, B): the box's AABB lies inside the home AABB (``_in_home_kernel``)."""
+        out = np.empty(self.collected.shape, dtype=bool)
+        _in_home_kernel(self.bod, self.shape[1], self.half, np.array(self.arena.home, dtype=np.float64), out)
+        return out
 
     def collect(self) -> None:
         """Mark boxes newly inside home as collected: detach their robots, hold them there."""
-        new = self.in_home() & ~self.collected & self.active[:, None]
+        new = self.in_home()
+        new &= ~self.collected
+        new &= self.active[:, None]
         for w, b in zip(*np.nonzero(new)):
             self._release(w, b, cooldown=0)
             self._lock(w, b, True)
@@ -374,6 +371,32 @@ def _grip_kernel(bod: np.ndarray, n_r: int, half: np.ndarray, open_box: np.ndarr
                 gap = math.hypot(max(abs(lx) - h, 0.0), max(abs(ly) - h, 0.0))
                 if gap <= GRIP_REACH and gap < best:
                     best, out[w, r] = gap, b
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _faults_kernel(bod: np.ndarray, size: float, nan: np.ndarray, out: np.ndarray) -> None:
+    """Per world: a body's position or angle is not finite (``nan``); else a body's centre lies
+    outside [0, size]^2 (``out``)."""
+    for w in range(bod.shape[0]):
+        bad, outside = False, False
+        for i in range(bod.shape[1]):
+            x, y = bod[w, i, eng.PX], bod[w, i, eng.PY]
+            bad |= not (math.isfinite(x) and math.isfinite(y) and math.isfinite(bod[w, i, eng.ANG]))
+            outside |= x < 0 or x > size or y < 0 or y > size
+        nan[w], out[w] = bad, outside and not bad
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _in_home_kernel(bod: np.ndarray, n_r: int, half: np.ndarray, home: np.ndarray, out: np.ndarray) -> None:
+    """(W, B): the box's AABB (half extent h (|cos| + |sin|), the engine's cosines and sines)
+    lies inside the home AABB ``home`` (x0, y0, x1, y1)."""
+    x0, y0, x1, y1 = home[0], home[1], home[2], home[3]
+    for w in range(out.shape[0]):
+        for b in range(out.shape[1]):
+            i = n_r + b
+            ext = half[w, b] * (abs(bod[w, i, eng.COS]) + abs(bod[w, i, eng.SIN]))
+            x, y = bod[w, i, eng.PX], bod[w, i, eng.PY]
+            out[w, b] = x - ext >= x0 and x + ext <= x1 and y - ext >= y0 and y + ext <= y1
 
 
 @numba.njit(cache=True, error_model="numpy")
