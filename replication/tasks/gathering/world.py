@@ -301,10 +301,7 @@ class Worlds:
                 self.attached[w, r] = b
                 self.n_attached[w, b] += 1
                 self.waited[w, b] = 0
-        moved = np.hypot(*(self.bpos - self.prev_bpos).transpose(2, 0, 1)) >= STALL_SPEED * DT
-        self.prev_bpos = self.bpos.copy()
-        stalled = (self.n_attached > 0) & ~moved  # too few pushers, or blocked
-        self.waited = np.where(stalled, self.waited + 1, 0)
+        _stall_kernel(self.bod, self.shape[1], self.prev_bpos, self.n_attached, STALL_SPEED * DT, self.waited)
         for w, b in zip(*np.nonzero(self.waited > self.wait_steps)):
             self._release(w, b, cooldown=COOLDOWN)
         want = self.collected | (self.n_attached < self.needs)
@@ -397,6 +394,20 @@ def _in_home_kernel(bod: np.ndarray, n_r: int, half: np.ndarray, home: np.ndarra
             ext = half[w, b] * (abs(bod[w, i, eng.COS]) + abs(bod[w, i, eng.SIN]))
             x, y = bod[w, i, eng.PX], bod[w, i, eng.PY]
             out[w, b] = x - ext >= x0 and x + ext <= x1 and y - ext >= y0 and y + ext <= y1
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _stall_kernel(bod: np.ndarray, n_r: int, prev_bpos: np.ndarray, n_attached: np.ndarray, min_move: float,
+                  waited: np.ndarray) -> None:
+    """The heuristic's wait count: a gripped box that moved less than ``min_move`` since the last
+    step (too few pushers, or blocked) waits one step more, any other box 0; ``prev_bpos`` then
+    takes the positions."""
+    for w in range(waited.shape[0]):
+        for b in range(waited.shape[1]):
+            x, y = bod[w, n_r + b, eng.PX], bod[w, n_r + b, eng.PY]
+            moved = math.hypot(x - prev_bpos[w, b, 0], y - prev_bpos[w, b, 1]) >= min_move
+            waited[w, b] = waited[w, b] + 1 if n_attached[w, b] > 0 and not moved else 0
+            prev_bpos[w, b, 0], prev_bpos[w, b, 1] = x, y
 
 
 @numba.njit(cache=True, error_model="numpy")
