@@ -89,6 +89,51 @@ def test_readings_of_random_scenes_are_the_reference_s(seed):
     assert (gs.observe(fast)[..., 6:] > 0).mean() > 0.3
 
 
+def _scattered(arena: Arena, n_w: int, n_robots: int, env: int, seed: int) -> Worlds:
+    """Worlds whose robots and boxes lie anywhere in the arena at any angle (overlaps and bodies
+    on the walls allowed): every distance from a sensor to a body or a wall occurs."""
+    rng = np.random.default_rng(seed)
+    ws = Worlds(_layouts(SOURCE, n_robots, env, n_w, seed), arena, 30)  # (placed in a larger arena first)
+    for pos, ang in ((ws.rpos, ws.rang), (ws.bpos, ws.bang)):
+        pos[...] = rng.uniform(0.0, arena.size, pos.shape)
+        ang[...] = rng.uniform(-np.pi, np.pi, ang.shape)
+    return ws
+
+
+@pytest.mark.parametrize("size", [4.0, 12.0, 40.0])
+def test_observe_skipping_views_gives_every_view_s_bytes(size):
+    """``observe`` skips the views that no body or wall can reach. On scattered scenes from dense
+    (4 m) to sparse (40 m) its readings are the bytes of every view computed with the numpy
+    readings (``observe_numpy``) and of the reference's sensors; the sparse scenes read nothing
+    on most ultrasonic sensors (skipped views), the dense ones on few."""
+    ws = _scattered(Arena(size, size / 2, size / 5), 60, 12, 2, int(size))
+    fast = gs.observe(ws)
+    assert fast.tobytes() == gs.observe_numpy(ws).tobytes()
+    assert fast.tobytes() == ref_sensors.observe(ws).tobytes()
+    silent = (fast[..., 6:9] == 0).mean()
+    assert silent > 0.5 if size == 40.0 else silent < 0.1, silent
+
+
+@pytest.mark.parametrize("gap", [-1e-7, 1e-7])
+def test_observe_at_the_edge_of_a_view(gap):
+    """A robot whose surface lies ``gap`` beyond the ultrasonic range on the edge ray of the
+    front sensor's fan, and a wall ``gap`` beyond the range of the left sensor's middle ray: each
+    is read (just inside) or not (just outside), as with every view computed."""
+    arena = Arena(40.0, 20.0, 8.0)
+    ws = _scattered(arena, 1, 2, 1, 0)
+    edge = gs.US_FOV / 2
+    origin = np.array([10.0 + gs.ROBOT_RADIUS, 30.0])
+    reach = gs.US_RANGE + gw.ROBOT_RADIUS + gap  # centre distance of a surface at range + gap
+    ws.rpos[0] = [[10.0, 30.0], origin + reach * np.array([np.cos(edge), np.sin(edge)])]
+    ws.rang[0] = [0.0, 0.0]
+    ws.bpos[0] = 20.0  # the boxes out of reach
+    ws.rpos[0, 0, 1] = arena.size - gs.ROBOT_RADIUS - gs.US_RANGE - gap  # the wall above the left sensor
+    ws.rpos[0, 1, 1] += ws.rpos[0, 0, 1] - 30.0
+    fast = gs.observe(ws)
+    assert fast.tobytes() == gs.observe_numpy(ws).tobytes() == ref_sensors.observe(ws).tobytes()
+    assert (fast[0, 0, 6] > 0) == (gap < 0) and (fast[0, 0, 7] > 0) == (gap < 0), fast[0, 0, 6:9]
+
+
 def test_contact_trajectories_agree_within_tolerance():
     """100 quick-scale worlds (8 m, 4 robots, environment 1) under one closed-loop controller:
     at least 95% of the worlds within 1e-6 m of the reference after 10 steps, 70% after 50 steps
