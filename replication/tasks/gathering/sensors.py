@@ -175,6 +175,9 @@ def _view_table() -> np.ndarray:
 
 
 VIEWS = _view_table()
+#: m: a floor sensor farther from home reads 0 (ir_curve beyond 1500 mm: exp(-750) underflows to 0)
+FLOOR_ZERO_M = 1.5
+assert ir_curve(np.array([1000.0 * FLOOR_ZERO_M, 1e6])).tolist() == [0.0, 0.0]
 IR_SCALE = 0.2 / IR_RANGE  # ir_reading's factor (m -> the curve's 0.2 m scale)
 IR_NORM = math.gamma(2.5) * 2.0 ** 2.5  # ir_curve's Gamma(k = 2.5, theta = 2) normaliser
 
@@ -235,7 +238,8 @@ def _sensor_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: n
                     cand[n_cand] = m
                     n_cand += 1
                     clear = min(clear, math.sqrt((cx - px) * (cx - px) + (cy - py) * (cy - py)) - ext)
-            clear_walls = min(clear, px, py, size - px, size - py)
+            wall_clear = min(px, py, size - px, size - py)  # the nearest wall from the centre
+            clear_walls = min(clear, wall_clear)
             for k in range(9):
                 best[k] = np.inf
             for k in range(4):
@@ -253,11 +257,12 @@ def _sensor_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: n
                     bx, by = c * VIEWS[v, 6] - s * VIEWS[v, 7], s * VIEWS[v, 6] + c * VIEWS[v, 7]
                     cos_half = VIEWS[v, 8]
                     seen = False
-                    if v < 9:  # walls: the sector's farthest reach along each outward normal
+                    if v < 9 and wall_clear <= ROBOT_RADIUS + far + VIEW_PAD:  # walls: the sector's farthest
+                        # reach along each outward normal
                         for nx, ny, wall in ((1.0, 0.0, size), (-1.0, 0.0, 0.0), (0.0, 1.0, size), (0.0, -1.0, 0.0)):
                             along = 1.0 if nx * ux + ny * uy >= cos_half else max(nx * ax + ny * ay, nx * bx + ny * by, 0.0)
                             seen |= nx * ox + ny * oy + far * along >= wall - VIEW_PAD
-                    for i in range(n_cand):
+                    for i in range(n_cand if clear <= ROBOT_RADIUS + far + VIEW_PAD else 0):
                         m = cand[i]
                         if m < n_r:
                             vx, vy, e = rpos[w, m, 0] - ox, rpos[w, m, 1] - oy, ROBOT_RADIUS + VIEW_PAD
@@ -378,7 +383,8 @@ def _sensor_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: n
             fx, fy = px + FLOOR_OFFSET * c, py + FLOOR_OFFSET * s
             dx = max(max(x0 - fx, fx - x1), 0.0)
             dy = max(max(y0 - fy, fy - y1), 0.0)
-            obs[w, r, 5] = _ir_curve(1000.0 * math.hypot(dx, dy) + 2.5)
+            far_home = dx > FLOOR_ZERO_M or dy > FLOOR_ZERO_M  # the curve's value there is 0
+            obs[w, r, 5] = 0.0 if far_home else _ir_curve(1000.0 * math.hypot(dx, dy) + 2.5)
             for j in range(3):
                 d = min(best[5 + j], cone_near[j])
                 if d <= US_MIN:
