@@ -176,16 +176,23 @@ def _contact_points(e1, e2, nx, ny, arb, ai, hashes):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _collide(bod, w, n_r, half, size, r_robot, fric, elast, arb, shapes, counts, hashes):
+def _wall_gap(x: float, y: float, k: int, size: float) -> float:
+    """Signed distance of (x, y) inside wall k of ``_collide``'s walls (bottom, right, top, left)."""
+    return y if k == 0 else (size - x if k == 1 else (size - y if k == 2 else x))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _collide(bod, w, n_r, half, size, r_robot, fric, elast, arb, shapes, counts, hashes, verts):
     """All contacts of world w into ``arb`` (absolute contact points); returns the arbiter count.
 
-    Shapes: robots 0..R-1, boxes R..N-1, walls N..N+3. ``fric``/``elast``: robot, box, wall.
+    Shapes: robots 0..R-1, boxes R..N-1, walls N..N+3. ``fric``/``elast``: robot, box, wall;
+    ``verts``: (8, 4) scratch. A body farther inside a wall than it reaches is not tested against it.
     """
     n = bod.shape[1]
     na = 0
     cap = arb.shape[0]
-    vxa, vya, nxa, nya = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
-    vxb, vyb, nxb, nyb = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
+    vxa, vya, nxa, nya = verts[0], verts[1], verts[2], verts[3]  # two squares' vertices and normals
+    vxb, vyb, nxb, nyb = verts[4], verts[5], verts[6], verts[7]
     walls = ((0.0, 0.0, size, 0.0), (size, 0.0, size, size), (size, size, 0.0, size), (0.0, size, 0.0, 0.0))
     for i in range(n):
         ri = i < n_r
@@ -209,8 +216,10 @@ def _collide(bod, w, n_r, half, size, r_robot, fric, elast, arb, shapes, counts,
                     count = 1
                 ka, kb = 0, 0
             elif j >= n and ri:  # circle-segment
-                ax, ay, bx, by = walls[j - n]
                 cx, cy = bod[w, i, PX], bod[w, i, PY]
+                if _wall_gap(cx, cy, j - n, size) > 2.0 * r_robot:
+                    continue  # (the closest point's distance is at least this gap: no contact)
+                ax, ay, bx, by = walls[j - n]
                 sdx, sdy = bx - ax, by - ay
                 t = min(max((sdx * (cx - ax) + sdy * (cy - ay)) / (sdx * sdx + sdy * sdy), 0.0), 1.0)
                 qx, qy = ax + sdx * t, ay + sdy * t
@@ -255,6 +264,8 @@ def _collide(bod, w, n_r, half, size, r_robot, fric, elast, arb, shapes, counts,
                 ka, kb = 0, 1
             elif j >= n:  # square-segment (the wall is shape a)
                 h = half[w, i - n_r]
+                if _wall_gap(bod[w, i, PX], bod[w, i, PY], j - n, size) > 2.0 * h:
+                    continue  # (every vertex, within sqrt(2) h of the centre, is inside: no contact)
                 ax, ay, bx, by = walls[j - n]
                 ln = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2)
                 tnx, tny = (by - ay) / ln, -(bx - ax) / ln  # cpvrperp of the direction: outward
@@ -333,6 +344,7 @@ def step_worlds(bod, cf, ci, ncon, arb, shapes, counts, hashes, n_arb, first, pr
     new_counts = np.zeros(cap, dtype=np.int64)
     new_hashes = np.zeros((cap, MAX_CONTACTS), dtype=np.int64)
     new_first = np.zeros(cap, dtype=np.bool_)
+    verts = np.empty((8, 4))  # ``_collide``'s scratch
     bias_coef = 1.0 - COLLISION_BIAS ** dt
     for w in range(n_w):
         if not active[w]:
@@ -345,7 +357,8 @@ def step_worlds(bod, cf, ci, ncon, arb, shapes, counts, hashes, n_arb, first, pr
             bod[w, i, COS], bod[w, i, SIN] = math.cos(bod[w, i, ANG]), math.sin(bod[w, i, ANG])
             bod[w, i, VBX], bod[w, i, VBY], bod[w, i, WB] = 0.0, 0.0, 0.0
         # contacts; warm-start data of the same pair and contact feature from the last step
-        na = _collide(bod, w, n_r, half, size, r_robot, fric, elast, new_arb, new_shapes, new_counts, new_hashes)
+        na = _collide(bod, w, n_r, half, size, r_robot, fric, elast, new_arb, new_shapes, new_counts, new_hashes,
+                      verts)
         if na < 0:
             return -1
         for a in range(na):
