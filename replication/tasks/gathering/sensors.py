@@ -1,4 +1,4 @@
-"""The 11 sensor readings of every robot of every world at once (numba geometry, numpy readings).
+"""The 11 sensor readings of every robot of every world at once, in one compiled pass.
 
 Jang (2015) Table 2 with the simulator's reading functions (study README): 5 infrared, 3
 ultrasonic, one colour and one low-resolution camera sensor, plus the home floor sensor. A cone
@@ -9,11 +9,14 @@ in the cone (distance to its inscribed circle), whichever is nearer: an approxim
 JBox2D cone fixture that cannot miss a body between two rays. The camera counts bodies whose
 centre lies in the cone.
 
-The geometry (ray casts, cone membership) is compiled with numba, one call for all worlds, and
-only bodies within a sensor's reach are tested; the formulas are those of the numpy reference
+The geometry (ray casts, cone membership) and the readings are compiled with numba, one call
+for all worlds (``_sensor_kernel``); only bodies within a sensor's reach are tested, and in
+``observe`` a sensor whose field of view no body and no wall can reach is not computed (it
+reads nothing, as its geometry would give). The formulas are those of the numpy reference
 (``replication/references/gathering/sensors.py``) in the same floating-point order, so the
-readings are the same bytes (``tests/test_gathering_fast.py``). A hit beyond a ray's range is
-reported as ``inf`` (the reference's kind there is never read). ``tests/test_gathering_sensors.py``
+readings are the same bytes (``tests/test_gathering_fast.py``; ``observe_numpy`` computes every
+sensor's geometry and the readings in numpy). A hit beyond a ray's range is reported as ``inf``
+(the reference's kind there is never read). ``tests/test_gathering_sensors.py``
 checks the rays against ``pymunk.Space.segment_query_first`` and the cone membership against
 pymunk's ``point_query`` on a polygonal sector, on random scenes.
 

@@ -8,7 +8,8 @@ space per team, as in the former world, now ``replication/references/gathering/w
 reference); :class:`Worlds` steps every team of an evaluation in one compiled call of
 ``gathering.engine`` (Chipmunk's step in numba) and keeps the state arrays as views of the
 engine's bodies. The gripping heuristic's bookkeeping is numpy for all robots of all worlds,
-its grip search and the drive compiled, all in the reference's floating-point order:
+its grip search, wait count, the drive, the home test and the fault check compiled, all in the
+reference's floating-point order:
 ``tests/test_gathering_fast.py`` shows free motion bit for bit and contacts within a tolerance.
 
 Physics (top-down, no gravity, dt = 0.1 s):
