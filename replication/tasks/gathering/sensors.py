@@ -178,6 +178,7 @@ def _view_table() -> np.ndarray:
 
 
 VIEWS = _view_table()
+RAY_LOCAL = np.column_stack([np.cos(RAY_ANGLE), np.sin(RAY_ANGLE)])  # each ray's direction, robot frame
 #: m: a floor sensor farther from home reads 0 (ir_curve beyond 1500 mm: exp(-750) underflows to 0)
 FLOOR_ZERO_M = 1.5
 assert ir_curve(np.array([1000.0 * FLOOR_ZERO_M, 1e6])).tolist() == [0.0, 0.0]
@@ -287,6 +288,25 @@ def _sensor_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: n
                 ox, oy = px + ROBOT_RADIUS * cb, py + ROBOT_RADIUS * sb
                 for j in range(VIEW_RAYS[v, 0], VIEW_RAYS[v, 1]):  # the rays (the reference's ``cast``)
                     kd = RAY_DIR_AT[j]
+                    if not every and kd != ko:  # an edge ray of a fan: cast only if it may hit within range
+                        tox = px + (c * VIEWS[v, 0] - s * VIEWS[v, 1])
+                        toy = py + (s * VIEWS[v, 0] + c * VIEWS[v, 1])
+                        tdx = c * RAY_LOCAL[j, 0] - s * RAY_LOCAL[j, 1]
+                        tdy = s * RAY_LOCAL[j, 0] + c * RAY_LOCAL[j, 1]
+                        far = ray_range[j] + VIEW_PAD
+                        ex, ey = tox + far * tdx, toy + far * tdy  # the ray's end: outside the walls?
+                        hit = min(ex, ey, tox, toy) < VIEW_PAD or max(ex, ey, tox, toy) > size - VIEW_PAD
+                        for i in range(n_cand):
+                            m = cand[i]
+                            if m < n_r:
+                                vx, vy, e = rpos[w, m, 0] - tox, rpos[w, m, 1] - toy, ROBOT_RADIUS + VIEW_PAD
+                            else:
+                                vx, vy = bpos[w, m - n_r, 0] - tox, bpos[w, m - n_r, 1] - toy
+                                e = BOX_EXTENT * half[w, m - n_r] + VIEW_PAD
+                            along = vx * tdx + vy * tdy
+                            hit |= -e <= along <= far + e and abs(vx * tdy - vy * tdx) <= e
+                        if not hit:
+                            continue  # its distance stays infinite, as a hit beyond range reads
                     dx, dy = (cb, sb) if kd == ko else (math.cos(ang + OFFSETS[kd]), math.sin(ang + OFFSETS[kd]))
                     lim = ray_range[j] + CULL_PAD
                     tx = (size - ox) / dx if dx > 0 else (-ox / dx if dx < 0 else np.inf)
