@@ -12,6 +12,9 @@ os.environ.setdefault("REPLICATION_CHECKPOINT_SECONDS", "0")
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "experiments"
+#: every test that steps the compiled gathering world runs on one xdist worker: numba compiles
+#: it once per fresh clone (about 30 s, cached in ``__pycache__`` afterwards), not once per worker
+GATHERING_WORLD = pytest.mark.xdist_group("gathering_world")
 
 
 @pytest.fixture

@@ -13,19 +13,22 @@ import sys
 
 import gymnasium
 import pytest
+from conftest import GATHERING_WORLD
 from gymnasium.utils.env_checker import check_env
 
 import replication  # noqa: F401  (registers the envs)
 from replication.tasks import ENVS, TASKS, get_task
 
 NAMES = ("A1", "Servoing", "RobotBall", "Gathering")
+#: the names as test parameters, Gathering on the compiled world's worker (conftest.GATHERING_WORLD)
+PARAMS = [pytest.param(n, marks=GATHERING_WORLD) if n == "Gathering" else n for n in NAMES]
 
 
 def test_every_named_env_is_registered():
     assert set(ENVS) == {f"replication/{n}-v0" for n in NAMES}
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", PARAMS)
 def test_module_prefixed_id_works_in_a_fresh_interpreter(name):
     """Before the import nothing of ours is registered (no plugin loading); ``"replication:<id>"``
     imports the package, which registers every env."""
@@ -40,7 +43,7 @@ def test_module_prefixed_id_works_in_a_fresh_interpreter(name):
     assert res.stdout.split() == [f"replication/{name}-v0", ENVS[f"replication/{name}-v0"]]
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", PARAMS)
 def test_env_passes_gymnasium_env_checker(name):
     env = gymnasium.make(f"replication/{name}-v0")
     try:

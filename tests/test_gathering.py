@@ -8,6 +8,7 @@ import math
 import gymnasium
 import numpy as np
 import pytest
+from conftest import GATHERING_WORLD
 from gymnasium.utils.env_checker import check_env
 
 from replication.tasks.base import LinearController
@@ -216,3 +217,6 @@ def test_batch_read_and_write_reach_the_right_body_fields():
     for b, body in enumerate(world.boxes):
         assert tuple(body.velocity) == tuple(ws.bvel[0, b]) and body.angular_velocity == ws.bom[0, b]
         assert tuple(body.force) == (0.0, 0.0) and body.torque == 0.0
+
+# the compiled world: see conftest.GATHERING_WORLD
+pytestmark = [GATHERING_WORLD]

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import GATHERING_WORLD
 
 from replication.references.gathering import ReferenceWorlds
 from replication.references.gathering import sensors as ref_sensors
@@ -193,3 +194,6 @@ def test_constants_are_the_reference_s():
               gs: (ref_sensors, ("rays", "ir_reading", "us_reading", "floor_reading", "camera_reading"))}
     for mod_fast, (mod_ref, names) in shared.items():
         assert all(getattr(mod_ref, name) is getattr(mod_fast, name) for name in names)
+
+# the compiled world: see conftest.GATHERING_WORLD
+pytestmark = [GATHERING_WORLD]

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pymunk
 import pytest
+from conftest import GATHERING_WORLD
 
 from replication.references.gathering import ReferenceWorlds
 from replication.tasks.gathering import sensors as gs
@@ -160,3 +161,6 @@ def test_rays_within_range_match_pymunk_segment_queries(seed):
                 assert t[r, j] == pytest.approx(hit.alpha * reach, abs=1e-6)
                 hits += 1
     assert hits > 10
+
+# the compiled world: see conftest.GATHERING_WORLD
+pytestmark = [GATHERING_WORLD]

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import EXPERIMENTS
+from conftest import EXPERIMENTS, GATHERING_WORLD
 
 from replication.algorithms.base import Setup
 from replication.algorithms.neat.algorithm import Neat
@@ -134,3 +134,6 @@ def test_a_failing_worker_raises_in_the_parent(bad, message):
     with pytest.raises(RuntimeError, match=message):
         map_blocks(_square_or_fail, [(1,), (bad,)])
     assert multiprocessing.active_children() == []
+
+# the compiled world: see conftest.GATHERING_WORLD
+pytestmark = [GATHERING_WORLD]

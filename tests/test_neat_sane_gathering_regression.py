@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import GATHERING_WORLD
 from scipy import stats
 
 from replication.config import condition
@@ -138,4 +139,4 @@ if __name__ == "__main__":  # print REFERENCE (seeds 0..19 of the budget above)
     print("}")
 
 # its module-scoped fixtures run once: every test of the file on one xdist worker
-pytestmark = [pytest.mark.xdist_group("neat_sane_gathering_regression")]
+pytestmark = [GATHERING_WORLD]  # and the compiled world (conftest.GATHERING_WORLD)

@@ -10,6 +10,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import GATHERING_WORLD
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
 from replication.config import condition
@@ -43,6 +44,11 @@ TRIALS = {
     "robot_ball": ("ga_pso_robot_ball", "cmp_ga_h2"),
     "gathering": ("neat_sane_gathering", "neat_env1"),
 }
+
+
+def _on_its_worker(task: str):
+    """The gathering case on the compiled world's worker (conftest.GATHERING_WORLD)."""
+    return pytest.param(task, marks=GATHERING_WORLD) if task == "gathering" else task
 
 
 class _Linear(LinearController):
@@ -89,7 +95,7 @@ def test_every_task_is_covered_and_declares_the_counter():
         assert NONFINITE in get_task(name).counters
 
 
-@pytest.mark.parametrize("task", sorted(CASES))
+@pytest.mark.parametrize("task", [_on_its_worker(t) for t in sorted(CASES)])
 def test_bad_rows_score_the_worst_and_are_counted(task):
     spec = get_task(task)
     n_ep, params = CASES[task]
@@ -171,7 +177,7 @@ class Fixed(Algorithm):
         return _Linear(self.weights[[self.best[1]]])
 
 
-@pytest.mark.parametrize("task", sorted(TRIALS))
+@pytest.mark.parametrize("task", [_on_its_worker(t) for t in sorted(TRIALS)])
 def test_a_trial_with_bad_rows_finishes_and_logs_them(task, tmp_path):
     study, name = TRIALS[task]
     cond = condition(study, name, "smoke")

@@ -7,6 +7,7 @@ import hashlib
 from pathlib import Path
 
 import numpy as np
+from conftest import GATHERING_WORLD
 
 from replication.algorithms.base import Setup
 from replication.algorithms.sane import Sane
@@ -43,3 +44,6 @@ def test_three_generations_are_unchanged():
     digest = hashlib.sha256(algo.labels.tobytes() + algo.weights.tobytes() + algo.blueprints.tobytes()).hexdigest()
     assert steps == [960, 960, 960]
     assert digest == "9f496cd772e72f7ae3bd61e07b6efc26b23ec49a466f563c84f3c52853a3f3a9"
+
+# the compiled world: see conftest.GATHERING_WORLD
+pytestmark = [GATHERING_WORLD]
