@@ -42,3 +42,31 @@ def trial_digest(paths, key: str) -> str:
         summary.pop("files")
         data = json.dumps(summary, indent=1, sort_keys=True).encode()
     return hashlib.sha256(data).hexdigest()
+
+
+def grown_genomes(ini: Path, n_genomes: int, seed: int, *, overrides: dict | None = None,
+                  node_add: float, conn_add: float, conn_delete: float | None = None,
+                  max_mutations: int):
+    """``(genome_config, genomes)``: neat-python genomes of ``ini`` pushed through 0 to
+    ``max_mutations`` mutations each at raised structural rates (hidden nodes, disabled links),
+    drawn from Python's ``random`` seeded with ``seed``, as neat-python draws."""
+    import random
+
+    import neat
+
+    from replication.algorithms.neat.algorithm import load_config
+
+    gc = load_config(ini, overrides).genome_config
+    gc.innovation_tracker = neat.innovation.InnovationTracker()
+    gc.node_add_prob, gc.conn_add_prob = node_add, conn_add
+    if conn_delete is not None:
+        gc.conn_delete_prob = conn_delete
+    random.seed(seed)
+    genomes = []
+    for key in range(n_genomes):
+        g = neat.DefaultGenome(key)
+        g.configure_new(gc)
+        for _ in range(random.randint(0, max_mutations)):
+            g.mutate(gc)
+        genomes.append(g)
+    return gc, genomes

@@ -12,7 +12,7 @@ import pickle
 import neat
 import numpy as np
 import pytest
-from conftest import EXPERIMENTS
+from conftest import EXPERIMENTS, grown_genomes
 
 from replication.algorithms.neat import fast_species as neat_fast_species
 from replication.algorithms.neat.algorithm import NeatPopulation, load_config
@@ -160,21 +160,8 @@ def test_small_genomes_identical_with_changing_species(ini, overrides, generatio
 
 
 def _structured_genomes(ini, n_genomes, seed, overrides=None):
-    import random
-
-    config = load_config(ini, overrides)
-    gc = config.genome_config
-    gc.innovation_tracker = neat.innovation.InnovationTracker()
-    gc.node_add_prob, gc.conn_add_prob, gc.conn_delete_prob = 0.6, 0.9, 0.3
-    random.seed(seed)
-    genomes = []
-    for key in range(n_genomes):
-        g = neat.DefaultGenome(key)
-        g.configure_new(gc)
-        for _ in range(random.randint(0, 40)):
-            g.mutate(gc)
-        genomes.append(g)
-    return gc, genomes
+    return grown_genomes(ini, n_genomes, seed, overrides=overrides, node_add=0.6, conn_add=0.9,
+                         conn_delete=0.3, max_mutations=40)
 
 
 @pytest.mark.parametrize("ini,overrides", [

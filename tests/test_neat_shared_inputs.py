@@ -4,16 +4,14 @@ the bits of the flat-graph pass (``CompiledPopulation.forward_flat``), the refer
 from __future__ import annotations
 
 import dataclasses
-import random
 from pathlib import Path
 
-import neat
 import numpy as np
 import pytest
-from conftest import EXPERIMENTS
+from conftest import EXPERIMENTS, grown_genomes
 
 from replication.algorithms.base import Setup
-from replication.algorithms.neat.algorithm import Neat, load_config
+from replication.algorithms.neat.algorithm import Neat
 from replication.nets.neat_compile import ACTIVATIONS, compile_population
 from replication.studies.eant2_servoing.bench import FlatPass
 from replication.tasks.servoing import task as servoing
@@ -21,18 +19,7 @@ from replication.tasks.servoing import task as servoing
 
 def _grown(ini: Path, n_genomes: int, seed: int):
     """Genomes pushed through many structural mutations: hidden layers, disabled links."""
-    config = load_config(ini)
-    gc = config.genome_config
-    gc.innovation_tracker = neat.innovation.InnovationTracker()
-    gc.node_add_prob, gc.conn_add_prob = 0.5, 0.8
-    random.seed(seed)
-    genomes = []
-    for key in range(n_genomes):
-        g = neat.DefaultGenome(key)
-        g.configure_new(gc)
-        for _ in range(random.randint(0, 25)):
-            g.mutate(gc)
-        genomes.append(g)
+    gc, genomes = grown_genomes(ini, n_genomes, seed, node_add=0.5, conn_add=0.8, max_mutations=25)
     return compile_population(genomes, gc)
 
 
