@@ -102,6 +102,8 @@ class Condition:
 
     The method's class and the task's spec are resolved from the registries once, when the
     condition is loaded (``method_class``, ``task_spec``), and travel with it to the runner.
+    ``budget`` names the condition's budget in ``config.yaml``; the budget's values are the
+    fields after it (``runs`` ... ``test_episodes``).
     """
 
     study: str
@@ -113,6 +115,7 @@ class Condition:
     task: str
     task_params: Mapping[str, Any]
     inputs: Mapping[str, Any] | None
+    budget: str
     runs: int
     max_generations: int
     max_evaluations: int | None
@@ -133,7 +136,8 @@ class Condition:
     def fingerprint(self) -> str:
         """Digest of all that determines a trial but the seed: budget, method, task, their files
         (an INI's text) and the code of the modules the trial runs."""
-        skip = ("runs", "seeds_per_job", "base_dir", "method_class", "task_spec", "fingerprint")
+        skip = ("budget", "runs", "seeds_per_job", "base_dir", "method_class", "task_spec",
+                "fingerprint")  # a budget's name is not what it sets
         fields = {k: _thaw(v) for k, v in self.__dict__.items() if k not in skip}
         blob = (json.dumps(fields, sort_keys=True, default=str)
                 + self.method_class.fingerprint_data(self.method_params, self.base_dir)
@@ -274,12 +278,19 @@ def read_study(study: str, experiments: Path | None = None) -> dict:
     return copy.deepcopy(_read(str(path), _read_text(path)))
 
 
-def load_study(study: str, experiments: Path | None = None) -> dict:
-    """Load and validate ``experiments/<study>/config.yaml``; errors name the file and key."""
+def load_study(study: str, experiments: Path | None = None, only: str | None = None) -> dict:
+    """Load and validate ``experiments/<study>/config.yaml``; errors name the file and key.
+
+    ``only``: run the method's and task's own checks of that one condition (the schema check
+    is always the whole file's). A trial job loads its own condition so, importing only its
+    method and task (pycma, MuJoCo, ... cost seconds to import); the workflow, which loads
+    every condition to build its jobs, checks them all before any job starts."""
     experiments = _experiments(experiments)
     path = _path(study, experiments)
-    return copy.deepcopy(_load_validated(str(path), _read_text(path),
-                                         _study_files_digest(path.parent)))
+    text, digest = _read_text(path), _study_files_digest(path.parent)
+    if only is None:
+        return copy.deepcopy(_load_validated(str(path), text, digest))
+    return copy.deepcopy(_load_validated_one(str(path), text, digest, only))
 
 
 def _study_files_digest(folder: Path) -> str:
@@ -319,13 +330,21 @@ def _load_validated(path_str: str, text: str, files_digest: str) -> dict:
     return raw
 
 
+@lru_cache(maxsize=256)
+def _load_validated_one(path_str: str, text: str, files_digest: str, name: str) -> dict:
+    raw = _read(path_str, text)
+    if name in raw["conditions"]:  # an unknown name: :func:`condition` names the known ones
+        _check_condition(Path(path_str), name, raw["conditions"][name])
+    return raw
+
+
 def condition(study: str, name: str, scale: str, experiments: Path | None = None,
               raw: dict | None = None) -> Condition:
     """The frozen :class:`Condition` ``name`` of ``study`` at ``scale`` (``raw``: a loaded config)."""
     experiments = _experiments(experiments)
     if scale not in SCALES:
         raise StudyConfigError(f"unknown scale {scale!r}; choose one of {', '.join(SCALES)}")
-    raw = load_study(study, experiments) if raw is None else raw
+    raw = load_study(study, experiments, only=name) if raw is None else raw
     if name not in raw["conditions"]:
         raise StudyConfigError(
             f"unknown condition {name!r} of {study}; known: {', '.join(raw['conditions'])}")
@@ -335,7 +354,7 @@ def condition(study: str, name: str, scale: str, experiments: Path | None = None
         study=study, name=name, scale=scale, base_dir=experiments / study,
         method=cond["method"], method_params=_freeze(cond.get("method_params", {})),
         task=cond["task"], task_params=_freeze(cond.get("task_params", {})),
-        inputs=_freeze(cond.get("inputs")), runs=budget["runs"],
+        inputs=_freeze(cond.get("inputs")), budget=cond["budget"], runs=budget["runs"],
         max_generations=budget["max_generations"], max_evaluations=budget.get("max_evaluations"),
         episodes=budget.get("episodes", 1), max_steps=budget.get("max_steps"),
         seeds_per_job=budget.get("seeds_per_job", 1), test_episodes=budget.get("test_episodes", 0),

@@ -126,34 +126,35 @@ def work(study: str, scale: str, experiments: Path | None = None) -> list[Work]:
 
 # -- measured rates ------------------------------------------------------------------------
 def trial_rate(study: str, name: str, generations: int, scale: str = "quick") -> dict[str, float]:
-    """Generations, evaluations and steps per core-second of a real trial of ``name`` at
-    ``scale`` cut to ``generations`` generations (seed 0). Core-seconds are the CPU time of
-    this process over the trial (``time.process_time``: on a shared machine wall time would
-    count the other jobs too); a trial runs in one process (``REPLICATION_WORKERS`` unset)."""
+    """Generations, evaluations and steps per core-second of a real job of ``name`` at ``scale``
+    cut to ``generations`` generations: its first chunk's seeds in lockstep where the condition
+    runs so (``replication.lockstep``), else seed 0 alone. Core-seconds are the CPU time of this
+    process over the job (``time.process_time``: on a shared machine wall time would count the
+    other jobs too); the job runs in one process (``REPLICATION_WORKERS`` unset)."""
     import tempfile
 
     import pandas as pd
 
     from replication.config import condition
-    from replication.trial import run_trial
+    from replication.lockstep import lockstep_capable, run_trials
+    from replication.workers import ENV_VAR
 
     cond = replace(condition(study, name, scale), max_generations=generations, test_episodes=0,
                    max_evaluations=None)
-    from replication.workers import ENV_VAR
-
-    workers = os.environ.pop(ENV_VAR, None)  # one process: its CPU time is the trial's
+    seeds = cond.chunks[0] if lockstep_capable(cond) else [0]
+    workers = os.environ.pop(ENV_VAR, None)  # one process: its CPU time is the job's
     try:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.process_time()
-            run_trial(cond, 0, Path(tmp), log=lambda m: None)
+            run_trials(cond, seeds, Path(tmp), log=lambda m: None)
             seconds = time.process_time() - t0
-            log = pd.read_csv(Path(tmp) / "seed_0.csv")
+            logs = [pd.read_csv(Path(tmp) / f"seed_{s}.csv") for s in seeds]
     finally:
         if workers is not None:
             os.environ[ENV_VAR] = workers
-    return {"generations_per_s": len(log) / seconds,
-            "evaluations_per_s": float(log.evaluations.iloc[-1]) / seconds,
-            "steps_per_s": float(log.steps.iloc[-1]) / seconds}
+    return {"generations_per_s": sum(len(log) for log in logs) / seconds,
+            "evaluations_per_s": sum(float(log.evaluations.iloc[-1]) for log in logs) / seconds,
+            "steps_per_s": sum(float(log.steps.iloc[-1]) for log in logs) / seconds}
 
 
 def rates_path(study: str, experiments: Path | None = None) -> Path:

@@ -135,4 +135,7 @@ def test_calibration_source_mean_comes_from_original_csv():
         assert c["method"] == base["method"] and c["method_params"] == base["method_params"]
         assert c["task"] == base["task"] and set(c["task_params"]) == set(base["task_params"])
     assert raw["budgets"]["quick"][a1.CALIBRATION_BUDGET]["runs"] >= 30
+    quick = [raw["budgets"]["quick"][raw["conditions"][n]["budget"]] for n in sweep]
+    assert min(b["runs"] for b in quick) >= 10  # alpha 1.0's capped budget: 10 runs
+    assert len({b["max_generations"] for b in quick}) == 1  # one cap for the whole sweep
     assert EXPERIMENTS.is_dir()

@@ -81,7 +81,7 @@ conditions:
     method: neat
     method_params: {ini: neat-cartpole.ini}
     task: cartpole
-    budget: cartpole_calibration
+    budget: cartpole_calibration_capped
     task_params: {alpha: 1.0}
 budgets:
   smoke:
@@ -89,13 +89,17 @@ budgets:
     cartpole_discount: {runs: 4, max_generations: 30, seeds_per_job: 4}
     a1: {runs: 2, max_generations: 2, max_steps: 50, seeds_per_job: 2}
     cartpole_calibration: {runs: 2, max_generations: 30, seeds_per_job: 2}
+    cartpole_calibration_capped: {runs: 2, max_generations: 30, seeds_per_job: 2}
   quick:
     cartpole: {runs: 150, max_generations: 1000, seeds_per_job: 50}
     cartpole_discount: {runs: 150, max_generations: 1000, seeds_per_job: 25}
     a1: {runs: 5, max_generations: 31, max_steps: 100, seeds_per_job: 1}
     cartpole_calibration: {runs: 30, max_generations: 500, seeds_per_job: 10}
+    # alpha 1.0: all 30 runs of the quick run of 2026-12-17 hit the cap (12 core-minutes); 10 say as much
+    cartpole_calibration_capped: {runs: 10, max_generations: 500, seeds_per_job: 5}
   paper:
     cartpole: {runs: 150, max_generations: 2000, seeds_per_job: 25}
     cartpole_discount: {runs: 150, max_generations: 2000, seeds_per_job: 25}
     a1: {runs: 10, max_generations: 300, max_steps: 1000, seeds_per_job: 1}
     cartpole_calibration: {runs: 150, max_generations: 2000, seeds_per_job: 25}
+    cartpole_calibration_capped: {runs: 150, max_generations: 2000, seeds_per_job: 25}

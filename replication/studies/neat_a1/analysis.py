@@ -18,7 +18,8 @@ from replication.config import EXPERIMENTS, read_study
 STUDY = "neat_a1"
 A1_CONDITIONS = ("a1_conservative", "a1_radical")
 INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "pole angular velocity"}
-#: the budget of the alpha sweep's conditions: a calibration of the unknown alpha, not a replication
+#: the budgets of the alpha sweep's conditions (this name, or it and a suffix): a calibration of the
+#: unknown alpha, not a replication
 CALIBRATION_BUDGET = "cartpole_calibration"
 DESCRIBE = ["count", "mean", "std", "min", "25%", "50%", "75%", "max"]
 
@@ -230,9 +231,11 @@ def a1_claims(trials: dict[str, pd.DataFrame], logs: pd.DataFrame, scale: str) -
 
 
 def calibration_conditions() -> dict[str, float]:
-    """The alpha sweep: condition name -> alpha, in config order (conditions of CALIBRATION_BUDGET)."""
+    """The alpha sweep: condition name -> alpha, in config order (conditions of the
+    CALIBRATION_BUDGET budgets)."""
     raw = read_study(STUDY)["conditions"]
-    return {n: float(c["task_params"]["alpha"]) for n, c in raw.items() if c["budget"] == CALIBRATION_BUDGET}
+    return {n: float(c["task_params"]["alpha"]) for n, c in raw.items()
+            if c["budget"].startswith(CALIBRATION_BUDGET)}
 
 
 def source_discount_mean() -> float:
@@ -249,11 +252,11 @@ def source_discount_mean() -> float:
 def calibration_table(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str) -> pd.DataFrame:
     """Generations to solve per alpha of the sweep, censored runs counted at the cap."""
     raw = read_study(STUDY)
-    cap = raw["budgets"][scale][CALIBRATION_BUDGET]["max_generations"]
     rng = np.random.default_rng(20230311)  # its own stream: the claims' CIs stay as they are
     source = source_discount_mean()
     rows = []
     for name, alpha in calibration_conditions().items():
+        cap = raw["budgets"][scale][raw["conditions"][name]["budget"]]["max_generations"]
         t = results[name][0]
         s = st.censored_summary(t.generations, ~t.solved.astype(bool), cap)
         gens = np.where(t.solved.astype(bool), t.generations, cap).astype(float)

@@ -174,13 +174,14 @@ def _time_job(n_seeds: int) -> dict:
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real trials: a whole
-    quick-scale ``cartpole_plain`` trial (it stops when solved) and the first generation of a
-    paper-scale ``a1_radical`` trial (1000-step episodes; under a minute)."""
+    """The rates of the study's work units (``costs.UNITS``), from real jobs: a whole
+    paper-scale ``cartpole_plain`` job (its 25 seeds in lockstep, each stopping when solved)
+    and the first generation of a paper-scale ``a1_radical`` trial (1000-step episodes; under
+    a minute)."""
     from replication.costs import trial_rate
 
     return {"cartpole_generations_per_s":
-            trial_rate("neat_a1", "cartpole_plain", 1000)["generations_per_s"],
+            trial_rate("neat_a1", "cartpole_plain", 2000, scale="paper")["generations_per_s"],
             "a1_steps_per_s": trial_rate("neat_a1", "a1_radical", 1 if quick else 2,
                                           scale="paper")["steps_per_s"]}
 

@@ -10,8 +10,8 @@ UNITS = {
     "cartpole_generations": Unit(
         "cartpole_generations", "generations", "cartpole_generations_per_s",
         "CartPole NEAT and CMA-ES generations, runs x max_generations: an upper bound (a run "
-        "stops when solved, which most do long before the cap); the rate is that of whole "
-        "quick-scale `cartpole_plain` trials."),
+        "stops when solved, which most do long before the cap); the rate is that of a whole "
+        "paper-scale `cartpole_plain` job (25 seeds in lockstep, as the study runs them)."),
     "a1_steps": Unit(
         "a1_steps", "steps", "a1_steps_per_s",
         "A1 robot-steps, runs x generations x population x max_steps: an upper bound (episodes "

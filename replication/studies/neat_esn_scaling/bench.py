@@ -14,14 +14,23 @@ from replication.studies.neat_esn_scaling.analysis import IC_LABEL, STUDY
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real quick-scale trials:
-    the first generations of ``random_500_full`` (the costliest scheme) and of
-    ``bipedal_plain_24``."""
+    """The rates of the study's work units (``costs.UNITS``), each the lowest over the
+    conditions counted in it (their costliest), from real trials: the first generations of
+    every quick-scale CartPole cell, and the first generation of every paper-scale bipedal
+    one (its 1600-step cap)."""
+    from replication.config import conditions
     from replication.costs import trial_rate
+    from replication.studies.neat_esn_scaling.costs import unit_of
 
-    return {"cartpole_generations_per_s":
-            trial_rate(STUDY, "random_500_full", 2 if quick else 4)["generations_per_s"],
-            "bipedal_steps_per_s": trial_rate(STUDY, "bipedal_plain_24", 1)["steps_per_s"]}
+    out: dict[str, float] = {}
+    for cond in conditions(STUDY, "quick"):
+        unit = unit_of(cond)
+        if unit == "bipedal_steps":
+            rate = trial_rate(STUDY, cond.name, 1, scale="paper")["steps_per_s"]
+        else:
+            rate = trial_rate(STUDY, cond.name, 2 if quick else 3)["generations_per_s"]
+        out[f"{unit}_per_s"] = min(rate, out.get(f"{unit}_per_s", rate))
+    return out
 
 
 def run(quick: bool = False) -> dict:

@@ -142,11 +142,12 @@ def world_vs_reference(n_teams: int, max_steps: int, **task_params) -> dict[str,
 
 def rates(quick: bool = False) -> dict[str, float]:
     """The rate of the study's work unit (``costs.UNITS``): world-steps per core-second of the
-    first generations of a quick-scale ``neat_env1`` trial."""
+    first generation of a paper-scale ``neat_env1`` trial (100 teams x 5 episodes of up to
+    10 000 steps: 5e6 world-steps, about two minutes), so a generation's fixed costs weigh as
+    they do at the paper scale."""
     from replication.costs import trial_rate
 
-    return {"world_steps_per_s":
-            trial_rate("neat_sane_gathering", "neat_env1", 2 if quick else 4)["steps_per_s"]}
+    return {"world_steps_per_s": trial_rate("neat_sane_gathering", "neat_env1", 1, scale="paper")["steps_per_s"]}
 
 
 def run(quick: bool = False) -> dict[str, float]:

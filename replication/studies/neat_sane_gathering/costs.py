@@ -11,7 +11,8 @@ UNITS = {
         "world_steps", "steps", "world_steps_per_s",
         "world-steps (one team, one step), runs x generations x teams x episodes x max_steps "
         "in the configured world (8 m, 4 robots): an upper bound (an episode ends once every "
-        "resource is home); the rate is that of a quick-scale `neat_env1` trial."),
+        "resource is home); the rate is that of the first generation of a paper-scale `neat_env1` trial (its 5 "
+        "episodes of up to 10 000 steps)."),
 }
 
 
