@@ -102,8 +102,6 @@ class Condition:
 
     The method's class and the task's spec are resolved from the registries once, when the
     condition is loaded (``method_class``, ``task_spec``), and travel with it to the runner.
-    ``budget`` names the condition's budget in ``config.yaml``; the budget's values are the
-    fields after it (``runs`` ... ``test_episodes``).
     """
 
     study: str
@@ -115,7 +113,6 @@ class Condition:
     task: str
     task_params: Mapping[str, Any]
     inputs: Mapping[str, Any] | None
-    budget: str
     runs: int
     max_generations: int
     max_evaluations: int | None
@@ -136,8 +133,7 @@ class Condition:
     def fingerprint(self) -> str:
         """Digest of all that determines a trial but the seed: budget, method, task, their files
         (an INI's text) and the code of the modules the trial runs."""
-        skip = ("budget", "runs", "seeds_per_job", "base_dir", "method_class", "task_spec",
-                "fingerprint")  # a budget's name is not what it sets
+        skip = ("runs", "seeds_per_job", "base_dir", "method_class", "task_spec", "fingerprint")
         fields = {k: _thaw(v) for k, v in self.__dict__.items() if k not in skip}
         blob = (json.dumps(fields, sort_keys=True, default=str)
                 + self.method_class.fingerprint_data(self.method_params, self.base_dir)
@@ -354,7 +350,7 @@ def condition(study: str, name: str, scale: str, experiments: Path | None = None
         study=study, name=name, scale=scale, base_dir=experiments / study,
         method=cond["method"], method_params=_freeze(cond.get("method_params", {})),
         task=cond["task"], task_params=_freeze(cond.get("task_params", {})),
-        inputs=_freeze(cond.get("inputs")), budget=cond["budget"], runs=budget["runs"],
+        inputs=_freeze(cond.get("inputs")), runs=budget["runs"],
         max_generations=budget["max_generations"], max_evaluations=budget.get("max_evaluations"),
         episodes=budget.get("episodes", 1), max_steps=budget.get("max_steps"),
         seeds_per_job=budget.get("seeds_per_job", 1), test_episodes=budget.get("test_episodes", 0),

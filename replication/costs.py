@@ -130,7 +130,9 @@ def trial_rate(study: str, name: str, generations: int, scale: str = "quick") ->
     cut to ``generations`` generations: its first chunk's seeds in lockstep where the condition
     runs so (``replication.lockstep``), else seed 0 alone. Core-seconds are the CPU time of this
     process over the job (``time.process_time``: on a shared machine wall time would count the
-    other jobs too); the job runs in one process (``REPLICATION_WORKERS`` unset)."""
+    other jobs too); the job runs in one process (``REPLICATION_WORKERS`` unset), after an
+    untimed generation of seed 0 (episodes cut to 10 steps) has loaded what a process loads
+    once (numba's compiled kernels, imports)."""
     import tempfile
 
     import pandas as pd
@@ -142,8 +144,11 @@ def trial_rate(study: str, name: str, generations: int, scale: str = "quick") ->
     cond = replace(condition(study, name, scale), max_generations=generations, test_episodes=0,
                    max_evaluations=None)
     seeds = cond.chunks[0] if lockstep_capable(cond) else [0]
+    warm = replace(cond, max_generations=1, max_steps=None if cond.max_steps is None else min(cond.max_steps, 10))
     workers = os.environ.pop(ENV_VAR, None)  # one process: its CPU time is the job's
     try:
+        with tempfile.TemporaryDirectory() as tmp:
+            run_trials(warm, [0], Path(tmp), log=lambda m: None)
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.process_time()
             run_trials(cond, seeds, Path(tmp), log=lambda m: None)

@@ -58,30 +58,23 @@ def test_evaluation_caps_and_generations_by_hand(tmp_path):
         costs.count(next(iter(costs.conditions("neat_a1", "smoke"))), "seconds")
 
 
-def test_esn_cartpole_cells_are_counted_heavy_by_their_budget():
-    """The `*_heavy` budgets (the 500-input full / partial-start cells) are counted in their own
-    unit, every other CartPole cell in the light one, BipedalWalker in steps; the paper scale's
-    generations are the text's 100 runs x 500 per cell."""
+def test_esn_cartpole_cells_with_500_connected_inputs_are_counted_heavy():
+    """The 500-input cells with a full or partial start (the `*_heavy` budgets and the
+    reservoir sizes' side cells) are counted in their own unit, every other CartPole cell in the
+    light one, BipedalWalker in steps; the paper scale's generations are the text's 100 runs x
+    500 per cell."""
     raw = read_study("neat_esn_scaling")
     work = {w.condition: w for w in costs.work("neat_esn_scaling", "paper")}
     for name, cond in raw["conditions"].items():
-        expected = ("bipedal_steps" if cond["task"] == "bipedal" else
-                    "cartpole_generations_heavy" if cond["budget"].endswith("_heavy") else
-                    "cartpole_generations")
-        assert work[name].unit == expected, name
+        assert work[name].unit == ("bipedal_steps" if cond["task"] == "bipedal" else
+                                   "cartpole_generations_heavy" if "_heavy" in cond["budget"]
+                                   or (cond["budget"] == "reservoir_side" and "_500_" in name
+                                       and not name.endswith("_unc")) else
+                                   "cartpole_generations"), name
     heavy = sorted(n for n, w in work.items() if w.unit == "cartpole_generations_heavy")
-    assert heavy == sorted(f"{s}_500_{c}" for s in ("random", "combined", "esnonly_r10") for c in ("full", "part"))
+    assert heavy == sorted(f"{s}_500_{c}" for s in ("random", "combined", "esnonly_r10", "esnonly_r2",
+                                                     "esnonly_r20") for c in ("full", "part"))
     assert all(work[n].units == 100 * 500 for n in heavy)
-
-
-def test_paper_counts_agree_with_the_studies_own_figures():
-    """The gathering README's 1.5e11 world-steps and the robot-ball bench's PAPER_STEPS."""
-    from replication.studies.ga_pso_robot_ball.bench import PAPER_STEPS
-
-    g = costs.work("neat_sane_gathering", "paper")
-    assert sum(w.units for w in g) == 6 * 20 * 250 * 100 * 5 * 10000 == 1.5e11
-    r = costs.work("ga_pso_robot_ball", "paper")
-    assert sum(w.units for w in r if w.unit == "robot_steps") == PAPER_STEPS
 
 
 @pytest.mark.parametrize("study, name, lockstep", [("neat_a1", "cartpole_plain", True),

@@ -1,4 +1,4 @@
-# Paper scale on a Slurm cluster (README.cluster.md):
+# Paper scale on a Slurm cluster (README.md, "Running the paper scale on a cluster"):
 #   pip install -e ".[cluster]" -c constraints.txt
 #   snakemake --config scale=paper --workflow-profile profiles/slurm
 # Every trials job runs one chunk of seeds (seeds_per_job in experiments/<study>/config.yaml);
@@ -52,14 +52,15 @@ set-resources:
   eant2_servoing_trials:
     runtime: 360
     mem_mb: 2000
-  # README: at most 5.3e10 robot steps for 1100 runs, ~28 core-hours: ~1.5 core-minutes per run
-  # (seeds_per_job 1: short jobs; see README.cluster.md)
+  # at most 5.3e10 robot steps for 1100 runs (cost table: ~455 core-hours at 3.2e4 robot-steps
+  # per core-second): a job of 10 seeds, one after another, at most 4.8e8 steps, ~4 h (rows end
+  # at their first collision, so most jobs take less); 5 h a job, resumed over the retries
   ga_pso_robot_ball_trials:
-    runtime: 30
+    runtime: 300
     mem_mb: 2000
   # one trial: 250 generations x 100 teams x 5 episodes x 10 000 steps = 1.25e9 world-steps, at
-  # 130-180 us each ~50 core-hours. Two cores (REPLICATION_WORKERS = cpus_per_task) and 12 h a
-  # job: the trial resumes over the retries; give it more cores where nodes have them
+  # the cost table's 29 us each ~10 core-hours. Two cores (REPLICATION_WORKERS = cpus_per_task)
+  # and 12 h a job; give it more cores where nodes have them
   neat_sane_gathering_trials:
     runtime: 720
     cpus_per_task: 2

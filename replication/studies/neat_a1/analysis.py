@@ -322,9 +322,11 @@ def calibration(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: st
     figures.save(fig, out / "figures" / "alpha_calibration")
     cells = "; ".join(f"alpha {r.alpha:g}: mean {r.generations_mean:.3g} [{r.ci_95_low:.3g}, {r.ci_95_high:.3g}], "
                       f"median {r.median:g}, {r.censored}/{r.runs} censored" for r in table.itertuples())
+    n_runs = (f"{int(table.runs.iloc[0])} runs each" if table.runs.nunique() == 1 else
+              "runs " + ", ".join(f"{int(n)}" for n in table.runs))
     text = (f"**Calibration of the unknown alpha (not a replication):** the source does not give the weight "
             f"alpha of its cart-position discount, and reports a mean of {source:g} generations. A sweep "
-            f"of alpha ({', '.join(order)}; {int(table.runs.min())} runs each, cap {cap}, censored runs "
+            f"of alpha ({', '.join(order)}; {n_runs}, cap {cap}, censored runs "
             f"counted at the cap) gives: {cells}. Which alpha would match the source's mean: "
             f"{calibration_range(table)}. The verdicts stay on the alpha set beforehand (0.1, with 0.01 as "
             "sensitivity). Table: `tables/alpha_calibration`; figure: `figures/alpha_calibration`.")

@@ -6,17 +6,18 @@ from replication.config import Condition
 from replication.costs import Unit
 
 STUDY = "neat_esn_scaling"
-HEAVY = "_heavy"  # config.yaml's budgets of the 500-input full / partial-start cells (README "Cost")
+HEAVY_INPUTS = 500  # a genome this wide with a full or partial start: seconds per generation
 UNITS = {
     "cartpole_generations": Unit(
         "cartpole_generations", "generations", "cartpole_generations_per_s",
-        "CartPole generations of every cell but the heavy ones, runs x max_generations: an "
+        "CartPole generations of every cell but the heavy ones (below), runs x max_generations: an "
         "upper bound (a run stops when solved); the rate is the lowest of the first generations "
         "of each such quick-scale trial (its costliest cell), so the others' cost is overstated."),
     "cartpole_generations_heavy": Unit(
         "cartpole_generations_heavy", "generations", "cartpole_generations_heavy_per_s",
-        "CartPole generations of the `*_heavy` budgets (500 inputs, full or partial start, "
-        "whose neat-python reproduction costs seconds per generation), runs x max_generations: "
+        "CartPole generations of the cells with 500 inputs and a full or partial start (the "
+        "`*_heavy` budgets and the 500-input `reservoir_side` cells: 500 connections per genome "
+        "from the start, a second or so per generation), runs x max_generations: "
         "an upper bound; the rate is the lowest of the first generations of each such "
         "quick-scale trial."),
     "bipedal_steps": Unit(
@@ -28,8 +29,14 @@ UNITS = {
 }
 
 
+def heavy(cond: Condition) -> bool:
+    """A CartPole cell whose genomes start with ``HEAVY_INPUTS`` inputs, connected."""
+    genome = cond.method_params.get("overrides", {}).get("DefaultGenome", {})
+    return genome.get("num_inputs") == HEAVY_INPUTS and genome.get("initial_connection") != "unconnected"
+
+
 def unit_of(cond: Condition) -> str:
-    """The unit a condition's work is counted in: by its task, and for CartPole by its budget."""
+    """The unit a condition's work is counted in: by its task, and for CartPole by its width."""
     if cond.task == "bipedal":
         return "bipedal_steps"
-    return "cartpole_generations_heavy" if cond.budget.endswith(HEAVY) else "cartpole_generations"
+    return "cartpole_generations_heavy" if heavy(cond) else "cartpole_generations"
