@@ -20,7 +20,7 @@ def rates(quick: bool = False) -> dict[str, float]:
     one (its 1600-step cap)."""
     from replication.config import conditions
     from replication.costs import trial_rate
-    from replication.studies.neat_esn_scaling.costs import unit_of
+    from replication.studies.neat_esn_scaling.costs import UNITS, unit_of
 
     out: dict[str, float] = {}
     for cond in conditions(STUDY, "quick"):
@@ -29,7 +29,8 @@ def rates(quick: bool = False) -> dict[str, float]:
             rate = trial_rate(STUDY, cond.name, 1, scale="paper")["steps_per_s"]
         else:
             rate = trial_rate(STUDY, cond.name, 2 if quick else 3)["generations_per_s"]
-        out[f"{unit}_per_s"] = min(rate, out.get(f"{unit}_per_s", rate))
+        key = UNITS[unit].bench_key
+        out[key] = min(rate, out.get(key, rate))
     return out
 
 
