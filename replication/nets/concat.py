@@ -11,6 +11,10 @@ leaves each genome's slots and links, and the order of the sums ``bincount`` for
 as they were alone. Dropping rows (``StackedPopulation.take``, the CartPole simulator's
 compaction) derives the kept rows' flat plan from the stack's (``FlatPlan.take``), each row's
 terms in the same order.
+
+:class:`~replication.nets.ctrnn.CTRNN` (GA and PSO on the robot-ball task): one matmul per
+individual, so the stacked arrays give each the bits it has alone; ``CTRNN.take`` keeps the
+kept individuals' states (the robot-ball rollout's compaction).
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
+from replication.nets.ctrnn import CTRNN
 from replication.nets.neat_compile import CompiledPopulation
 from replication.nets.neat_forward import FlatPlan
 from replication.protocols import BatchController
@@ -119,7 +124,8 @@ class StackedRows:
 
 #: controller type -> how to stack several of it (exactly row-separable types only)
 CONCAT: dict[type, Callable[[Sequence], BatchController]] = {
-    CompiledPopulation: lambda pops: StackedPopulation(concat_compiled(pops))}
+    CompiledPopulation: lambda pops: StackedPopulation(concat_compiled(pops)),
+    CTRNN: CTRNN.stacked}
 
 
 def concat_controllers(controllers: Sequence[BatchController]) -> BatchController | None:

@@ -16,6 +16,7 @@ sigma(x) = tanh(c x).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -140,6 +141,31 @@ class CTRNN:
         self.rate = (DT / np.clip(p["tau"], *TAU_RANGE))[:, None, None]  # dt / tau, (P,1,1)
         self.c = p["c"][:, None, None]
         self.reset(1)
+
+    @classmethod
+    def stacked(cls, nets: Sequence[CTRNN]) -> CTRNN:
+        """The populations ``nets`` (one layout) as one, individuals in order (lockstep trials):
+        each individual keeps its own matmul, so its outputs are the bits it gives alone."""
+        if len({net.layout for net in nets}) != 1:
+            raise ValueError("CTRNN populations to stack need the same layout")
+        return cls._of(nets[0].layout, np.concatenate([net.matrix for net in nets]),
+                       np.concatenate([net.rate for net in nets]), np.concatenate([net.c for net in nets]))
+
+    @classmethod
+    def _of(cls, lay: Layout, matrix: np.ndarray, rate: np.ndarray, c: np.ndarray) -> CTRNN:
+        """A population from its built arrays (``stacked``, ``take``), state zeroed."""
+        net = cls.__new__(cls)
+        net.layout, net.matrix, net.rate, net.c = lay, matrix, rate, c
+        net.n_individuals = matrix.shape[0]
+        net.reset(1)
+        return net
+
+    def take(self, rows: np.ndarray) -> CTRNN:
+        """The individuals ``rows`` only, their states (all episodes) taken along
+        (``RowSelectable``: a task drops individuals whose episodes have ended)."""
+        net = self._of(self.layout, self.matrix[rows], self.rate[rows], self.c[rows])
+        net.state, net.x = self.state[rows], self.x[rows]
+        return net
 
     @property
     def h(self) -> np.ndarray:

@@ -7,6 +7,8 @@ reference steps one pymunk world in Python. Each rate is the best of a few repea
 may be shared). The paper-scale estimate multiplies the step
 budget of the study's paper scale (upper bound: every row runs its 2000-step limit once) by
 the batched rate at batch 100 (a generation is 20 individuals x 4 rows = 80 worlds).
+``lockstep_speedup``: one paper-scale generation of a job's 10 populations, the plain loop one
+population at a time against ``evaluate_many`` (the same bits, checked), CPU time in one run.
 """
 
 from __future__ import annotations
@@ -58,10 +60,42 @@ def reference_rate(steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
+def lockstep_generation(quick: bool = False) -> dict[str, float]:
+    """One paper-scale generation of a job's 10 populations (H = 9, 20 individuals x 4 rows of
+    10 snapshots, 2000-step cap, seeded random CTRNNs), CPU seconds: the plain loop
+    (``references/robot_ball_rollout.py``) one population after another against
+    ``evaluate_many`` (one loop, finished individuals dropped), measured in this run; the
+    bits are compared too (``ValueError`` if they differ). ``quick``: 3 populations, 400 steps."""
+    from replication.nets.concat import concat_controllers
+    from replication.references import robot_ball_rollout as plain
+    from replication.tasks.robot_ball import task as rb
+
+    n_pops, max_steps = (3, 400) if quick else (10, 2000)
+    w = ph.World()
+    lay = ctrnn.layout("ctrnn", 9, 2, 2)
+    rng = np.random.default_rng(0)
+    pops = [ctrnn.controller(ctrnn.random_genomes(lay, 20, rng), lay) for _ in range(n_pops)]
+    t0 = time.process_time()
+    alone = []
+    for i, pop in enumerate(pops):
+        stream = np.random.default_rng(10 + i)
+        alone.append(plain.rollout(pop, rb.draw_matrix(stream, 4, 10, w), stream, w, max_steps))
+    t1 = time.process_time()
+    many = rb.evaluate_many(concat_controllers(pops), [20] * n_pops,
+                            [np.random.default_rng(10 + i) for i in range(n_pops)],
+                            n_episodes=4, snapshots=10, max_steps=max_steps)
+    t2 = time.process_time()
+    if any(a.returns.tobytes() != b.returns.tobytes() or a.steps != b.steps for a, b in zip(alone, many)):
+        raise ValueError("ga_pso_robot_ball bench: evaluate_many differs from the plain loop")
+    return {"plain_loop_generation_cpu_s": t1 - t0, "lockstep_generation_cpu_s": t2 - t1,
+            "lockstep_speedup": (t1 - t0) / (t2 - t1)}
+
+
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real trials: the first
-    generation of a paper-scale ``ga_pc07_pm001_n9`` trial (its batch of 20 x 4 rows and
-    2000-step cap; a few seconds), the first 50 of a quick-scale ``xor_ga`` trial."""
+    """The rates of the study's work units (``costs.UNITS``), from real jobs: the first
+    generation of a paper-scale ``ga_pc07_pm001_n9`` job (its 10 seeds in lockstep, each a
+    batch of 20 x 4 rows with the 2000-step cap; a few seconds), the first 50 of a quick-scale
+    ``xor_ga`` trial."""
     from replication.costs import trial_rate
 
     study = "ga_pso_robot_ball"
@@ -82,5 +116,6 @@ def run(quick: bool = False) -> dict[str, float]:
     res["paper_robot_steps_upper_bound"] = float(PAPER_STEPS)
     res["paper_core_hours_estimate"] = PAPER_STEPS / res["robot_steps_per_s_batch100"] / 3600.0
     res["thesis_decisions_per_configuration"] = 50 * 300 * 80 * 4 * 2000.0  # Fig. 7.2: 9.6e9
+    res.update(lockstep_generation(quick))
     res.update(rates(quick))
     return res  # printed by replication.benchmarks.run_benchmark

@@ -11,7 +11,7 @@ UNITS = {
         "robot_steps", "steps", "robot_steps_per_s",
         "robot-steps, runs x generations x population x episodes x max_steps: an upper bound "
         "(an episode ends at a collision); the rate is that of the first generation of a "
-        "paper-scale `ga_pc07_pm001_n9` trial (this task has no lockstep: a job runs its seeds one by one)."),
+        "paper-scale `ga_pc07_pm001_n9` job, its 10 seeds in lockstep as the study runs them."),
     "xor_generations": Unit(
         "xor_generations", "generations", "xor_generations_per_s",
         "XOR check generations, runs x max_generations; the rate is that of a quick-scale "
