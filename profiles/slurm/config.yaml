@@ -52,11 +52,12 @@ set-resources:
   eant2_servoing_trials:
     runtime: 360
     mem_mb: 2000
-  # at most 5.3e10 robot steps for 1100 runs (cost table: ~455 core-hours at 3.2e4 robot-steps
-  # per core-second): a job of 10 seeds, one after another, at most 4.8e8 steps, ~4 h (rows end
-  # at their first collision, so most jobs take less); 5 h a job, resumed over the retries
+  # at most 5.3e10 robot steps for 1100 runs (cost table: ~55 core-hours at ~2.4e5 robot-steps
+  # per core-second): a job of 10 seeds in lockstep, at most 4.8e8 steps, ~0.6 h (rows end at
+  # their first collision, so most jobs take less; touches add snapshots); 2 h a job, resumed
+  # over the retries
   ga_pso_robot_ball_trials:
-    runtime: 300
+    runtime: 120
     mem_mb: 2000
   # one trial: 250 generations x 100 teams x 5 episodes x 10 000 steps = 1.25e9 world-steps, at
   # the cost table's 29 us each ~10 core-hours. Two cores (REPLICATION_WORKERS = cpus_per_task)
