@@ -69,8 +69,9 @@ class TaskSpec:
     without the controller, rng and episodes) is the return an episode with a non-finite
     output or state gets, so an individual whose every episode failed has this fitness.
     ``evaluate_many(controller, sizes, rngs, n_episodes, **task_params[, max_steps=...])``
-    (optional) evaluates several populations stacked in one stateless controller (``sizes[i]``
-    rows each), population i on episodes from its own ``rngs[i]``, in one batched run, and
+    (optional) evaluates several populations stacked in one controller whose ``reset`` draws
+    nothing (``sizes[i]`` rows each), population i on episodes from its own ``rngs[i]``, in
+    one batched run, and
     returns one :class:`Evaluation` per population, each exactly what ``evaluate`` gives it
     alone; ``replication.lockstep`` uses it to step a job's seeds together.
     ``data_files``: the files the task reads (its task sets); their bytes enter the
