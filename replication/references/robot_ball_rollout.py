@@ -1,8 +1,8 @@
 """The robot-ball rollout as it was before the lockstep one: every world stepped every step.
 
 Algorithm 4 for one population, written as the plain loop it was until 2026-12-18 (kept
-verbatim apart from this header; the snapshot loader ``_load`` is the task's): all P x n worlds
-step until the last row ends, finished rows included. ``replication.tasks.robot_ball.task.rollout_many`` (several populations in one loop,
+verbatim apart from this header): all P x n worlds step until the last row ends, finished rows
+included. ``replication.tasks.robot_ball.task.rollout_many`` (several populations in one loop,
 finished individuals dropped) must give each population these bits exactly;
 ``tests/test_robot_ball_lockstep.py`` checks it and ``bench ga_pso_robot_ball`` times both.
 """
@@ -14,7 +14,19 @@ import numpy as np
 from replication.protocols import BatchController, EpisodeResettable
 from replication.tasks.base import NONFINITE, Evaluation
 from replication.tasks.robot_ball import physics as ph
-from replication.tasks.robot_ball.task import MAX_STEPS, N_OBS, N_OUT, WORST_FITNESS, _load
+from replication.tasks.robot_ball.task import MAX_STEPS, N_OBS, N_OUT, WORST_FITNESS
+
+
+def _load(r: dict, b: dict, c: dict, mask: np.ndarray, row: np.ndarray, col: np.ndarray) -> None:
+    """Set the worlds in ``mask`` to snapshots C[row, col] (robot at rest)."""
+    idx = np.flatnonzero(mask)
+    i, j = row[idx], col[idx]
+    for key in ("x", "y", "phi"):
+        r[key][idx] = c[key][i, j]
+    for key in ("v", "omega", "wl", "wr"):
+        r[key][idx] = 0.0
+    for key, src in (("x", "bx"), ("y", "by"), ("vx", "bvx"), ("vy", "bvy")):
+        b[key][idx] = c[src][i, j]
 
 
 def rollout(controller: BatchController, snaps: dict[str, np.ndarray], rng: np.random.Generator,
