@@ -124,6 +124,19 @@ def work(study: str, scale: str, experiments: Path | None = None) -> list[Work]:
     return out
 
 
+def job_seconds(study: str, scale: str, experiments: Path | None = None) -> dict[str, float]:
+    """Estimated core-seconds of one trial job (chunk) of each condition: its units at the
+    study's measured rates, shared over its chunks. The workflow starts the longest jobs first
+    (a trial rule's ``priority``); :class:`RatesError` without a valid rates file."""
+    from replication.studies import get_study
+
+    part = get_study(study).part("costs")
+    rates = read_rates(study, part.UNITS, experiments)
+    chunks = {c.name: len(c.chunks) for c in conditions(study, scale, experiments)}
+    return {w.condition: w.units / rates[w.unit] / max(chunks[w.condition], 1)
+            for w in work(study, scale, experiments)}
+
+
 # -- measured rates ------------------------------------------------------------------------
 def trial_rate(study: str, name: str, generations: int, scale: str = "quick") -> dict[str, float]:
     """Generations, evaluations and steps per core-second of a real job of ``name`` at ``scale``

@@ -49,9 +49,9 @@ def test_smoke_trial_of_eant2_exactly():
                       budget["max_evaluations"], budget["max_generations"])
     assert [r[0] for r in rows] == [682, 1364, 2046]
     assert [r[1] for r in rows] == pytest.approx(
-        [-0.447335616381237, -0.3581079984359899, -0.3964227475231855], rel=REL)
-    assert rows[1][2] == pytest.approx(-2.451466790546278, rel=REL) and rows[2][4] == 12
-    assert algo.champion()["fitness"] == pytest.approx(-0.3581079984359899, rel=REL)
+        [-0.3865551576122154, -0.6413423253788806, -0.3124065383966006], rel=REL)
+    assert rows[1][2] == pytest.approx(-2.5584081187375998, rel=REL) and rows[2][4] == 11
+    assert algo.champion()["fitness"] == pytest.approx(-0.3124065383966006, rel=REL)
 
 
 SMALL = {"population": 3, "cma_max_iterations": 40}  # a small EANT2, so 5 runs take seconds
@@ -80,7 +80,7 @@ def test_smoke_trial_through_the_runner(tmp_path):
     from replication.config import condition
 
     s = trial.run_trial(condition("eant2_servoing", "eant2", "smoke"), 0, tmp_path, log=lambda m: None)
-    assert s["fitness"] == pytest.approx(-0.3581079984359899, rel=REL) and s["evaluations"] == 2046
+    assert s["fitness"] == pytest.approx(-0.3124065383966006, rel=REL) and s["evaluations"] == 2046
     log = (tmp_path / "seed_0.csv").read_text().splitlines()
-    assert log[2].startswith("1,1364,")
-    assert float(log[2].split(",")[3]) == pytest.approx(-0.3581079984359899, rel=REL)
+    assert log[3].startswith("2,2046,")
+    assert float(log[3].split(",")[3]) == pytest.approx(-0.3124065383966006, rel=REL)

@@ -61,7 +61,7 @@ budgets:
     dense: {runs: 2, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 2, test_episodes: 0}
   quick:
     main: {runs: 5, max_generations: 100000, max_evaluations: 50000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
-    long: {runs: 1, max_generations: 100000, max_evaluations: 2500000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
+    long: {runs: 1, max_generations: 100000, max_evaluations: 9000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     dense: {runs: 5, max_generations: 100000, max_evaluations: 25000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
   paper:
     main: {runs: 5, max_generations: 100000, max_evaluations: 15000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}

@@ -9,6 +9,7 @@ import sys
 from replication.analysis.report import figure_labels as _figure_labels
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
+from replication.costs import job_seconds as _job_seconds
 from replication.paths import EXPERIMENTS as _EXPERIMENTS
 from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
 
@@ -34,6 +35,18 @@ def _fingerprint(conds):
 
 def _seeds(conds):
     return lambda w: ",".join(map(str, conds[w.condition].chunks[int(w.chunk)]))
+
+
+def _priority(study, scale):
+    """A trial job's estimated core-seconds (the cost table's rates): with fewer cores than
+    jobs the longest start first, so one long job does not run alone at the end."""
+    seconds = {}
+    if study in _REGISTERED:
+        try:
+            seconds = _job_seconds(study, scale)
+        except ValueError:  # no rates file yet (`bench --write-rates`): no order
+            seconds = {}
+    return lambda w: int(seconds.get(w.condition, 0))
 
 
 rule:
@@ -66,6 +79,7 @@ rule:
         # trials themselves are reused: their fingerprint does not include the chunking)
         seeds=_seeds(CONDITIONS),
     threads: 1
+    priority: _priority(STUDY, SCALE)
     # the job's cores (on Slurm `--set-resources <study>_trials:cpus_per_task=n`, locally the
     # threads) are the gathering task's worker pool: REPLICATION_WORKERS changes speed, never bytes
     resources:

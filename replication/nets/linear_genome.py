@@ -13,8 +13,10 @@ parent connection, so its weight is fixed at 1 and not optimised. Network size =
 optimised weights (genes minus output genes).
 
 :func:`compile_genome` turns a structure into a :class:`Program` (neurons in evaluation order
-with their source slots), so many weight vectors of one structure are evaluated on all tasks in
-one array operation per neuron (:class:`GenomeBatch`).
+with their source slots), so many weight vectors of one structure are evaluated on all tasks at
+once (:class:`GenomeBatch`): on a task set shared by all individuals, every neuron's input and
+bias terms of every group come from two matrix products, then each neuron's other terms in
+evaluation order; ``GenomeBatch.forward_by_source`` is the term-by-term reference.
 """
 
 from __future__ import annotations
@@ -156,6 +158,16 @@ class Program:
     rec: tuple
     outputs: tuple  # neuron slots of outputs 0..n_out-1
     n_genes: int
+    # the matrix-product pass (GenomeBatch.__call__): a neuron's input and bias terms are its
+    # "drive", (weights @ scatter) @ [inputs; 1] for all individuals at once; the rest
+    # (neurons, jumpers) are added in evaluation order
+    out_scatter: np.ndarray = field(compare=False)  # (n_genes, n_out * (n_inputs + 1)), 0/1
+    hidden_scatter: np.ndarray = field(compare=False)  # (n_genes, n_hidden * (n_inputs + 1))
+    plan: tuple = ()  # per step: (is_output, output or hidden index, slot, ((source slot, weight pos), ...))
+
+    @property
+    def n_hidden(self) -> int:
+        return sum(1 for step in self.steps if not step[3])
 
 
 def compile_genome(g: Genome, n_inputs: int) -> Program:
@@ -183,8 +195,25 @@ def compile_genome(g: Genome, n_inputs: int) -> Program:
                    par[i] == -1)
                   for i in range(len(g) - 1, -1, -1) if g.kind[i] == NEURON)
     outputs = tuple(slot[o] for o in range(sum(1 for p in par if p == -1)))
+    out_index = {s: k for k, s in enumerate(outputs)}
+    hidden_index = {st[0]: h for h, st in enumerate(s for s in steps if not s[3])}
+    n_drive = n_inputs + 1  # inputs and the bias slot
+    out_scatter = np.zeros((len(g), len(outputs) * n_drive))
+    hidden_scatter = np.zeros((len(g), len(hidden_index) * n_drive))
+    plan = []
+    for nslot, srcs, wpos, is_out in steps:
+        index = out_index[nslot] if is_out else hidden_index[nslot]
+        scatter = out_scatter if is_out else hidden_scatter
+        rest = []
+        for s, p in zip(srcs, wpos):
+            if s < n_drive:
+                scatter[p, index * n_drive + s] += 1.0
+            else:
+                rest.append((s, p))
+        plan.append((is_out, index, nslot, tuple(rest)))
     return Program(n_inputs, base + len(neuron_ids), steps,
-                   tuple((rec_slot[r], slot[r]) for r in rec_ids), outputs, len(g))
+                   tuple((rec_slot[r], slot[r]) for r in rec_ids), outputs, len(g),
+                   out_scatter, hidden_scatter, tuple(plan))
 
 
 @dataclass
@@ -206,6 +235,57 @@ class GenomeBatch:
         self._prev = [None] * len(self.groups)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """Outputs (P, E, n_out). A task set broadcast over the individuals (servoing) goes
+        through two matrix products for every group's input and bias terms, then each neuron's
+        neuron and jumper terms in evaluation order; other inputs go source by source."""
+        if obs.strides[0] != 0 or not self.groups:
+            return self.forward_by_source(obs)
+        if len(self._prev) != len(self.groups):
+            self.reset(obs.shape[1], None)
+        E = obs.shape[1]
+        n_out = len(self.groups[0][0].outputs)
+        drive_inputs = np.empty((obs.shape[2] + 1, E))  # [inputs; 1], slot-major
+        drive_inputs[:-1] = obs[0].T
+        drive_inputs[-1] = 1.0
+        n_drive = drive_inputs.shape[0]
+        out_w = np.concatenate([(w @ prog.out_scatter).reshape(-1, n_drive)
+                                for prog, w in self.groups])
+        out = (out_w @ drive_inputs).reshape(-1, n_out, E)  # (P, n_out, E)
+        hidden_w = [(w @ prog.hidden_scatter).reshape(-1, n_drive)
+                    for prog, w in self.groups if prog.n_hidden]
+        hidden = np.concatenate(hidden_w) @ drive_inputs if hidden_w else None
+        row, hrow = 0, 0
+        for gi, (prog, w) in enumerate(self.groups):
+            L = w.shape[0]
+            if prog.n_hidden or prog.rec or any(step[3] for step in prog.plan):
+                h = None if hidden is None else hidden[hrow:hrow + L * prog.n_hidden]
+                self._rest(gi, prog, w, out[row:row + L], h)
+                hrow += L * prog.n_hidden
+            row += L
+        return np.moveaxis(out, 1, 2)
+
+    def _rest(self, gi: int, prog: Program, w: np.ndarray, out: np.ndarray,
+              hidden: np.ndarray | None) -> None:
+        """Add one group's neuron and jumper terms to its drives ``out`` (L, n_out, E) and
+        ``hidden`` (L * n_hidden, E), neurons in evaluation order, tanh on hidden neurons."""
+        L, E = out.shape[0], out.shape[2]
+        hid = None if hidden is None else hidden.reshape(L, prog.n_hidden, E)
+        v: dict[int, np.ndarray] = {}
+        prev = self._prev[gi]
+        if prev is not None:
+            for (rs, _), val in zip(prog.rec, prev):
+                v[rs] = val
+        for is_out, index, nslot, rest in prog.plan:
+            z = out[:, index] if is_out else hid[:, index]
+            for s, p in rest:
+                if s in v:  # a recurrent source before its first call is 0: no term
+                    z += w[:, p, None] * v[s]
+            v[nslot] = z if is_out else np.tanh(z, out=z)
+        self._prev[gi] = [np.array(np.broadcast_to(v[ns], (L, E))) for _, ns in prog.rec]
+
+    def forward_by_source(self, obs: np.ndarray) -> np.ndarray:
+        """The reference pass: every term source by source from 0 (the bits of
+        ``einsum("sle,ls->le")``); any inputs."""
         if len(self._prev) != len(self.groups):
             self.reset(obs.shape[1], None)
         n_out = len(self.groups[0][0].outputs) if self.groups else 0

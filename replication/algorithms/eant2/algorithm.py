@@ -4,17 +4,18 @@ Kassahun, Y. & Sommer, G. (2005), "Efficient reinforcement learning through evol
 acquisition of neural topologies", ESANN 2005 (EANT, the linear genome). Siebel, N. T. &
 Sommer, G. (2007), "Evolutionary reinforcement learning of artificial neural networks", Int. J.
 Hybrid Intelligent Systems 4(3) (EANT2: CMA-ES for the parameters). CMA-ES: Hansen &
-Ostermeier (2001), Evol. Comput. 9(2), through pycma.
+Ostermeier (2001), Evol. Comput. 9(2); by default the runs of one dimension are updated together
+as arrays (``batch_cmaes``: Hansen's reference update, purecma's), or one pycma object per run
+(``cma_engine: pycma``); see ``eant2/runs.py``.
 
 The nested loops of Fig. 3: start from minimal networks (``eant2_mutation.minimal_genome``);
 structural exploitation = ``cma_runs`` (2) CMA-ES runs per new individual, started at its
 current weights with per-gene initial steps ``sigma0 / (1 + age^2)`` (newer genes search wider,
 Sec. 3.3.2; the age rule is the Rust reference implementation's, ``pengowen123/eant2``), each
 stopped when the largest standard deviation falls below ``cma_min_std`` (5e-5) or after
-``cma_max_iterations`` (500) iterations, pycma's flat-fitness stops switched off on purpose
-(``tolfun``, ``tolx``, ``tolfunhist``, ``tolfunrel`` 0, ``tolflatfitness``, ``tolstagnation``
-inf); the best
-point of an individual's runs becomes its weights. Then selection (``eant2_selection``) keeps up
+``cma_max_iterations`` (500) iterations, or at a condition number of C above 1e14, the
+flat-fitness stops switched off on purpose (the budget decides); the best point of an
+individual's runs becomes its weights. Then selection (``eant2_selection``) keeps up
 to ``population`` (30) individuals, and structural exploration gives each ``children`` (2)
 mutated copies (``eant2_mutation``), which are optimised in the next generation; parents keep
 their weights (they were optimised already).
@@ -24,7 +25,8 @@ current EANT2 generation: ``ask`` stacks the lambda samples of all runs into one
 controller, ``tell`` splits the fitness back per run. EANT2's own (structural) generation is the
 log column ``eant_generation`` (0 = the initial networks being optimised); ``active_runs`` is
 the number of CMA-ES runs still going. Every random number comes from the ``Generator`` of
-``create`` (pycma draws through the CMA-ES baseline's ``GeneratorSampler``, ``seed`` nan), so checkpoints resume bit for bit.
+``create`` (the batched engine draws from it directly, pycma through the CMA-ES baseline's
+``GeneratorSampler``), so checkpoints resume bit for bit.
 """
 
 from __future__ import annotations
@@ -34,12 +36,11 @@ import json
 from collections.abc import Mapping
 from typing import Any, ClassVar
 
-import cma
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
 from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
+from replication.algorithms.eant2.runs import BatchRuns, CmaRuns, PycmaRuns, RunStart
 from replication.algorithms.eant2.selection import select
 from replication.nets.linear_genome import (
     Genome,
@@ -58,17 +59,9 @@ DEFAULT_MUTATION_WEIGHTS = {"add_connection": 2.0, "remove_connection": 2.0, "ad
 DEFAULTS: dict[str, Any] = {"population": 30, "children": 2, "cma_runs": 2, "sigma0": 0.5,
                             "cma_max_iterations": 500, "cma_min_std": 5e-5, "popsize": None,
                             "fitness_tolerance": 1e-3, "max_eant_generations": None,
-                            "mutation_weights": DEFAULT_MUTATION_WEIGHTS}
-
-
-class MaxStdBelow:
-    """Stop a CMA-ES run when its largest standard deviation is below ``threshold``."""
-
-    def __init__(self, threshold: float) -> None:
-        self.threshold = threshold
-
-    def __call__(self, es: cma.CMAEvolutionStrategy) -> bool:
-        return bool(np.max(es.stds) < self.threshold)
+                            "mutation_weights": DEFAULT_MUTATION_WEIGHTS,
+                            "cma_engine": "batched"}
+CMA_ENGINES = ("batched", "pycma")  # eant2/runs.py
 
 
 class Eant2(Algorithm):
@@ -88,6 +81,7 @@ class Eant2(Algorithm):
             "popsize": {"type": ["integer", "null"], "minimum": 2},
             "fitness_tolerance": {"type": "number", "minimum": 0},
             "max_eant_generations": {"type": ["integer", "null"], "minimum": 0},
+            "cma_engine": {"enum": list(CMA_ENGINES)},
             "mutation_weights": {
                 "type": "object", "additionalProperties": False,
                 "properties": {k: {"type": "number", "minimum": 0} for k in OPERATORS}},
@@ -107,6 +101,10 @@ class Eant2(Algorithm):
                         raise ValueError(f"eant2: bad mutation_weights.{op} = {w!r}")
                 if not any(w > 0 for w in val.values()):
                     raise ValueError("eant2: mutation_weights are all 0")
+                continue
+            if key == "cma_engine":
+                if val not in CMA_ENGINES:
+                    raise ValueError(f"eant2: cma_engine must be one of {CMA_ENGINES}, got {val!r}")
                 continue
             if val is None and "null" in str(spec["type"]):
                 continue
@@ -133,7 +131,7 @@ class Eant2(Algorithm):
         n = {**DEFAULTS, **dict(setup.params)}["population"]
         pending = [minimal_genome(setup.n_inputs, setup.n_outputs, rng).to_dict() for _ in range(n)]
         state = {"rng": rng, "population": [], "pending": pending, "pending_fit": [None] * n,
-                 "runs": [], "eant_generation": 0, "generation": 0, "history": [],
+                 "runs": [], "engine": None, "eant_generation": 0, "generation": 0, "history": [],
                  "champion": None, "finished": False}
         return cls(setup, state)
 
@@ -162,21 +160,19 @@ class Eant2(Algorithm):
         return self._programs[i]
 
     def _start_runs(self) -> None:
-        opts = {"seed": np.nan, "randn": GeneratorSampler(self.rng),
-                "maxiter": self.p["cma_max_iterations"],
-                "termination_callback": MaxStdBelow(self.p["cma_min_std"]),
-                **FLAT_STOPS_OFF, **QUIET}
-        if self.p["popsize"] is not None:
-            opts["popsize"] = self.p["popsize"]
-        runs = []
+        """``cma_runs`` runs per pending individual from its weights, steps 1 / (1 + age^2)."""
+        runs, starts = [], []
         for i, gd in enumerate(self.s["pending"]):
             _, w, free = self._program(i)
             ages = np.array(gd["age"])[free]
             for _ in range(self.p["cma_runs"]):
-                es = cma.CMAEvolutionStrategy(w[free].tolist(), self.p["sigma0"],
-                                              {**opts, "CMA_stds": (1.0 / (1.0 + ages ** 2)).tolist()})
-                runs.append({"owner": i, "es": es, "best_x": None, "best_f": -np.inf, "done": False})
-        self.s["runs"] = runs
+                starts.append(RunStart(w[free], 1.0 / (1.0 + ages ** 2)))
+                runs.append({"owner": i, "best_x": None, "best_f": -np.inf, "done": False})
+        args = (starts, self.p["sigma0"], self.p["popsize"], self.p["cma_min_std"],
+                self.p["cma_max_iterations"])
+        engine: CmaRuns = (BatchRuns(*args) if self.p["cma_engine"] == "batched"
+                           else PycmaRuns(*args, rng=self.rng))
+        self.s["runs"], self.s["engine"] = runs, engine
 
     def ask(self) -> GenomeBatch:
         while not self.s["runs"]:
@@ -187,11 +183,8 @@ class Eant2(Algorithm):
             else:
                 self._end_generation()
         groups, asked = [], []
-        for r, run in enumerate(self.s["runs"]):
-            if run["done"]:
-                continue
-            prog, w, free = self._program(run["owner"])
-            X = np.array(run["es"].ask())
+        for r, X in self.s["engine"].ask(self.rng):
+            prog, w, free = self._program(self.s["runs"][r]["owner"])
             W = np.tile(w, (len(X), 1))
             W[:, free] = X
             if groups and groups[-1][0] is prog:  # the runs of one individual: one group
@@ -206,19 +199,18 @@ class Eant2(Algorithm):
         if self._asked is None:
             raise RuntimeError("eant2: tell() without ask()")
         fit = check_fitness(fitness, sum(len(X) for _, X in self._asked))
-        row, best_i, best_w = 0, None, None
+        row, best_i, best_w, per_run = 0, None, None, {}
         for r, X in self._asked:
             run = self.s["runs"][r]
-            f = fit[row:row + len(X)]
+            f = per_run[r] = fit[row:row + len(X)]
             row += len(X)
-            run["es"].tell(list(X), (-f).tolist())
             k = int(np.argmax(f))
             if f[k] > run["best_f"]:
                 run["best_f"], run["best_x"] = float(f[k]), X[k].copy()
             if best_i is None or f[k] > best_f:  # noqa: F821  (bound with best_i)
                 best_i, best_f, best_w = run["owner"], float(f[k]), X[k]
-            if run["es"].stop():  # a finished run keeps its best point only (lighter checkpoints)
-                run["done"], run["es"] = True, None
+        for r in self.s["engine"].tell(per_run):  # a finished run keeps its best point only
+            self.s["runs"][r]["done"] = True
         self._update_champion(best_i, best_f, best_w)
         g = Genome.from_dict(self.s["pending"][best_i])
         stats = GenerationStats(
@@ -264,7 +256,7 @@ class Eant2(Algorithm):
                                    "fitness": c["fitness"], "size": size(Genome.from_dict(c["genome"])),
                                    "genome": c["genome"]} for c in self.s["population"]])
         self.s["eant_generation"] += 1
-        self.s["runs"], self._programs = [], {}
+        self.s["runs"], self.s["engine"], self._programs = [], None, {}
         mx = self.p["max_eant_generations"]
         if mx is not None and self.s["eant_generation"] > mx:
             self.s["finished"], self.s["pending"] = True, []

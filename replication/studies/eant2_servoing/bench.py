@@ -5,11 +5,22 @@ plain loop; ``network_<n>genes_1023_tasks_ms``: one EANT2 network of the text's 
 genes, Sec. 5.3.2) scored on all 1023 tasks (network pass + fitness), median of repeats;
 ``..._plain_loop_ms``: the same network and fitness as a plain per-task Python loop (the stack
 evaluation of Sec. 3.2 and the projection), in the same run; ``fitness_1023_tasks_us``: the
-fitness hot path alone; ``cma_evaluations_per_s``: EANT2 (population 30, 2 CMA-ES runs each)
-on the servoing task, network evaluations per wall second, everything included;
-``eant2_pycma_share``: the share of an EANT2 round's CPU time spent inside pycma (ask, tell,
-stop of every active run), and ``pycma_<n>d_us_per_iteration``: one run's ask + tell + stop at
-dimension n with pycma's default population (the per-run cost that bounds EANT2's rate);
+fitness hot path alone; ``cma_evaluations_per_s``: EANT2 on the servoing task, network
+evaluations per wall second, everything included, in rounds of 60 new individuals (120 CMA-ES
+runs) each aged and mutated ``GROWN_GENERATIONS`` times: about 6 neurons and 35 weights, near
+the new individuals of the long run's generation 9 (6.2 neurons, 30.5 weights; selection keeps
+neurons, so plain mutation needs more rounds to grow them), where most of a long budget goes;
+``cma_evaluations_generation0_per_s`` the same from the 30 minimal networks;
+``batched_rounds_speedup``: EANT2 rounds of generation 0 (60 CMA-ES runs), evaluations per CPU
+second of the default path (``BatchRuns``, the matrix-product network pass, the compiled fitness)
+over the path it replaced, run in the same process just before (one pycma object per run, the
+source-by-source pass, the numpy fitness ``score_reference``), both also printed
+(``..._evaluations_per_cpu_s``), and ``batched_rounds_grown_speedup`` the same on the grown
+networks of ``cma_evaluations_per_s``; ``eant2_pycma_share``: on that reference path, the share of a
+round's CPU time spent inside pycma (ask, tell, stop of every active run), and
+``pycma_<n>d_us_per_iteration``: one run's ask + tell + stop at dimension n with pycma's default
+population; ``batch_cmaes_<n>d_us_per_run_iteration``: the same for one of 60 runs in a
+``BatchCmaes``;
 ``neat_<pop>_evaluations_per_cpu_s`` / ``..._flat_pass_evaluations_per_cpu_s``: NEAT on the
 servoing task (the same seeded generations twice, CPU seconds), scored by the shared-input
 pass and by the flat-graph pass it replaced (same bits), and their ratio
@@ -26,8 +37,9 @@ import cma
 import numpy as np
 
 from replication.algorithms.base import Setup
+from replication.algorithms.batch_cmaes import BatchCmaes
 from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
-from replication.algorithms.eant2.algorithm import Eant2
+from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS, Eant2
 from replication.algorithms.eant2.mutation import minimal_genome, mutate
 from replication.algorithms.neat.algorithm import Neat
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
@@ -86,9 +98,19 @@ def run(quick: bool = False) -> dict[str, float]:
     moves = np.random.default_rng(0).normal(scale=50, size=(1, 1023, 3))
     out["fitness_1023_tasks_us"] = _median_ms(lambda: servoing.task_fitness(tasks, moves), reps) * 1e3
     out.update(rates(quick))
+    ref = rounds_per_cpu_s(10 if quick else 40, reference=True)
+    new = rounds_per_cpu_s(10 if quick else 40, reference=False)
+    out["reference_rounds_evaluations_per_cpu_s"] = ref
+    out["batched_rounds_evaluations_per_cpu_s"] = new
+    out["batched_rounds_speedup"] = new / ref
+    rounds = 5 if quick else 20
+    out["batched_rounds_grown_speedup"] = (
+        rounds_per_cpu_s(rounds, False, GROWN_GENERATIONS) / rounds_per_cpu_s(rounds, True, GROWN_GENERATIONS))
     out["eant2_pycma_share"] = eant2_pycma_share(4 if quick else 20)
     for dim in (15, 30, 41):
         out[f"pycma_{dim}d_us_per_iteration"] = pycma_us_per_iteration(dim, 50 if quick else 200)
+        out[f"batch_cmaes_{dim}d_us_per_run_iteration"] = batch_cmaes_us_per_run_iteration(
+            dim, 60, 20 if quick else 100)
     for pop in (30, 150):
         gens = (20 if quick else 100) * 30 // pop
         fast = neat_evaluations_per_cpu_s(pop, gens, flat=False)
@@ -99,10 +121,34 @@ def run(quick: bool = False) -> dict[str, float]:
     return out
 
 
-def cma_evaluations_per_s(quick: bool = False) -> float:
+GROWN_GENERATIONS = 15  # new individuals of about 6 neurons and 35 weights (see the docstring)
+
+
+def grown_eant2(generations: int = GROWN_GENERATIONS, children: int = 60, seed: int = 0,
+                params: dict | None = None) -> Eant2:
+    """EANT2 (``params``) whose pending individuals are ``children`` minimal networks each aged
+    and mutated once per structural generation, ``generations`` times (EANT2's default
+    operators); ``generations`` 0: the fresh population of 30 minimal networks."""
+    rng = np.random.default_rng(seed)
+    algo = Eant2.create(Setup(params or {}, 10, 3, Path(".")), rng)
+    if generations == 0:
+        return algo
+    pending = []
+    for _ in range(children):
+        g = minimal_genome(10, 3, rng)
+        for _ in range(generations):
+            g.age = [a + 1 for a in g.age]
+            mutate(g, rng, 10, DEFAULT_MUTATION_WEIGHTS)
+        pending.append(g.to_dict())
+    algo.s["pending"], algo.s["pending_fit"] = pending, [None] * children
+    return algo
+
+
+def cma_evaluations_per_s(quick: bool = False, generations: int = GROWN_GENERATIONS) -> float:
     """Network evaluations per second of the EANT2 loop (ask, evaluate on the 1023 training
-    tasks, tell) from a fresh population."""
-    algo = Eant2.create(Setup({}, 10, 3, Path(".")), np.random.default_rng(0))
+    tasks, tell) on :func:`grown_eant2` (``generations`` 0: the fresh population)."""
+    algo = grown_eant2(generations)
+    algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)  # builds the runs
     n, t = 0, time.perf_counter()
     for _ in range(10 if quick else 40):
         c = algo.ask()
@@ -117,14 +163,63 @@ def rates(quick: bool = False) -> dict[str, float]:
     from replication.costs import trial_rate
 
     return {"cma_evaluations_per_s": cma_evaluations_per_s(quick),
+            "cma_evaluations_generation0_per_s": cma_evaluations_per_s(quick, generations=0),
             "neat_evaluations_per_s":
             trial_rate("eant2_servoing", "neat_sparse_150", 2 if quick else 5)["evaluations_per_s"]}
 
 
+class ReferencePass:
+    """EANT2's networks scored as before the speed-up: the source-by-source pass, then the numpy
+    fitness (``servoing.score_reference``)."""
+
+    def __init__(self, net: GenomeBatch) -> None:
+        self.net, self.n_individuals = net, net.n_individuals
+
+    def reset(self, n_episodes: int, rng: np.random.Generator | None) -> None:
+        self.net.reset(n_episodes, rng)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.net.forward_by_source(obs)
+
+    def fitness(self) -> np.ndarray:
+        tasks = servoing.task_set("train")
+        obs = np.broadcast_to(tasks.obs, (self.n_individuals, len(tasks.obs), servoing.N_OBS))
+        self.reset(len(tasks.obs), None)
+        return servoing.score_reference(self(obs), tasks, servoing.PENALTY_MM,
+                                        servoing.MOVE_SCALE_MM, servoing.SENSOR_MM)[0]
+
+
+def rounds_per_cpu_s(rounds: int, reference: bool, generations: int = 0) -> float:
+    """Evaluations per CPU second of EANT2 rounds after the first (of generation 0, or on
+    :func:`grown_eant2` networks): the default path, or (``reference``) pycma per run with
+    ``ReferencePass``."""
+    algo = grown_eant2(generations, params={"cma_engine": "pycma"} if reference else {})
+    algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)
+    n, t = 0, time.process_time()
+    for _ in range(rounds):
+        net = algo.ask()
+        algo.tell(ReferencePass(net).fitness() if reference
+                  else servoing.evaluate(net, None, 1).fitness)
+        n += net.n_individuals
+    return n / (time.process_time() - t)
+
+
+def batch_cmaes_us_per_run_iteration(dim: int, runs: int, iterations: int) -> float:
+    """One of ``runs`` runs' share of a ``BatchCmaes`` ask + tell + stop at ``dim``, CPU us."""
+    rng = np.random.default_rng(0)
+    es = BatchCmaes(np.zeros((runs, dim)), 0.5, min_std=5e-5, max_iterations=10 * iterations)
+    t = time.process_time()
+    for _ in range(iterations):
+        X = es.ask(rng)
+        es.tell((X ** 2).sum(axis=2))
+        es.stop()
+    return (time.process_time() - t) / iterations / runs * 1e6
+
+
 def eant2_pycma_share(rounds: int) -> float:
-    """CPU share of pycma's ask / tell / stop in ``rounds`` EANT2 rounds of generation 0 (after
-    the first round, which also builds the 60 CMA-ES objects)."""
-    algo = Eant2.create(Setup({}, 10, 3, Path(".")), np.random.default_rng(0))
+    """CPU share of pycma's ask / tell / stop in ``rounds`` EANT2 rounds of generation 0 on the
+    reference path (after the first round, which also builds the 60 CMA-ES objects)."""
+    algo = Eant2.create(Setup({"cma_engine": "pycma"}, 10, 3, Path(".")), np.random.default_rng(0))
     algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)
     inside = [0.0]
 
@@ -142,8 +237,7 @@ def eant2_pycma_share(rounds: int) -> float:
             mock.patch.object(es, "stop", timed(es.stop)):
         t = time.process_time()
         for _ in range(rounds):
-            c = algo.ask()
-            algo.tell(servoing.evaluate(c, None, 1).fitness)
+            algo.tell(ReferencePass(algo.ask()).fitness())
         total = time.process_time() - t
     return inside[0] / total
 

@@ -10,7 +10,8 @@ UNITS = {
     "cma_evaluations": Unit(
         "cma_evaluations", "evaluations", "cma_evaluations_per_s",
         "EANT2 and CMA-ES network evaluations on the 1023 training tasks, runs x "
-        "max_evaluations (the budgets' cap); the rate is the benchmark's EANT2 loop."),
+        "max_evaluations (the budgets' cap); the rate is the benchmark's EANT2 loop on grown "
+        "networks (about the long run's generation 9; generation 0 runs about 5x faster)."),
     "neat_evaluations": Unit(
         "neat_evaluations", "evaluations", "neat_evaluations_per_s",
         "NEAT network evaluations on the 1023 training tasks, runs x max_evaluations; the rate "

@@ -110,7 +110,7 @@ def _evaluation(ends: dict[str, np.ndarray], steps: int, n_pop: int, n_rows: int
 
 
 def rollout_many(controller: BatchController, snaps: Sequence[dict[str, np.ndarray]],
-                 rngs: Sequence[np.random.Generator | None], sizes: Sequence[int], w: ph.World,
+                 rngs: Sequence[np.random.Generator], sizes: Sequence[int], w: ph.World,
                  max_steps: int = MAX_STEPS) -> list[Evaluation]:
     """Algorithm 4 for several populations stacked in ``controller`` (``sizes[i]`` individuals
     each, in order), population i on its snapshot matrix ``snaps[i]`` (arrays (n, m, ...), the

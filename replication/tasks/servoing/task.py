@@ -22,14 +22,20 @@ One "episode" is the whole fixed task set (1023 tasks, committed in the study fo
 is the controller's batch axis: obs ``(P, 1023, 10)`` -> moves ``(P, 1023, 3)``). The hot path
 uses the closed form of a square seen fronto-parallel: the image is a centre (c_u, c_v) plus
 scale a = f/Z times the marker pattern, so ``mean_j d_j^2 = dc_u^2 + dc_v^2 + da^2 s^2/2``
-(checked against the plain projection in ``tests/test_servoing.py``).
+(checked against the plain projection in ``tests/test_servoing.py``). :func:`evaluate` scores a
+population in one compiled pass over individuals and tasks (:func:`_score`: the formula of
+:func:`task_errors` fused, the task sums vectorised);
+:func:`score_reference` is the same scoring in numpy, checked against it in
+``tests/test_servoing_kernel.py``.
 """
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import gymnasium
+import numba
 import numpy as np
 from gymnasium import spaces
 
@@ -121,6 +127,75 @@ def task_fitness(tasks: TaskSet, moves: np.ndarray, penalty: float = PENALTY_MM,
     return rms, badness
 
 
+def score_reference(out: np.ndarray, tasks: TaskSet, penalty: float, move_scale: float,
+                    sensor: tuple[float, float]) -> tuple[np.ndarray, ...]:
+    """Fitness, mean -RMS, mean -badness and failed flags (P,) of outputs ``out`` (P, E, 3), in
+    numpy blocks of ``ROWS_PER_BLOCK`` individuals (the reference of :func:`_score`)."""
+    fitness, rms_mean, bad_mean = (np.empty(len(out)) for _ in range(3))
+    failed = np.zeros(len(out), dtype=bool)
+    with np.errstate(over="ignore", invalid="ignore"):  # overflows are caught below
+        for i in range(0, len(out), ROWS_PER_BLOCK):  # rows are independent: blocks change no bits
+            block = out[i:i + ROWS_PER_BLOCK]
+            bad = ~np.isfinite(block).all(axis=(1, 2))
+            if bad.any():  # scored WORST_FITNESS below; zero moves keep the arithmetic quiet
+                block = np.where(bad[:, None, None], 0.0, block)
+            rms, badness = task_fitness(tasks, move_scale * block, penalty, sensor)
+            k = slice(i, i + len(block))
+            f = (-(rms + badness)).mean(axis=1)
+            bad |= ~np.isfinite(f)
+            failed[k] = bad
+            fitness[k] = np.where(bad, WORST_FITNESS, f)
+            rms_mean[k] = np.where(bad, WORST_FITNESS, -rms.mean(axis=1))
+            bad_mean[k] = np.where(bad, 0.0, -badness.mean(axis=1))
+    return fitness, rms_mean, bad_mean, failed
+
+
+@lru_cache(maxsize=4)
+def _kernel_tasks(split: str) -> tuple[np.ndarray, ...]:
+    """The task set's start coordinates and goal image terms g_u a*, g_v a*, a* = f / Z*, one
+    contiguous array each (the products :func:`task_errors` forms, once)."""
+    tasks = task_set(split)
+    ag = FOCAL_MM / tasks.goal[:, 2]
+    return (*(np.ascontiguousarray(tasks.start[:, j]) for j in range(3)),
+            tasks.goal[:, 0] * ag, tasks.goal[:, 1] * ag, ag)
+
+
+# reassoc: the task sums vectorise (their order is the compiler's, fixed for one build)
+@numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "nsz"})
+def _score(out: np.ndarray, sx: np.ndarray, sy: np.ndarray, sz: np.ndarray, gu: np.ndarray,
+           gv: np.ndarray, ag: np.ndarray, penalty: float, move_scale: float, half_width: float,
+           half_height: float, fitness: np.ndarray, rms_mean: np.ndarray, bad_mean: np.ndarray,
+           failed: np.ndarray) -> None:
+    """:func:`score_reference` fused over outputs ``out`` (P, 3, E): per individual and task,
+    Eq. (1)-(2) in the closed form of :func:`task_errors`."""
+    n_tasks = out.shape[2]
+    for i in range(out.shape[0]):
+        finite = True
+        for k in range(3):
+            for e in range(n_tasks):
+                finite &= math.isfinite(out[i, k, e])
+        rms_sum, bad_sum = 0.0, 0.0
+        for e in range(n_tasks if finite else 0):
+            tx = sx[e] + move_scale * out[i, 0, e]
+            ty = sy[e] + move_scale * out[i, 1, e]
+            z = sz[e] - move_scale * out[i, 2, e]
+            a = FOCAL_MM / max(z, MIN_DEPTH_MM)  # image scale f / Z
+            cu, cv = -tx * a, -ty * a  # image centre
+            du, dv, da = cu + gu[e], cv + gv[e], ag[e] - a
+            rms_sum += math.sqrt(du * du + dv * dv + da * da * (SIDE_MM ** 2 / 2))  # Eq. (2)
+            h = a * (SIDE_MM / 2)
+            u_lo, u_hi = abs(cu - h) > half_width, abs(cu + h) > half_width
+            v_lo, v_hi = abs(cv - h) > half_height, abs(cv + h) > half_height
+            off = (u_lo | v_lo) + (u_hi | v_lo) + (u_hi | v_hi) + (u_lo | v_hi)
+            bad_sum += penalty * (4 if z < MIN_DEPTH_MM else off)  # b(y)
+        f = -(rms_sum + bad_sum) / n_tasks  # Eq. (1)
+        bad = not (finite and math.isfinite(f))
+        failed[i] = bad
+        fitness[i] = WORST_FITNESS if bad else f
+        rms_mean[i] = WORST_FITNESS if bad else -rms_sum / n_tasks
+        bad_mean[i] = 0.0 if bad else -bad_sum / n_tasks
+
+
 def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: int = 1,
              split: str = "train", penalty: float = PENALTY_MM, move_scale: float = MOVE_SCALE_MM,
              sensor_width: float = SENSOR_MM[0], sensor_height: float = SENSOR_MM[1],
@@ -141,20 +216,8 @@ def evaluate(controller: BatchController, rng: np.random.Generator, n_episodes: 
                          f"{(controller.n_individuals, n_tasks, N_OUT)}")
     fitness, rms_mean, bad_mean = (np.empty(len(out)) for _ in range(3))
     failed = np.zeros(len(out), dtype=bool)
-    with np.errstate(over="ignore", invalid="ignore"):  # overflows are caught below
-        for i in range(0, len(out), ROWS_PER_BLOCK):  # rows are independent: blocks change no bits
-            block = out[i:i + ROWS_PER_BLOCK]
-            bad = ~np.isfinite(block).all(axis=(1, 2))
-            if bad.any():  # scored WORST_FITNESS below; zero moves keep the arithmetic quiet
-                block = np.where(bad[:, None, None], 0.0, block)
-            rms, badness = task_fitness(tasks, move_scale * block, penalty, sensor)
-            k = slice(i, i + len(block))
-            f = (-(rms + badness)).mean(axis=1)
-            bad |= ~np.isfinite(f)
-            failed[k] = bad
-            fitness[k] = np.where(bad, WORST_FITNESS, f)
-            rms_mean[k] = np.where(bad, WORST_FITNESS, -rms.mean(axis=1))
-            bad_mean[k] = np.where(bad, 0.0, -badness.mean(axis=1))
+    _score(np.ascontiguousarray(np.moveaxis(out, 2, 1)), *_kernel_tasks(split), float(penalty),
+           float(move_scale), sensor[0] / 2, sensor[1] / 2, fitness, rms_mean, bad_mean, failed)
     returns = np.repeat(fitness[:, None], n_episodes, axis=1)
     return Evaluation(fitness=fitness, returns=returns, steps=n_tasks * n_episodes * len(fitness),
                       terms={"rms": rms_mean, "badness": bad_mean,
