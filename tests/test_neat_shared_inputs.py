@@ -13,7 +13,7 @@ from conftest import EXPERIMENTS, grown_genomes
 from replication.algorithms.base import Setup
 from replication.algorithms.neat.algorithm import Neat
 from replication.nets.neat_compile import ACTIVATIONS, compile_population
-from replication.studies.eant2_servoing.bench import FlatPass
+from replication.studies.eant2_servoing.bench import OtherPass
 from replication.tasks.servoing import task as servoing
 
 
@@ -64,7 +64,7 @@ def test_servoing_neat_run_scores_the_same_bits():
     for _ in range(15):
         net = algo.ask()
         fast = servoing.evaluate(net, None, 1, move_scale=300.0)
-        ref = servoing.evaluate(FlatPass(net), None, 1, move_scale=300.0)
+        ref = servoing.evaluate(OtherPass(net, net.forward_flat), None, 1, move_scale=300.0)
         assert fast.fitness.tobytes() == ref.fitness.tobytes()
         algo.tell(fast.fitness)
 

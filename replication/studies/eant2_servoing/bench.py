@@ -30,6 +30,7 @@ pass and by the flat-graph pass it replaced (same bits), and their ratio
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from pathlib import Path
 from unittest import mock
 
@@ -43,8 +44,8 @@ from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS, Ean
 from replication.algorithms.eant2.mutation import minimal_genome, mutate
 from replication.algorithms.neat.algorithm import Neat
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
-from replication.nets.neat_compile import CompiledPopulation
 from replication.paths import EXPERIMENTS
+from replication.protocols import BatchController
 from replication.studies.eant2_servoing.baselines import pose_after
 from replication.tasks.servoing import task as servoing
 from replication.tasks.servoing.data import project
@@ -168,37 +169,39 @@ def rates(quick: bool = False) -> dict[str, float]:
             trial_rate("eant2_servoing", "neat_sparse_150", 2 if quick else 5)["evaluations_per_s"]}
 
 
-class ReferencePass:
-    """EANT2's networks scored as before the speed-up: the source-by-source pass, then the numpy
-    fitness (``servoing.score_reference``)."""
+class OtherPass:
+    """A batched controller scored by another pass of the same networks (a reference path)."""
 
-    def __init__(self, net: GenomeBatch) -> None:
-        self.net, self.n_individuals = net, net.n_individuals
+    def __init__(self, net: BatchController, forward: Callable[[np.ndarray], np.ndarray]) -> None:
+        self.net, self.forward, self.n_individuals = net, forward, net.n_individuals
 
     def reset(self, n_episodes: int, rng: np.random.Generator | None) -> None:
         self.net.reset(n_episodes, rng)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.net.forward_by_source(obs)
+        return self.forward(obs)
 
-    def fitness(self) -> np.ndarray:
-        tasks = servoing.task_set("train")
-        obs = np.broadcast_to(tasks.obs, (self.n_individuals, len(tasks.obs), servoing.N_OBS))
-        self.reset(len(tasks.obs), None)
-        return servoing.score_reference(self(obs), tasks, servoing.PENALTY_MM,
-                                        servoing.MOVE_SCALE_MM, servoing.SENSOR_MM)[0]
+
+def reference_fitness(net: GenomeBatch) -> np.ndarray:
+    """EANT2's networks scored as before the speed-up: the source-by-source pass, then the
+    numpy fitness (``servoing.score_reference``)."""
+    tasks = servoing.task_set("train")
+    obs = np.broadcast_to(tasks.obs, (net.n_individuals, len(tasks.obs), servoing.N_OBS))
+    net.reset(len(tasks.obs), None)
+    return servoing.score_reference(net.forward_by_source(obs), tasks, servoing.PENALTY_MM,
+                                    servoing.MOVE_SCALE_MM, servoing.SENSOR_MM)[0]
 
 
 def rounds_per_cpu_s(rounds: int, reference: bool, generations: int = 0) -> float:
     """Evaluations per CPU second of EANT2 rounds after the first (of generation 0, or on
     :func:`grown_eant2` networks): the default path, or (``reference``) pycma per run with
-    ``ReferencePass``."""
+    ``reference_fitness``."""
     algo = grown_eant2(generations, params={"cma_engine": "pycma"} if reference else {})
     algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)
     n, t = 0, time.process_time()
     for _ in range(rounds):
         net = algo.ask()
-        algo.tell(ReferencePass(net).fitness() if reference
+        algo.tell(reference_fitness(net) if reference
                   else servoing.evaluate(net, None, 1).fitness)
         n += net.n_individuals
     return n / (time.process_time() - t)
@@ -237,7 +240,7 @@ def eant2_pycma_share(rounds: int) -> float:
             mock.patch.object(es, "stop", timed(es.stop)):
         t = time.process_time()
         for _ in range(rounds):
-            algo.tell(ReferencePass(algo.ask()).fitness())
+            algo.tell(reference_fitness(algo.ask()))
         total = time.process_time() - t
     return inside[0] / total
 
@@ -255,19 +258,6 @@ def pycma_us_per_iteration(dim: int, iterations: int) -> float:
     return (time.process_time() - t) / iterations * 1e6
 
 
-class FlatPass:
-    """A compiled NEAT population scored by the flat-graph pass (the reference path)."""
-
-    def __init__(self, net: CompiledPopulation) -> None:
-        self.net, self.n_individuals = net, net.n_individuals
-
-    def reset(self, n_episodes: int, rng: np.random.Generator | None) -> None:
-        self.net.reset(n_episodes, rng)
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.net.forward_flat(obs)
-
-
 def neat_evaluations_per_cpu_s(pop: int, generations: int, flat: bool) -> float:
     """NEAT (the study's INI, population ``pop``) on servoing: evaluations per CPU second."""
     params = {"ini": "neat-servoing.ini", "overrides": {"NEAT": {"pop_size": pop}}}
@@ -276,7 +266,8 @@ def neat_evaluations_per_cpu_s(pop: int, generations: int, flat: bool) -> float:
     n, t = 0, time.process_time()
     for _ in range(generations):
         net = algo.ask()
-        ev = servoing.evaluate(FlatPass(net) if flat else net, None, 1, move_scale=300.0)
+        ev = servoing.evaluate(OtherPass(net, net.forward_flat) if flat else net, None, 1,
+                              move_scale=300.0)
         algo.tell(ev.fitness)
         n += net.n_individuals
     return n / (time.process_time() - t)
