@@ -96,6 +96,17 @@ def test_stop_rules_and_pickled_resume():
     assert capped.stop()[0]
 
 
+def test_a_covariance_that_is_no_longer_positive_definite_stops_its_run():
+    """purecma raises; here the run with a non-positive eigenvalue is stopped (condition inf)."""
+    rng = np.random.default_rng(5)
+    es = BatchCmaes(rng.normal(size=(2, 3)), 0.5)
+    es.tell(_ellipsoid(es.ask(rng)))
+    es.C[1] = -np.eye(3)
+    es.counteval[:] = es.updated_eval + es.params.lazy_gap_evals + 1  # decompose at the next ask
+    es.ask(rng)
+    assert es.stop().tolist() == [False, True]
+
+
 def test_bad_inputs_are_refused():
     with pytest.raises(ValueError, match="dimension"):
         BatchCmaes(np.zeros((2, 0)), 0.5)

@@ -112,6 +112,22 @@ HEAD = "unit,per_core_second,bench_key,machine,date\n"
 GOOD = "world_steps,5000,world_steps_per_s,m,d\nxor_generations,20,xor_per_s,m,d\n"
 
 
+def test_job_seconds_are_a_jobs_share_of_its_conditions_cost(tmp_path):
+    """units / rate / chunks per condition; the long EANT2 run is the study's longest job (the
+    trial rule's priority), and a study without rates raises instead of guessing."""
+    rates = costs.read_rates("eant2_servoing", get_study("eant2_servoing").part("costs").UNITS)
+    seconds = costs.job_seconds("eant2_servoing", "quick")
+    work = {w.condition: w for w in costs.work("eant2_servoing", "quick")}
+    chunks = {c.name: len(c.chunks) for c in costs.conditions("eant2_servoing", "quick")}
+    for name, w in work.items():
+        assert seconds[name] == pytest.approx(w.units / rates[w.unit] / chunks[name])
+    assert max(seconds, key=seconds.get) == "eant2_long"
+    exp, _ = _study_copy(tmp_path, "eant2_servoing")
+    (exp / "eant2_servoing" / "rates.csv").unlink()
+    with pytest.raises(RatesError, match="no rates file"):
+        costs.job_seconds("eant2_servoing", "quick", exp)
+
+
 @pytest.mark.parametrize("text,message", [
     (HEAD + GOOD.replace("5000", "fast"), "unit 'world_steps': per_core_second 'fast' is not a positive"),
     (HEAD + GOOD.replace("5000", "-3"), "unit 'world_steps': per_core_second '-3' is not a positive"),

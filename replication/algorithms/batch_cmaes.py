@@ -17,8 +17,9 @@ Two additions for EANT2 (Siebel & Sommer 2007, Sec. 3.3.2):
   coordinates ``y = x / scales``, so a coordinate's standard deviation is
   ``sigma * scales_i * sqrt(C_ii)``;
 * ``stop`` per run: the largest standard deviation below ``min_std``, ``max_iterations``
-  iterations, or a condition number of C above 1e14 (purecma's ``condition``); purecma's flat
-  fitness stop (``tolfun``) is left out, as in the pycma path (the budget decides).
+  iterations, or a condition number of C above 1e14 (purecma's ``condition``), or a C that is
+  no longer positive definite (purecma raises); purecma's flat fitness stop (``tolfun``) is
+  left out, as in the pycma path (the budget decides).
 
 Randomness: ``ask(rng)`` draws the ``(K, lambda, N)`` standard normals in one call from the
 Generator it is given; the state is plain arrays, so it pickles and resumes bit for bit.
@@ -92,6 +93,7 @@ class BatchCmaes:
         self.updated_eval = np.zeros(K)
         self.counteval = np.zeros(K)
         self.iterations = np.zeros(K, dtype=int)
+        self.degenerate = np.zeros(K, dtype=bool)  # C had an eigenvalue <= 0
         self._asked: np.ndarray | None = None  # the last samples, scaled coordinates
 
     @property
@@ -103,7 +105,7 @@ class BatchCmaes:
         new = object.__new__(BatchCmaes)
         new.params, new.min_std, new.max_iterations = self.params, self.min_std, self.max_iterations
         for name in ("scales", "mean", "sigma", "pc", "ps", "C", "eigenbasis", "eigenvalues",
-                     "invsqrt", "updated_eval", "counteval", "iterations"):
+                     "invsqrt", "updated_eval", "counteval", "iterations", "degenerate"):
             setattr(new, name, getattr(self, name)[rows].copy())
         new._asked = None if self._asked is None else self._asked[rows].copy()
         return new
@@ -117,8 +119,8 @@ class BatchCmaes:
         C = (C + np.swapaxes(C, 1, 2)) / 2  # purecma's _enforce_symmetry
         self.C[due] = C
         vals, vecs = np.linalg.eigh(C)
-        if (vals <= 0).any():  # purecma raises; here the run stops (condition inf) and keeps C
-            vals = np.where(vals > 0, vals, np.finfo(float).tiny)
+        self.degenerate[due] |= (vals <= 0).any(axis=1)  # purecma raises; here the run stops
+        vals = np.where(vals > 0, vals, np.finfo(float).tiny)  # and samples stay finite until then
         self.eigenvalues[due], self.eigenbasis[due] = vals, vecs
         self.invsqrt[due] = (vecs / np.sqrt(vals)[:, None, :]) @ np.swapaxes(vecs, 1, 2)
         self.updated_eval[due] = self.counteval[due]
@@ -172,7 +174,7 @@ class BatchCmaes:
     def stop(self) -> np.ndarray:
         """(K,) bool: a run is done (module docstring)."""
         cond = self.eigenvalues.max(axis=1) / self.eigenvalues.min(axis=1)
-        done = (self.stds.max(axis=1) < self.min_std) | (cond > MAX_CONDITION)
+        done = (self.stds.max(axis=1) < self.min_std) | (cond > MAX_CONDITION) | self.degenerate
         if self.max_iterations is not None:
             done |= self.iterations >= self.max_iterations
         return done
