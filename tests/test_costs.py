@@ -44,6 +44,7 @@ def test_evaluation_caps_and_generations_by_hand(tmp_path):
     work = {w.condition: w for w in costs.work("eant2_servoing", "paper")}
     assert {n: (w.unit, w.trials, w.units) for n, w in work.items()} == {
         "eant2": ("cma_evaluations", 5, 5 * 15_000_000), "eant2_long": ("cma_evaluations", 1, 100_000_000),
+        "eant2_gen5": ("cma_evaluations", 5, 5 * 3_000_000),
         "neat_sparse_30": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_sparse_150": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_dense_150": ("neat_evaluations", 5, 5 * 450_000),

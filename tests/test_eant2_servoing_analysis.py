@@ -29,13 +29,14 @@ def settings(tmp_path_factory) -> Path:
     return out
 
 
-def _results(runs: int, tmp_path, settings: Path, long_only: bool = False):
+def _results(runs: int, tmp_path, settings: Path, long_only: bool = False, gen5: bool = False):
     """Synthetic results; ``long_only``: the ``eant2`` runs stay in generation 0 (the quick
-    scale) and only the long run completes generations and has a populations file."""
+    scale) and only the long run completes generations and has a populations file; ``gen5``:
+    with ``eant2_gen5`` runs too (generations 0-6 started)."""
     shutil.copytree(settings, tmp_path / "settings")
     rng = np.random.default_rng(0)
     results = {}
-    for cond, level in CONDS.items():
+    for cond, level in {**CONDS, **({"eant2_gen5": -0.145} if gen5 else {})}.items():
         trials, logs = [], []
         for seed in range(runs):
             n = 40
@@ -45,7 +46,8 @@ def _results(runs: int, tmp_path, settings: Path, long_only: bool = False):
                                 "best_nodes": 3, "best_connections": 15 + np.arange(n) // 10,
                                 "n_species": None if cond.startswith("eant2") else 2})
             if cond.startswith("eant2"):
-                log["eant_generation"] = 0 if long_only and cond == "eant2" else np.arange(n) // 5
+                log["eant_generation"] = (0 if long_only and cond == "eant2" else
+                                          np.arange(n) // (6 if cond == "eant2_gen5" else 5))
                 log["active_runs"] = 4
             log.insert(0, "seed", seed)
             log.insert(0, "condition", cond)
@@ -56,9 +58,9 @@ def _results(runs: int, tmp_path, settings: Path, long_only: bool = False):
     g = minimal_genome(10, 3, np.random.default_rng(1))
     pop = [[{"eant_generation": k, "fitness": -0.8 + 0.01 * k, "size": size(g), "genome": g.to_dict()}]
            for k in range(8)]
-    for cond in ("eant2", "eant2_long"):
+    for cond in ("eant2", "eant2_long", *(("eant2_gen5",) if gen5 else ())):
         (tmp_path / cond).mkdir()
-        has = (cond == "eant2_long") if long_only else (cond == "eant2")
+        has = (cond != "eant2") if long_only else (cond == "eant2")
         (tmp_path / cond / "seed_0.networks.json").write_text(json.dumps(pop if has else []))
         write_test_scores(tmp_path / cond)
     return results
@@ -116,6 +118,24 @@ def test_generation_claims_fall_back_to_the_long_run(tmp_path, settings):
     fig8 = pd.read_csv(out / "tables" / "fig8_train_test.csv")
     assert len(fig8) == 8 and set(fig8.condition) == {"eant2_long"}
     assert (out / "figures" / "fig8_train_test.png").is_file()
+
+
+def test_generation_5_claims_come_from_the_generation_5_runs(tmp_path, settings):
+    """The quick layout: ``eant2`` in generation 0, ``eant2_gen5`` through generation 5, the
+    long run beyond: generations 0 and 5 from the 5 ``eant2_gen5`` runs, 15 from the long run;
+    the generation-5 runs stay out of the equal-budget figure."""
+    paper = tmp_path / "paper"
+    study.analyse(_results(5, tmp_path, settings, long_only=True, gen5=True), "quick", paper, tmp_path)
+    out = paper / "eant2_servoing"
+    claims = pd.read_csv(out / "claims.csv").set_index("claim_id")
+    for cid in ("eant2_fitness_gen5", "size17_fitness_eant2"):
+        assert "eant2_gen5" in claims.loc[cid, "detail"] and "n=5" in claims.loc[cid, "detail"], cid
+    assert "eant2_gen5" in claims.loc["eant2_size_gen5", "detail"]
+    assert claims.loc["eant2_fitness_gen15", "verdict"] == "not testable at this scale"
+    gens = pd.read_csv(out / "tables" / "eant2_generations.csv")
+    assert set(gens.condition) == {"eant2", "eant2_gen5", "eant2_long"}
+    grid = pd.read_csv(out / "tables" / "progress_grid.csv")
+    assert "eant2_gen5" not in set(grid.condition)
 
 
 def test_last_generation_of_a_finished_run_is_complete():

@@ -22,6 +22,19 @@ def test_long_run_is_eant2_with_another_generation_cap():
     assert main == long and raw["eant2"]["task_params"] == raw["eant2_long"]["task_params"]
 
 
+def test_generation_5_runs_are_eant2_stopped_after_generation_5():
+    """``eant2_gen5`` stands for the main runs at generation 5: the same settings, its cap 5,
+    the main runs' count, and at quick a budget beyond the long run's generation-5 boundary."""
+    raw = load_study(STUDY)["conditions"]
+    main, gen5 = dict(raw["eant2"]["method_params"]), dict(raw["eant2_gen5"]["method_params"])
+    main.pop("max_eant_generations")
+    assert gen5.pop("max_eant_generations") == 5
+    assert main == gen5 and raw["eant2"]["task_params"] == raw["eant2_gen5"]["task_params"]
+    quick = condition(STUDY, "eant2_gen5", "quick")
+    assert quick.runs == condition(STUDY, "eant2", "quick").runs
+    assert quick.max_evaluations >= 2 * 1_184_612  # seed 0 of the long run: generation 5 ends there
+
+
 def test_quick_long_run_gets_more_than_the_comparison():
     """At quick scale the comparison stays inside EANT2's generation 0; the long run's budget
     is what exercises the structural loop (README: measured generation boundaries)."""

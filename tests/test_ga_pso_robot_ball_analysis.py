@@ -89,7 +89,7 @@ def test_planted_effects_are_found(written):
 def test_no_effect_gives_no_difference_verdicts():
     conds = list(yaml.safe_load(CONFIG.read_text())["conditions"])
     results = _fake(conds, 10, 12, lambda n, k: 0.0, np.random.default_rng(1))
-    rows, _, _ = an.claims(results, "quick", np.random.default_rng(0))
+    rows, _, _ = an.claims(results, "quick")
     v = {r["claim_id"]: r["verdict"] for r in rows}
     assert v["pso_small_nets"] in ("not replicated", "partly")
     assert v["best_pso_setting"] != "replicated"
@@ -98,7 +98,7 @@ def test_no_effect_gives_no_difference_verdicts():
 def test_too_few_runs_are_not_testable():
     conds = list(yaml.safe_load(CONFIG.read_text())["conditions"])
     results = _fake(conds, 3, 5, _effect, np.random.default_rng(2))
-    rows, _, _ = an.claims(results, "quick", np.random.default_rng(0))
+    rows, _, _ = an.claims(results, "quick")
     v = {r["claim_id"]: r for r in rows}
     for cid in ("best_pso_setting", "best_ga_mutation", "pso_small_nets", "ga_medium_nets", "large_nets",
                 "ga_tuning", "pso_tuning"):
@@ -113,7 +113,7 @@ def test_paper_scale_compares_cells_to_the_originals():
     for name, o in orig.items():
         t = results[name][0]
         t["fitness"] = o + np.random.default_rng(4).normal(0, 0.05, len(t))
-    rows, _, _ = an.claims(results, "paper", np.random.default_rng(0))
+    rows, _, _ = an.claims(results, "paper")
     row = {r["claim_id"]: r for r in rows}["ga_tuning"]
     assert row["verdict"] == "replicated" and "Order: replicated" in row["detail"]
 
@@ -139,7 +139,7 @@ def _grid(value, runs: int = 10, noise: float = 0.05, seed: int = 5) -> dict:
 
 
 def _tuning_verdicts(results: dict, scale: str = "quick") -> dict[str, dict]:
-    rows, _, _ = an.claims(results, scale, np.random.default_rng(0))
+    rows, _, _ = an.claims(results, scale)
     return {r["claim_id"]: r for r in rows if r["claim_id"] in ("ga_tuning", "pso_tuning")}
 
 

@@ -65,7 +65,7 @@ def test_no_difference_is_not_replicated():
 
 def test_too_few_runs_are_not_testable():
     runs = ana.runs_table(_results(4, gap=30.0, seed=2))
-    rows = cl.relation_claims(runs) + cl.number_claims(runs, np.random.default_rng(0))
+    rows = cl.relation_claims(runs) + cl.number_claims(runs)
     assert all(r["verdict"] == "not testable at this scale" for r in rows)
     assert all("not testable at this scale" in r["detail"] for r in rows)
 
@@ -73,7 +73,7 @@ def test_too_few_runs_are_not_testable():
 @pytest.mark.parametrize("sample, verdict", [(np.full(10, 94.0), "replicated"), (np.linspace(10, 50, 10), "not replicated"),
                                              (np.linspace(50, 80, 10), "replicated"), (np.linspace(40, 70, 10), "partly")])
 def test_best_of_runs_rule(sample, verdict):
-    assert cl.best_of_runs("neat_env1", 94.0, sample, np.random.default_rng(0)).verdict == verdict
+    assert cl.best_of_runs("neat_env1", 94.0, sample).verdict == verdict
 
 
 def test_convergence_fraction():
@@ -84,10 +84,9 @@ def test_convergence_fraction():
 
 def test_end_of_run_values_need_the_source_run_length():
     """An efficiency after 6 generations is not the source's 250-generation value."""
-    rng = np.random.default_rng(0)
     sample = np.full(10, 12.5)
-    short = cl.best_of_runs("neat_env1", 94.0, sample, rng, generations=6)
+    short = cl.best_of_runs("neat_env1", 94.0, sample, generations=6)
     assert short.verdict == "not testable at this scale" and "6 generations" in short.detail
-    full = cl.best_of_runs("neat_env1", 94.0, sample, rng, generations=250)
+    full = cl.best_of_runs("neat_env1", 94.0, sample, generations=250)
     assert full.verdict == "not replicated"
-    assert cl.best_of_runs("neat_env1", 12.5, sample, rng, generations=250).verdict == "replicated"
+    assert cl.best_of_runs("neat_env1", 12.5, sample, generations=250).verdict == "replicated"

@@ -78,6 +78,54 @@ def test_bootstrap_ci_degenerate_never_raises():
         S.bootstrap_ci([1, 2, 3], rng=None)
 
 
+# --------------------------------------------------------------------------- keyed generators
+def test_keyed_rng_is_deterministic_and_each_key_has_its_own_stream():
+    draw = lambda *key: S.keyed_rng(2007, *key).random(4).tolist()
+    assert draw("start_error") == draw("start_error")
+    streams = [draw(), draw("start_error"), draw("jacobian_baseline"), draw("start_error", "ci"),
+               draw("start_error", 0), draw("start_error", 1), draw("start_error", "0"),
+               draw("ci", "start_error"), S.keyed_rng(2008, "start_error").random(4).tolist()]
+    assert len({tuple(x) for x in streams}) == len(streams)  # a trailing 0, the order, str vs int count
+    assert draw() == np.random.default_rng(2007).random(4).tolist()  # no key: the seed's own stream
+    # strings enter through sha256 (stable across processes and PYTHONHASHSEED), ints as themselves
+    import hashlib
+    word = int.from_bytes(hashlib.sha256(b"table_7_1").digest()[:8], "little")
+    want = np.random.default_rng(np.random.SeedSequence(20261212, spawn_key=(word, 3))).random(4)
+    assert S.keyed_rng(20261212, "table_7_1", 3).random(4).tolist() == want.tolist()
+    for bad in (True, -1, 1.5, None, 2**32):
+        with pytest.raises(TypeError):
+            S.keyed_rng(0, "a", bad)
+    with pytest.raises(TypeError):
+        S.keyed_rng("2007", "a")
+
+
+def _tuning_results(first_cell_runs: int) -> dict:
+    """Synthetic results of every Table 7.1 / 7.2 cell of ga_pso_robot_ball, each cell its own data."""
+    import pandas as pd
+
+    from replication.studies.ga_pso_robot_ball import analysis as an
+
+    cells = [an.ga_cell(pc, pm, n) for pc, pm, *_ in an.GA_ROWS for n in an.GA_N]
+    cells += [an.pso_cell(c1, c2, w) for c1, c2 in an.PSO_ROWS for w in an.PSO_W]
+    return {c: (pd.DataFrame({"fitness": rng(100 + i).normal(3.0, 1.0, first_cell_runs if i == 0 else 12)}), None)
+            for i, c in enumerate(cells)}
+
+
+def test_a_claims_ci_does_not_depend_on_an_earlier_claims_sample_size():
+    """More runs in the first cell of Table 7.1 (more bootstrap draws for it) must leave the CIs
+    of every later cell, of both tables, unchanged: each cell has its own generator."""
+    from replication.studies.ga_pso_robot_ball import analysis as an
+
+    few, many = _tuning_results(12), _tuning_results(30)
+    t1, t2 = an.table_7_1(few), an.table_7_2(few)
+    u1, u2 = an.table_7_1(many), an.table_7_2(many)
+    assert (t1.ci_95 != "").all() and (t2.ci_95 != "").all()
+    assert t1.ci_95.iloc[0] != u1.ci_95.iloc[0]  # its own data changed
+    assert t1.ci_95.iloc[1:].tolist() == u1.ci_95.iloc[1:].tolist()
+    assert t2.ci_95.tolist() == u2.ci_95.tolist()
+    assert an.table_7_1(few).ci_95.tolist() == t1.ci_95.tolist()  # no state carried between calls
+
+
 # --------------------------------------------------------------------------- JT trend
 def _jt_stat(groups):
     return sum(((gj[None, :] > gi[:, None]).sum() + 0.5 * (gj[None, :] == gi[:, None]).sum())

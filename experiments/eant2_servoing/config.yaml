@@ -14,6 +14,17 @@ conditions:
     task: servoing
     task_params: {split: train, penalty: 0.5, move_scale: 100.0}
     budget: main
+  eant2_gen5:
+    description: >
+      the main EANT2 settings until structural generation 5 is complete (5 runs: the 5-run
+      generation-0 and generation-5 rows); NEAT and CMA-ES are not run to these evaluations
+      (about an hour more at quick, README.md)
+    method: eant2
+    method_params: {population: 30, children: 2, cma_runs: 2, cma_max_iterations: 500,
+                    cma_min_std: 5.0e-5, sigma0: 0.5, max_eant_generations: 5}
+    task: servoing
+    task_params: {split: train, penalty: 0.5, move_scale: 100.0}
+    budget: gen5
   eant2_long:
     description: the one long EANT2 run (106 generations, Fig 7b); paper scale only in earnest
     method: eant2
@@ -57,13 +68,16 @@ conditions:
 budgets:
   smoke:
     main: {runs: 2, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 2, test_episodes: 0}
+    gen5: {runs: 1, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     long: {runs: 1, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     dense: {runs: 2, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 2, test_episodes: 0}
   quick:
     main: {runs: 5, max_generations: 100000, max_evaluations: 50000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
+    gen5: {runs: 5, max_generations: 100000, max_evaluations: 3000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     long: {runs: 1, max_generations: 100000, max_evaluations: 9000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     dense: {runs: 5, max_generations: 100000, max_evaluations: 25000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
   paper:
     main: {runs: 5, max_generations: 100000, max_evaluations: 15000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
+    gen5: {runs: 5, max_generations: 100000, max_evaluations: 3000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     long: {runs: 1, max_generations: 1000000, max_evaluations: 100000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     dense: {runs: 5, max_generations: 3000, max_evaluations: 450000, episodes: 1, seeds_per_job: 1, test_episodes: 0}

@@ -10,6 +10,7 @@ only remove evidence); prefer :func:`logrank` when censoring is heavy or the cap
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -37,6 +38,33 @@ def _rng(rng: Rng) -> np.random.Generator:
     if isinstance(rng, (int, np.integer)):
         return np.random.default_rng(int(rng))
     raise TypeError("rng must be a numpy Generator or an int seed")
+
+
+def keyed_rng(seed: int, *key: str | int) -> np.random.Generator:
+    """The generator of one named quantity of a report (a claim, a table cell, a part of a claim).
+
+    ``seed`` is the study's report seed, ``key`` names the quantity, e.g.
+    ``keyed_rng(2007, "start_error")`` or ``keyed_rng(20261212, "table_7_1", "pc=0.4")``. The
+    generator is ``default_rng(SeedSequence(seed, spawn_key=words))``: a ``str`` part enters
+    through a stable hash (the first 8 bytes of its sha256, little-endian, as
+    ``trial.seed_sequence`` does; never Python's salted ``hash``), an ``int`` part (below 2**32) as
+    itself. The key is a spawn key rather than more entropy words because ``SeedSequence([s, k])``
+    equals ``SeedSequence([s, k, 0])``: a trailing 0 would not change the stream.
+
+    Why: with one generator per quantity, a claim's resampling (bootstrap CI, permutation test,
+    power simulation) depends only on its own data, not on how many draws the claims before it
+    took, so a change to one claim's sample does not move the CIs of the others in the report.
+    """
+    def word(part: str | int) -> int:
+        if isinstance(part, str):
+            return int.from_bytes(hashlib.sha256(part.encode()).digest()[:8], "little")
+        if isinstance(part, (int, np.integer)) and not isinstance(part, bool) and 0 <= part < 2**32:
+            return int(part)
+        raise TypeError(f"a key part must be a str or an int in [0, 2**32), got {part!r}")
+
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise TypeError(f"the report seed must be a non-negative int, got {seed!r}")
+    return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=tuple(map(word, key))))
 
 
 # --------------------------------------------------------------------------- two samples

@@ -164,10 +164,9 @@ class Program:
     out_scatter: np.ndarray = field(compare=False)  # (n_genes, n_out * (n_inputs + 1)), 0/1
     hidden_scatter: np.ndarray = field(compare=False)  # (n_genes, n_hidden * (n_inputs + 1))
     plan: tuple = ()  # per step: (is_output, output or hidden index, slot, ((source slot, weight pos), ...))
-
-    @property
-    def n_hidden(self) -> int:
-        return sum(1 for step in self.steps if not step[3])
+    n_hidden: int = 0
+    # False when the drives are the outputs (no hidden neuron, no neuron or jumper term)
+    has_rest: bool = False
 
 
 def compile_genome(g: Genome, n_inputs: int) -> Program:
@@ -213,7 +212,8 @@ def compile_genome(g: Genome, n_inputs: int) -> Program:
         plan.append((is_out, index, nslot, tuple(rest)))
     return Program(n_inputs, base + len(neuron_ids), steps,
                    tuple((rec_slot[r], slot[r]) for r in rec_ids), outputs, len(g),
-                   out_scatter, hidden_scatter, tuple(plan))
+                   out_scatter, hidden_scatter, tuple(plan), len(hidden_index),
+                   bool(hidden_index) or any(rest for *_, rest in plan))
 
 
 @dataclass
@@ -257,7 +257,7 @@ class GenomeBatch:
         row, hrow = 0, 0
         for gi, (prog, w) in enumerate(self.groups):
             L = w.shape[0]
-            if prog.n_hidden or prog.rec or any(step[3] for step in prog.plan):
+            if prog.has_rest:
                 h = None if hidden is None else hidden[hrow:hrow + L * prog.n_hidden]
                 self._rest(gi, prog, w, out[row:row + L], h)
                 hrow += L * prog.n_hidden

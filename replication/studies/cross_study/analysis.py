@@ -31,7 +31,8 @@ METHODS = ("neat", "eant2", "sane", "ga", "pso", "cmaes")
 METHOD_LABEL = {"neat": "NEAT", "eant2": "EANT2", "sane": "SANE", "ga": "GA", "pso": "PSO",
                 "cmaes": "CMA-ES"}
 ALPHA = 0.05
-#: seed of the bootstrap resampling (the CIs are part of the outputs' bytes)
+#: seed of the bootstrap resampling (the CIs are part of the outputs' bytes); each cell draws from
+#: its own generator, ``st.keyed_rng(BOOTSTRAP_SEED, task, method)``
 BOOTSTRAP_SEED = 0
 
 
@@ -94,8 +95,8 @@ def run_table(results: dict, meta: pd.DataFrame, anchors: pd.DataFrame) -> pd.Da
 def cell_table(runs: pd.DataFrame, meta: pd.DataFrame, absent: pd.DataFrame,
                seed: int = BOOTSTRAP_SEED) -> pd.DataFrame:
     """The method x task table (long form): n, median best, median normalised best and its
-    bootstrap 95% CI, median evaluations spent; absent cells with their reason."""
-    rng = np.random.default_rng(seed)
+    bootstrap 95% CI, median evaluations spent; absent cells with their reason. A cell's CI
+    comes from its own generator (``seed``, task, method): it depends on that cell's runs alone."""
     rows = []
     for task in task_order(meta):
         for method in METHODS:
@@ -107,7 +108,7 @@ def cell_table(runs: pd.DataFrame, meta: pd.DataFrame, absent: pd.DataFrame,
                              "evaluations": np.nan, "absent": why.iloc[0] if len(why) else "no condition"})
                 continue
             x = cell.normalised.dropna().to_numpy()
-            lo, hi = st.bootstrap_ci(x, np.median, rng=rng)
+            lo, hi = st.bootstrap_ci(x, np.median, rng=st.keyed_rng(seed, task, method))
             rows.append({"task": task, "method": method, "n": int(x.size),
                          "median_best": float(cell.best.median()),
                          "median_normalised": float(np.median(x)) if x.size else np.nan,

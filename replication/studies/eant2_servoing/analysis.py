@@ -25,7 +25,7 @@ from replication.atomic import atomic_write
 from replication.studies.eant2_servoing.claims import all_claims
 
 STUDY = "eant2_servoing"
-EANT2, LONG = "eant2", "eant2_long"
+EANT2, GEN5, LONG = "eant2", "eant2_gen5", "eant2_long"
 NEAT = ("neat_sparse_30", "neat_sparse_150")
 
 
@@ -174,14 +174,15 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     tdir, fdir = out / "tables", out / "figures"
     logs = pd.concat([results[c][1] for c in results], ignore_index=True)
     trials = pd.concat([results[c][0].assign(condition=c) for c in results], ignore_index=True)
-    main = [c for c in results if c not in (LONG, "neat_dense_150")]
+    main = [c for c in results if c not in (GEN5, LONG, "neat_dense_150")]  # the equal-budget ones
     prog = progress(logs)
     grid = on_grid(prog[prog.condition.isin(main)])
     base = baselines(results_dir)
     done = finished_generations(trials)
-    gens = pd.concat([eant_generations(results[c][1], done) for c in (EANT2, LONG) if c in results],
+    gens = pd.concat([eant_generations(results[c][1], done) for c in (EANT2, GEN5, LONG) if c in results],
                      ignore_index=True)
-    nets = {c: read_networks(results_dir, c, results[c][0].seed) for c in (EANT2, LONG) if c in results}
+    nets = {c: read_networks(results_dir, c, results[c][0].seed) for c in (EANT2, GEN5, LONG)
+            if c in results}
     scored = read_test_scores(results_dir, {c: results[c][0].seed for c in (EANT2, LONG) if c in results})
     final = trials[["condition", "seed", "fitness", "nodes", "connections", "evaluations",
                     "generations"]].copy()

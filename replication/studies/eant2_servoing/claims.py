@@ -5,8 +5,9 @@ replicated if the mean lies in the range, partly if its CI overlaps it. Comparis
 Mann-Whitney (EANT2 > NEAT, each NEAT population size) and exact sign tests against the Jacobian's
 F, Holm-corrected; "not testable at this scale" when the runs are too few for any outcome to
 reach p < 0.05 after the correction, or when no run reached the generation a claim is about.
-Generation-g values come from the ``eant2`` runs that completed g, else from the long run (the
-same EANT2 settings, another generation cap), which the row then names.
+Generation-g values come from the ``eant2`` runs that completed g, else from the ``eant2_gen5``
+runs (the same EANT2 settings, stopped after generation 5), else from the long run (the same
+settings, another generation cap), which the row then names.
 """
 
 from __future__ import annotations
@@ -29,20 +30,27 @@ from replication.analysis.report import (
 )
 
 STUDY = "eant2_servoing"
-EANT2, LONG, DENSE = "eant2", "eant2_long", "neat_dense_150"
+EANT2, GEN5, LONG, DENSE = "eant2", "eant2_gen5", "eant2_long", "neat_dense_150"
 NEAT = ("neat_sparse_30", "neat_sparse_150")
 N_OUT = 3
+REPORT_SEED = 2007  # seeds the bootstrap CIs of the report, one generator per claim (st.keyed_rng)
 
 
-def _fmt_ci(x, rng) -> str:
+def _rng(cid: str, *part: str) -> np.random.Generator:
+    """A fresh generator of claim ``cid`` (or of one part of it): its CIs depend on its data alone,
+    and the CI a row shows is the one its verdict used."""
+    return st.keyed_rng(REPORT_SEED, cid, *part)
+
+
+def _fmt_ci(cid: str, x) -> str:
     x = np.asarray(x, float)
     if x.size < 2 or np.ptp(x) == 0:
         return ""
-    lo, hi = st.bootstrap_ci(x, np.mean, rng=rng)
+    lo, hi = st.bootstrap_ci(x, np.mean, rng=_rng(cid))
     return f"[{lo:.4g}, {hi:.4g}]"
 
 
-def number(cid: str, original: float, sample, rng, why_empty: str, original_text: str | None = None,
+def number(cid: str, original: float, sample, why_empty: str, original_text: str | None = None,
            note: str = "") -> dict:
     x = np.asarray(sample, float)
     if x.size == 0:
@@ -54,23 +62,23 @@ def number(cid: str, original: float, sample, rng, why_empty: str, original_text
                        math.nan, dev if math.isfinite(dev) else None, "n=1",
                        f"original {original:.4g} vs replicated {x[0]:.4g}, relative deviation {dev:.0%}.")
     else:
-        v = st.verdict_number(cid, original, x, rng, statistic="mean")
+        v = st.verdict_number(cid, original, x, _rng(cid), statistic="mean")
     if note:
         v = st.Verdict(v.claim_id, v.verdict, v.test, v.statistic, v.p, v.effect, v.n, v.detail + " " + note)
-    return claim_row(v, original_text or f"{original:g}", f"{x.mean():.4g}", _fmt_ci(x, rng))
+    return claim_row(v, original_text or f"{original:g}", f"{x.mean():.4g}", _fmt_ci(cid, x))
 
 
-def in_range(cid: str, lo: float, hi: float, sample, rng, why_empty: str, text: str) -> dict:
+def in_range(cid: str, lo: float, hi: float, sample, why_empty: str, text: str) -> dict:
     x = np.asarray(sample, float)
     test = "mean within the range / CI overlap"
     if x.size == 0:
         return claim_row(st.not_testable(cid, test, why_empty, "n=0"), text, "")
     m = float(x.mean())
-    clo, chi = st.bootstrap_ci(x, np.mean, rng=rng) if x.size > 1 and np.ptp(x) else (m, m)
+    clo, chi = st.bootstrap_ci(x, np.mean, rng=_rng(cid)) if x.size > 1 and np.ptp(x) else (m, m)
     verdict = "replicated" if lo <= m <= hi else "partly" if clo <= hi and chi >= lo else "not replicated"
     v = st.Verdict(cid, verdict, test, m, math.nan, None, f"n={x.size}",
                    f"mean {m:.4g} [95% CI {clo:.4g}, {chi:.4g}] vs the source's range {lo:g} to {hi:g}.")
-    return claim_row(v, text, f"{m:.4g}", _fmt_ci(x, rng))
+    return claim_row(v, text, f"{m:.4g}", _fmt_ci(cid, x))
 
 
 def _min_p_mwu(n1: int, n2: int) -> float:
@@ -147,29 +155,30 @@ def _best_sizes(nets: pd.DataFrame, g: int) -> np.ndarray:
 
 def _eant2_at(gens: pd.DataFrame, nets: dict, g: int) -> tuple[np.ndarray, np.ndarray, str]:
     """Best fitness and best size at EANT2 generation ``g``: the ``eant2`` runs that completed
-    it; if none did, the long run (the same method and settings up to its generation cap).
-    The third item is the row's note (which run), or why nothing is there."""
-    for cond in (EANT2, LONG):
+    it; if none did, the ``eant2_gen5`` runs (the same settings, stopped after generation 5);
+    then the long run (the same settings up to its generation cap). The third item is the
+    row's note (which runs), or why nothing is there."""
+    for cond in (EANT2, GEN5, LONG):
         fit = _gen_best(gens, cond, g)
         if len(fit):
             note = "" if cond == EANT2 else (
-                f"No {EANT2} run completed generation {g} at this scale: the value is the long "
-                f"run's ({LONG}, the same EANT2 settings), n={len(fit)}.")
+                f"No {EANT2} run completed generation {g} at this scale (they stop at the "
+                f"comparison's equal budget): the value is from {cond} (the same EANT2 settings, "
+                f"{'stopped after generation 5' if cond == GEN5 else 'the long run'}), n={len(fit)}.")
             return fit, _best_sizes(nets.get(cond), g), note
-    return np.array([]), np.array([]), _why_gen(gens, EANT2, g) + "; " + _why_gen(gens, LONG, g)
+    return np.array([]), np.array([]), "; ".join(_why_gen(gens, c, g) for c in (EANT2, GEN5, LONG))
 
 
 def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets: dict,
                scored: pd.DataFrame, base: pd.DataFrame, scale: str) -> tuple[list[dict], str]:
-    rng = np.random.default_rng(2007)
     tr = base[base.split == "train"].set_index("baseline")
     jac, still = float(tr.loc["jacobian", "F"]), float(tr.loc["no_move", "F"])
     calib = "Calibrated: the unknown geometry was chosen to meet this value (README.md)."
     def orig(cid: str, name: str | None = None) -> float:
         return original_number(STUDY, cid, name)
 
-    rows = [number("start_error", orig("start_error"), [still], rng, "", note=calib),
-            number("jacobian_baseline", orig("jacobian_baseline"), [jac], rng, "", note=calib + (
+    rows = [number("start_error", orig("start_error"), [still], "", note=calib),
+            number("jacobian_baseline", orig("jacobian_baseline"), [jac], "", note=calib + (
                 f" Without the badness term {tr.loc['jacobian', 'F_no_badness']:.3f}, per-task median "
                 f"{tr.loc['jacobian', 'median_task_error']:.3f} mm."))]
     neat = np.sort(final.loc[final.condition.isin(NEAT), "fitness"].to_numpy(float))
@@ -178,41 +187,42 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
                  if len(neat) else "")
     source_gens = f" (source: ~{orig('neat_fitness_better_runs', 'generations'):g})."
     rows += [number("neat_fitness_better_runs", orig("neat_fitness_better_runs"),
-                    neat[len(neat) - half:] if half else [], rng,
+                    neat[len(neat) - half:] if half else [],
                     "fewer than 2 NEAT runs", note=gens_note + source_gens),
              number("neat_fitness_worse_runs", orig("neat_fitness_worse_runs"), neat[:half] if half else [],
-                    rng, "fewer than 2 NEAT runs", note=gens_note + source_gens)]
+                    "fewer than 2 NEAT runs", note=gens_note + source_gens)]
     for cid, g in (("eant2_fitness_gen5", 5), ("eant2_fitness_gen15", 15)):
         fit, _, note = _eant2_at(gens, nets, g)
-        rows.append(number(cid, orig(cid), fit, rng, note, note=note if len(fit) else ""))
+        rows.append(number(cid, orig(cid), fit, note, note=note if len(fit) else ""))
     done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
     completed = int(done.eant_generation.max()) if len(done) else -1
     rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
     sparse = final[final.condition.isin(NEAT)]
-    rows += [number("neat_sparse_size", orig("neat_sparse_size"), sparse.connections, rng, "no NEAT run"),
-             number("neat_sparse_hidden", orig("neat_sparse_hidden"), sparse.nodes - N_OUT, rng,
+    rows += [number("neat_sparse_size", orig("neat_sparse_size"), sparse.connections, "no NEAT run"),
+             number("neat_sparse_hidden", orig("neat_sparse_hidden"), sparse.nodes - N_OUT,
                     "no NEAT run")]
     dense = final[final.condition == DENSE]
     for cid, sample in (("neat_dense_size", dense.connections), ("neat_dense_fitness", dense.fitness)):
         bounds = original_numbers(STUDY, cid)  # "80-140", "-0.66 to -0.68"
-        rows.append(in_range(cid, min(bounds), max(bounds), sample, rng, "no dense NEAT run",
+        rows.append(in_range(cid, min(bounds), max(bounds), sample, "no dense NEAT run",
                              original_text(STUDY, cid)))
     for cid, g in (("eant2_size_gen5", 5), ("eant2_size_gen15", 15)):
         _, sizes, note = _eant2_at(gens, nets, g)
-        rows.append(number(cid, orig(cid), sizes, rng, note, note=note if len(sizes) else ""))
+        rows.append(number(cid, orig(cid), sizes, note, note=note if len(sizes) else ""))
     n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
     rows.append(number("size17_fitness_neat", orig("size17_fitness_neat"),
-                       n17.groupby("seed")["best"].max(), rng,
+                       n17.groupby("seed")["best"].max(),
                        "no NEAT round whose best network has 17 connections"))
     fit0, _, note0 = _eant2_at(gens, nets, 0)  # the source's size-17 networks are generation 0's
-    rows.append(number("size17_fitness_eant2", orig("size17_fitness_eant2"), fit0, rng, note0,
+    rows.append(number("size17_fitness_eant2", orig("size17_fitness_eant2"), fit0, note0,
                        note=note0 if len(fit0) else ""))
     ln = nets.get(LONG)
-    rows.append(number("long_run_size_gen7", orig("long_run_size_gen7"), _best_sizes(ln, 7), rng,
+    rows.append(number("long_run_size_gen7", orig("long_run_size_gen7"), _best_sizes(ln, 7),
                        _why_gen(gens, LONG, 7)))
     at15, at106 = original_numbers(STUDY, "long_run_fitness")  # "-0.2288 / -0.2256"
-    parts = [st.verdict_number("long_run_fitness", o, x, rng) for o, x in
-             ((at15, _gen_best(gens, LONG, 15)), (at106, _gen_best(gens, LONG, 106))) if len(x)]
+    parts = [st.verdict_number("long_run_fitness", o, x, _rng("long_run_fitness", f"gen{g}"))
+             for o, g, x in ((at15, 15, _gen_best(gens, LONG, 15)), (at106, 106, _gen_best(gens, LONG, 106)))
+             if len(x)]
     if len(parts) < 2:
         v = st.not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
     else:
@@ -226,9 +236,9 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     run = (f" of {scored.condition.iloc[0]} seed {scored.seed.iloc[0]}"
            if dev.size and "condition" in scored else "")
     rows += [number("train_test_max_dev", orig("train_test_max_dev"), [dev.max()] if dev.size else [],
-                    rng, why, note=f"Over {dev.size} networks{run} "
+                    why, note=f"Over {dev.size} networks{run} "
                                    f"(source: {orig('train_test_max_dev', 'networks'):g})."),
-             number("train_test_mean_dev", orig("train_test_mean_dev"), dev, rng, why)]
+             number("train_test_mean_dev", orig("train_test_mean_dev"), dev, why)]
     rows.append(claim_row(st.Verdict("setup", "partly", "configuration review", math.nan, math.nan,
                                      None, "", "tasks, inputs, outputs, sensor, EANT2 and NEAT settings "
                                      "as given; camera, markers, pose sampling, badness size, "

@@ -58,6 +58,7 @@ N_PERMUTATIONS = 9999  # random pairings of the one-sided permutation test of rh
 N_BOOTSTRAP = 2000  # resamples of the runs within each cell (rank of the thesis's best cell)
 POWER_RUNS = (10, 20, 40, 80)  # runs per cell at which the power of the order rule is estimated
 POWER_REPS = 1000
+REPORT_SEED = 20261212  # seeds the report's resampling: one generator per claim part / cell (st.keyed_rng)
 PROXY_CLAIMS = ("best_pso_setting", "best_ga_mutation", "pso_small_nets", "ga_medium_nets", "large_nets")
 
 
@@ -79,32 +80,47 @@ def _fit(results: dict, cond: str) -> np.ndarray:
     return results[cond][0]["fitness"].to_numpy(dtype=float)
 
 
-def _ci(x: np.ndarray, rng) -> str:
+def _cell_rng(claim_id: str, cell: str) -> np.random.Generator:
+    """The generator of one cell of a tuning table (``claim_id`` the table's claim, ``cell`` the
+    cell's condition): the table's CI and the paper-scale verdict of the cell share it."""
+    return st.keyed_rng(REPORT_SEED, claim_id, cell)
+
+
+def _cell_names(table: pd.DataFrame) -> list[str]:
+    """The conditions of the rows of Table 7.1 or 7.2 (as :func:`table_7_1`, :func:`table_7_2`)."""
+    if "pc" in table:
+        return [ga_cell(r.pc, r.pm, r.N) for r in table.itertuples()]
+    return [pso_cell(r.c1, r.c2, r.w) for r in table.itertuples()]
+
+
+def _ci(x: np.ndarray, rng: np.random.Generator) -> str:
     if x.size < 2:
         return ""
     lo, hi = st.bootstrap_ci(x, np.mean, rng=rng)
     return f"[{lo:.3g}, {hi:.3g}]"
 
 
-def table_7_1(results: dict, rng) -> pd.DataFrame:
+def table_7_1(results: dict) -> pd.DataFrame:
     """Table 7.1 cell by cell: original beside the replicated mean best fitness and its CI."""
     rows = []
     for pc, pm, *orig in GA_ROWS:
         for n, o in zip(GA_N, orig):
             x = _fit(results, ga_cell(pc, pm, n))
             rows.append({"pc": pc, "pm": pm, "N": n, "original": o, "runs": x.size,
-                         "mean": float(x.mean()) if x.size else np.nan, "ci_95": _ci(x, rng)})
+                         "mean": float(x.mean()) if x.size else np.nan,
+                         "ci_95": _ci(x, _cell_rng("ga_tuning", ga_cell(pc, pm, n)))})
     return pd.DataFrame(rows)
 
 
-def table_7_2(results: dict, rng) -> pd.DataFrame:
+def table_7_2(results: dict) -> pd.DataFrame:
     """Table 7.2 cell by cell (5 hidden units)."""
     rows = []
     for (c1, c2), orig in PSO_ROWS.items():
         for w, o in zip(PSO_W, orig):
             x = _fit(results, pso_cell(c1, c2, w))
             rows.append({"c1": c1, "c2": c2, "w": w, "original": o, "runs": x.size,
-                         "mean": float(x.mean()) if x.size else np.nan, "ci_95": _ci(x, rng)})
+                         "mean": float(x.mean()) if x.size else np.nan,
+                         "ci_95": _ci(x, _cell_rng("pso_tuning", pso_cell(c1, c2, w)))})
     return pd.DataFrame(rows)
 
 
@@ -272,9 +288,9 @@ def rank_power(original: np.ndarray, samples: list[np.ndarray], rng: np.random.G
     return out
 
 
-def _order(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], rng) -> st.Verdict:
+def _order(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray]) -> st.Verdict:
     """The order verdict of a tuning table, or "not testable" with fewer than MIN_RUNS runs in a
-    cell or equal cell means."""
+    cell or equal cell means; its permutations and bootstrap draw from the claim's "order" generator."""
     test = f"Spearman rho, one-sided permutation test ({N_PERMUTATIONS}); rank of the thesis's best cell"
     runs = [x.size for x in samples]
     if min(runs) < MIN_RUNS:
@@ -283,24 +299,25 @@ def _order(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], rng) -
     if np.ptp([x.mean() for x in samples]) == 0:
         return st.not_testable(claim_id, test, "not testable at this scale: every cell mean is equal",
                                f"{len(runs)} cells")
-    r = rank_order(table.original.to_numpy(float), samples, rng)
+    r = rank_order(table.original.to_numpy(float), samples, st.keyed_rng(REPORT_SEED, claim_id, "order"))
     cols = list(table.columns[:3])
     label = f"({', '.join(cols)}) = ({', '.join(str(table.iloc[r.best][c]) for c in cols)})"
     return verdict_rank_order(claim_id, r, label)
 
 
-def _table_claim(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], scale: str, rng) -> dict:
+def _table_claim(claim_id: str, table: pd.DataFrame, samples: list[np.ndarray], scale: str) -> dict:
     """One verdict for a whole table: the order of its cells (study README); at the paper scale
     the per-cell values against the originals, the order in the detail."""
     done = table.dropna(subset=["mean"])
     cells = "; ".join(f"{r.mean:.2f}" for r in done.itertuples())
-    order = _order(claim_id, table, samples, rng)
+    order = _order(claim_id, table, samples)
     replicated = (f"rho={order.effect:.2f}; cell means: {cells}" if order.effect is not None
                   else cells or "no runs")
     if scale != "paper" or done.empty:
         return claim_row(order, "see quantity", replicated)
-    parts = [st.verdict_number(claim_id, table.original.iloc[i], samples[i], rng, statistic="mean")
-             for i in done.index]
+    names = _cell_names(table)
+    parts = [st.verdict_number(claim_id, table.original.iloc[i], samples[i], _cell_rng(claim_id, names[i]),
+                               statistic="mean") for i in done.index]
     verdict = st.combine_verdicts([p.verdict for p in parts])
     k = sum(p.verdict == "replicated" for p in parts)
     v = st.Verdict(claim_id, verdict, "bootstrap 95% CI of the mean per cell", float(k), np.nan, None,
@@ -315,12 +332,12 @@ def cell_samples(results: dict) -> tuple[dict, dict]:
             {(c1, c2, w): _fit(results, pso_cell(c1, c2, w)) for c1, c2 in PSO_ROWS for w in PSO_W})
 
 
-def claims(results: dict, scale: str, rng) -> tuple[list[dict], pd.DataFrame, pd.DataFrame]:
+def claims(results: dict, scale: str) -> tuple[list[dict], pd.DataFrame, pd.DataFrame]:
     """Every claim row of original.csv, plus Tables 7.1 and 7.2."""
-    t1, t2 = table_7_1(results, rng), table_7_2(results, rng)
+    t1, t2 = table_7_1(results), table_7_2(results)
     ga_s, pso_s = cell_samples(results)
-    rows = [_table_claim("ga_tuning", t1, list(ga_s.values()), scale, rng),
-            _table_claim("pso_tuning", t2, list(pso_s.values()), scale, rng)]
+    rows = [_table_claim("ga_tuning", t1, list(ga_s.values()), scale),
+            _table_claim("pso_tuning", t2, list(pso_s.values()), scale)]
 
     # best PSO setting: (0.5, 0.5, decay) above the other cells; decay above the constant w
     best = pso_s[("0.5", "0.5", "decay")]
@@ -416,14 +433,16 @@ def _means(a: np.ndarray, b: np.ndarray, la: str, lb: str) -> str:
     return f"{la} {a.mean():.2f} vs {lb} {b.mean():.2f}"
 
 
-def order_power(results: dict, t1: pd.DataFrame, t2: pd.DataFrame, rng) -> pd.DataFrame:
-    """:func:`rank_power` of Tables 7.1 and 7.2 (empty if a cell has fewer than 2 runs)."""
+def order_power(results: dict, t1: pd.DataFrame, t2: pd.DataFrame) -> pd.DataFrame:
+    """:func:`rank_power` of Tables 7.1 and 7.2 (empty if a cell has fewer than 2 runs); each
+    table's simulation draws from its claim's "order_power" generator."""
     ga_s, pso_s = cell_samples(results)
     parts = []
-    for name, table, samples in (("table7_1", t1, list(ga_s.values())), ("table7_2", t2, list(pso_s.values()))):
+    for name, cid, table, samples in (("table7_1", "ga_tuning", t1, list(ga_s.values())),
+                                      ("table7_2", "pso_tuning", t2, list(pso_s.values()))):
         if min(x.size for x in samples) < 2:
             continue
-        pw = rank_power(table.original.to_numpy(float), samples, rng.spawn(1)[0])
+        pw = rank_power(table.original.to_numpy(float), samples, st.keyed_rng(REPORT_SEED, cid, "order_power"))
         parts.append(pw.assign(table=name, sd_between=pw.attrs["sd_between"], sd_within=pw.attrs["sd_within"],
                                measured_runs=pw.attrs["runs"], cells_differ_p=pw.attrs["kruskal_p"]))
     if not parts:
@@ -437,12 +456,11 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
             results_dir: Path | None = None) -> None:
     """Write tables, figures, claims and notes into ``paper/ga_pso_robot_ball``."""
     out = Path(paper) / STUDY
-    rng = np.random.default_rng(20261212)  # seeds the bootstrap CIs of the report
-    rows, t1, t2 = claims(results, scale, rng)
+    rows, t1, t2 = claims(results, scale)
     write_table(t1, out / "tables" / "table7_1_ga_tuning")
     write_table(t2, out / "tables" / "table7_2_pso_tuning")
     write_table(table_7_3(results), out / "tables" / "table7_3_settings")
-    power = order_power(results, t1, t2, rng)
+    power = order_power(results, t1, t2)
     if len(power):
         write_table(power, out / "tables" / "tuning_order_power")
     final = pd.concat([pd.DataFrame({"method": m, "hidden": h, "fitness": _fit(results, f"cmp_{m}_h{h}")})

@@ -22,6 +22,8 @@ INPUT_NAMES = {-1: "cart position", -2: "cart velocity", -3: "pole angle", -4: "
 #: unknown alpha, not a replication
 CALIBRATION_BUDGET = "cartpole_calibration"
 DESCRIBE = ["count", "mean", "std", "min", "25%", "50%", "75%", "max"]
+REPORT_SEED = 20230310  # seeds the bootstrap CIs of the report, one generator per claim part (st.keyed_rng)
+CALIBRATION_SEED = 20230311  # the alpha sweep's table: its own seed, one generator per cell
 
 
 def source(claim_id: str, name: str) -> float:
@@ -70,22 +72,22 @@ def _combine(claim_id: str, parts: list[st.Verdict]) -> st.Verdict:
                       float("nan"), None, parts[0].n, detail)
 
 
-def _ci(sample, rng, stat=np.mean) -> tuple[float, str]:
+def _ci(sample, rng: np.random.Generator, stat=np.mean) -> tuple[float, str]:
     lo, hi = st.bootstrap_ci(sample, stat, rng=rng)
     return float(stat(np.asarray(sample, float))), f"[{lo:.3g}, {hi:.3g}]"
 
 
-def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFrame,
-                    rng: np.random.Generator) -> list[dict]:
-    """Verdicts of the CartPole rows of the source."""
+def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFrame) -> list[dict]:
+    """Verdicts of the CartPole rows of the source. Each part (claim, column) draws its CI from its
+    own generator, the same for the verdict and the CI column."""
     rows = []
     for cid, df in (("cartpole_plain", plain), ("cartpole_discount", disc)):
         orig = tuple(source(cid, f"{col}_mean") for col in ("generations", "num_n", "num_c"))
-        parts = [st.verdict_number(cid, o, df[col], rng, statistic="mean")
+        parts = [st.verdict_number(cid, o, df[col], st.keyed_rng(REPORT_SEED, cid, col), statistic="mean")
                  for o, col in zip(orig, ("generations", "num_n", "num_c"))]
         parts = [st.Verdict(p.claim_id, p.verdict, f"{col} mean: " + p.test, p.statistic, p.p,
                             p.effect, p.n, p.detail) for p, col in zip(parts, ("generations", "num_n", "num_c"))]
-        est = [_ci(df[c], rng) for c in ("generations", "num_n", "num_c")]
+        est = [_ci(df[c], st.keyed_rng(REPORT_SEED, cid, c)) for c in ("generations", "num_n", "num_c")]
         v = _combine(cid, parts)
         if parts[0].verdict == "not replicated":  # generations is the row's headline number
             v = st.Verdict(v.claim_id, "not replicated", v.test, v.statistic, v.p, v.effect, v.n,
@@ -252,7 +254,6 @@ def source_discount_mean() -> float:
 def calibration_table(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str) -> pd.DataFrame:
     """Generations to solve per alpha of the sweep, censored runs counted at the cap."""
     raw = read_study(STUDY)
-    rng = np.random.default_rng(20230311)  # its own stream: the claims' CIs stay as they are
     source = source_discount_mean()
     rows = []
     for name, alpha in calibration_conditions().items():
@@ -260,7 +261,7 @@ def calibration_table(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], sca
         t = results[name][0]
         s = st.censored_summary(t.generations, ~t.solved.astype(bool), cap)
         gens = np.where(t.solved.astype(bool), t.generations, cap).astype(float)
-        lo, hi = st.bootstrap_ci(gens, np.mean, rng=rng)
+        lo, hi = st.bootstrap_ci(gens, np.mean, rng=st.keyed_rng(CALIBRATION_SEED, name))
         rows.append({"condition": name, "alpha": alpha, "runs": s["n"], "censored": s["n_censored"],
                      "cap": cap, "generations_mean": s["mean"], "ci_95_low": lo, "ci_95_high": hi,
                      "median": s["median"], "q25": s["q25"], "q75": s["q75"], "max": s["max"],
@@ -348,7 +349,6 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     check = None if results_dir is None else Path(results_dir) / "batched_vs_serial.csv"
     if check is not None and check.is_file():
         pipeline_figure(pd.read_csv(check, keep_default_na=False), out)
-    rng = np.random.default_rng(20230310)  # seeds the bootstrap CIs of the report
     plain = winners_table(results["cartpole_plain"][0])
     disc = winners_table(results["cartpole_discount"][0])
     disc_small = winners_table(results["cartpole_discount_small"][0])
@@ -401,7 +401,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                                 title="A1: size of the generation's best network",
                                 ylabel="enabled connections"), out / "figures" / "a1_winner_size")
     write_table(a1_cost_table(results_dir, scale), out / "tables" / "a1_cost")
-    rows = cartpole_claims(plain, disc, w_plain, rng) + a1_claims(a1_trials, a1_logs, scale)
+    rows = cartpole_claims(plain, disc, w_plain) + a1_claims(a1_trials, a1_logs, scale)
     rows.append({"claim_id": "setup", "original": "see quantity", "replicated": "as configured",
                  "ci_95": "", "n": "", "test": "configuration review", "p": float("nan"), "effect": None,
                  "verdict": "partly",

@@ -33,6 +33,7 @@ from replication.studies.neat_esn_scaling.analysis import (
 #: equivalence margin of "comparable to 4 inputs": half the 4-input median, at least 1 generation
 REL_MARGIN, MIN_MARGIN = 0.5, 1.0
 RATIO_TOL = 0.25
+REPORT_SEED = 20231201  # seeds the bootstrap CIs of the report, one generator per claim part (st.keyed_rng)
 #: original_numbers.csv's name of the winners' connections the text gives per start
 CONNECTIONS_NAME = {"unconnected": "connections_unconnected", "partial 0.5": "connections_partial",
                     "full": "connections_full"}
@@ -169,17 +170,19 @@ def combined_recovers(runs: pd.DataFrame) -> dict:
     return claim_row(v, "comparable to 4 inputs (Fig. 2)", "median generations " + "; ".join(rep))
 
 
-def combined_small(runs: pd.DataFrame, rng: np.random.Generator) -> dict:
-    """Connections of winners with 500 combined inputs: 3 (unconnected), 250 (partial), 500 (full)."""
+def combined_small(runs: pd.DataFrame) -> dict:
+    """Connections of winners with 500 combined inputs: 3 (unconnected), 250 (partial), 500 (full).
+    Each start's CI comes from its own generator (the claim and the start), the same for the
+    verdict and the CI column."""
     cid, parts, rep, cis = "esn_combined_unconnected_small", [], [], []
     text = {ic: int(original_number(STUDY, cid, CONNECTIONS_NAME[ic])) for ic in IC_ORDER}
     for ic, original in text.items():
         c = cell(runs, "esn_combined", 500, ic)
         w = c[c.solved].connections
-        v = st.verdict_number(cid, original, w, rng, statistic="mean")
+        v = st.verdict_number(cid, original, w, st.keyed_rng(REPORT_SEED, cid, ic), statistic="mean")
         v = st.power_gate(v, {f"{ic} winners": (len(w), 0)}, always=True)
         parts.append((f"{ic} (text {original})", v))
-        lo, hi = st.bootstrap_ci(w, np.mean, rng=rng)
+        lo, hi = st.bootstrap_ci(w, np.mean, rng=st.keyed_rng(REPORT_SEED, cid, ic))
         rep.append(f"{ic} {w.mean():.1f} ({len(w)} winners of {len(c)})")
         cis.append(f"[{lo:.3g}, {hi:.3g}]")
     v = _combine(cid, parts, "bootstrap 95% CI of the mean connections of winners, per start")
@@ -325,9 +328,8 @@ def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
 
 def claim_rows(runs: pd.DataFrame, scale: str) -> tuple[list[dict], dict[str, pd.DataFrame]]:
     """Every claim row, plus the tables behind the claims (name -> DataFrame)."""
-    rng = np.random.default_rng(20231201)  # seeds the bootstrap CIs of the report
     rows = [random_slowdown(runs), unconnected_fewest(runs), combined_recovers(runs),
-            combined_small(runs, rng), esn_only_trend(runs), bipedal_order(runs, scale), reduction_fails(runs)]
+            combined_small(runs), esn_only_trend(runs), bipedal_order(runs, scale), reduction_fails(runs)]
     timing_row, ratio = generation_times(runs)
     rows.append(timing_row)
     cp = runs[runs.task == "cartpole"]

@@ -105,8 +105,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     if results_dir is not None:  # Tables 1-4 as run, written by the trial side (rule settings)
         for f in sorted((Path(results_dir) / "settings").glob("*.csv")):
             write_table(pd.read_csv(f, keep_default_na=False), out / "tables" / f.stem)
-    rng = np.random.default_rng(20150926)  # seeds the bootstrap CIs of the report
-    claims = claims_table(STUDY, all_claims(runs, scale, rng))
+    claims = claims_table(STUDY, all_claims(runs, scale))  # CIs: claims.REPORT_SEED, keyed per claim
     write_table(claims, out / "claims")
     n = runs.groupby("condition").size()
     gens = int(runs.generations.max()) if len(runs) else 0

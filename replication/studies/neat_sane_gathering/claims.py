@@ -32,6 +32,7 @@ REL_TOL = 0.25
 #: the best-team efficiencies of the source (original.csv), by (method, environment)
 NUMBER_CLAIMS = tuple((m, e) for e in (1, 2, 3) for m in ("neat", "sane"))
 NOT_TESTABLE = "not testable at this scale"
+REPORT_SEED = 20150926  # seeds the bootstrap CIs of the report, one generator per claim (st.keyed_rng)
 
 
 def _sample(runs: pd.DataFrame, method: str, env: int, col: str) -> np.ndarray:
@@ -53,9 +54,10 @@ def source_generations() -> int:
     return int(original_number(STUDY, "setup", "generations"))
 
 
-def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.random.Generator,
+def best_of_runs(claim_id: str, original: float, sample: np.ndarray,
                  generations: int | None = None) -> st.Verdict:
-    """The source's best-of-runs value vs our maximum over runs and its bootstrap CI.
+    """The source's best-of-runs value vs our maximum over runs and its bootstrap CI (drawn from
+    the claim's own generator, ``st.keyed_rng(REPORT_SEED, claim_id)``).
 
     The source's value is reached after 250 generations: runs of fewer generations measure
     an earlier point of the curve, so the verdict is "not testable at this scale" (the value
@@ -67,7 +69,7 @@ def best_of_runs(claim_id: str, original: float, sample: np.ndarray, rng: np.ran
     if why:
         return st.Verdict(claim_id, NOT_TESTABLE, test, math.nan, math.nan, None, f"n={len(sample)}", why)
     est = float(np.max(sample))
-    lo, hi = st.bootstrap_ci(sample, np.max, rng=rng)
+    lo, hi = st.bootstrap_ci(sample, np.max, rng=st.keyed_rng(REPORT_SEED, claim_id))
     verdict, dev = st.number_rule(original, est, lo, hi, REL_TOL)
     detail = (f"original {original:g}% vs replicated maximum {est:.3g}% [95% CI {lo:.3g}, {hi:.3g}], "
               f"median {np.median(sample):.3g}%; relative deviation "
@@ -105,14 +107,14 @@ def _holm(claim_id: str, parts: list[tuple[str, np.ndarray, np.ndarray, str]]) -
     return v
 
 
-def number_claims(runs: pd.DataFrame, rng: np.random.Generator) -> list[dict]:
+def number_claims(runs: pd.DataFrame) -> list[dict]:
     """The six best-team efficiencies beside the source's."""
     rows = []
     gens = int(runs.generations.max()) if len(runs) else 0
     for method, env in NUMBER_CLAIMS:
         orig = original_number(STUDY, f"{method}_env{env}")
         x = _sample(runs, method, env, "efficiency")
-        v = best_of_runs(f"{method}_env{env}", orig, x, rng, gens)
+        v = best_of_runs(f"{method}_env{env}", orig, x, gens)
         rep = f"max {np.max(x):.3g}%, median {np.median(x):.3g}% over {len(x)} runs" if len(x) else "no runs"
         ci = v.detail.split("[95% CI ")[1].split("]")[0] if "[95% CI " in v.detail else ""
         rows.append(claim_row(v, f"{orig:g}%", rep, f"[{ci}]" if ci else ""))
@@ -196,7 +198,7 @@ def figures_row(rows: list[dict], scale: str, runs: pd.DataFrame) -> dict:
                          "curves are one run or a mean); Tables 1-4 are the setup")
 
 
-def all_claims(runs: pd.DataFrame, scale: str, rng: np.random.Generator) -> list[dict]:
+def all_claims(runs: pd.DataFrame, scale: str) -> list[dict]:
     """Every claim row of the study."""
-    rows = number_claims(runs, rng) + relation_claims(runs) + [setup_row()]
+    rows = number_claims(runs) + relation_claims(runs) + [setup_row()]
     return rows + [figures_row(rows, scale, runs)]
