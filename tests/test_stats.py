@@ -311,6 +311,17 @@ def test_verdict_number():
         S.verdict_number("n", 1.0, x, rng(0), statistic="mode")
 
 
+def test_verdict_number_carries_the_ci_it_was_decided_on():
+    """A row shows the verdict's own CI: the same bootstrap, drawn once, not recomputed."""
+    x = rng(11).normal(100, 10, 50)
+    v = S.verdict_number("n", 140.0, x, S.keyed_rng(1, "n"), statistic="mean")
+    assert v.ci == S.bootstrap_ci(x, np.mean, rng=S.keyed_rng(1, "n"))
+    assert v.ci != S.bootstrap_ci(x, np.mean, rng=S.keyed_rng(2, "n"))
+    lo, hi = v.ci
+    assert lo < v.statistic < hi and f"{lo:.4g}, {hi:.4g}" in v.detail
+    assert S.verdict_number("n", 1.0, [], rng(0)).ci is None
+
+
 def test_verdict_difference():
     g = rng(12)
     b = g.normal(0, 1, 30)

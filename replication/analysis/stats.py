@@ -322,6 +322,9 @@ class Verdict:
     effect: float | None  # A12, rho, relative deviation ...
     n: str
     detail: str  # one sentence: why
+    #: the 95% CI the verdict was decided on, where it was decided on one (``verdict_number``):
+    #: a row that shows the CI beside the verdict shows this one, not a second bootstrap
+    ci: tuple[float, float] | None = None
 
 
 _CONST = "all values are equal (no variation, e.g. every run hit the cap)"
@@ -432,7 +435,7 @@ def verdict_number(claim_id: str, original: float, sample: ArrayLike, rng: Rng,
               f"[95% CI {lo:.4g}, {hi:.4g}], relative deviation {dev:.0%} "
               f"(tolerance {rel_tol:.0%}).")
     return Verdict(claim_id, verdict, test, est, math.nan,
-                   dev if math.isfinite(dev) else None, f"n={x.size}", detail)
+                   dev if math.isfinite(dev) else None, f"n={x.size}", detail, ci=(lo, hi))
 
 
 def verdict_difference(claim_id: str, a: ArrayLike, b: ArrayLike, alternative: str = "greater",

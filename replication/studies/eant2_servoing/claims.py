@@ -42,12 +42,12 @@ def _rng(cid: str, *part: str) -> np.random.Generator:
     return st.keyed_rng(REPORT_SEED, cid, *part)
 
 
-def _fmt_ci(cid: str, x) -> str:
+def _fmt_ci(x, ci: tuple[float, float] | None) -> str:
+    """The CI column of a row: empty for fewer than 2 values or a constant sample."""
     x = np.asarray(x, float)
-    if x.size < 2 or np.ptp(x) == 0:
+    if x.size < 2 or np.ptp(x) == 0 or ci is None:
         return ""
-    lo, hi = st.bootstrap_ci(x, np.mean, rng=_rng(cid))
-    return f"[{lo:.4g}, {hi:.4g}]"
+    return f"[{ci[0]:.4g}, {ci[1]:.4g}]"
 
 
 def number(cid: str, original: float, sample, why_empty: str, original_text: str | None = None,
@@ -64,8 +64,8 @@ def number(cid: str, original: float, sample, why_empty: str, original_text: str
     else:
         v = st.verdict_number(cid, original, x, _rng(cid), statistic="mean")
     if note:
-        v = st.Verdict(v.claim_id, v.verdict, v.test, v.statistic, v.p, v.effect, v.n, v.detail + " " + note)
-    return claim_row(v, original_text or f"{original:g}", f"{x.mean():.4g}", _fmt_ci(cid, x))
+        v = dataclasses.replace(v, detail=v.detail + " " + note)
+    return claim_row(v, original_text or f"{original:g}", f"{x.mean():.4g}", _fmt_ci(x, v.ci))
 
 
 def in_range(cid: str, lo: float, hi: float, sample, why_empty: str, text: str) -> dict:
@@ -78,7 +78,7 @@ def in_range(cid: str, lo: float, hi: float, sample, why_empty: str, text: str) 
     verdict = "replicated" if lo <= m <= hi else "partly" if clo <= hi and chi >= lo else "not replicated"
     v = st.Verdict(cid, verdict, test, m, math.nan, None, f"n={x.size}",
                    f"mean {m:.4g} [95% CI {clo:.4g}, {chi:.4g}] vs the source's range {lo:g} to {hi:g}.")
-    return claim_row(v, text, f"{m:.4g}", _fmt_ci(cid, x))
+    return claim_row(v, text, f"{m:.4g}", _fmt_ci(x, (clo, chi)))
 
 
 def _min_p_mwu(n1: int, n2: int) -> float:

@@ -182,7 +182,7 @@ def combined_small(runs: pd.DataFrame) -> dict:
         v = st.verdict_number(cid, original, w, st.keyed_rng(REPORT_SEED, cid, ic), statistic="mean")
         v = st.power_gate(v, {f"{ic} winners": (len(w), 0)}, always=True)
         parts.append((f"{ic} (text {original})", v))
-        lo, hi = st.bootstrap_ci(w, np.mean, rng=st.keyed_rng(REPORT_SEED, cid, ic))
+        lo, hi = v.ci or (math.nan, math.nan)  # the CI the verdict used (none: no winners)
         rep.append(f"{ic} {w.mean():.1f} ({len(w)} winners of {len(c)})")
         cis.append(f"[{lo:.3g}, {hi:.3g}]")
     v = _combine(cid, parts, "bootstrap 95% CI of the mean connections of winners, per start")
