@@ -60,7 +60,7 @@ def _trial(args: argparse.Namespace) -> None:
 
 def _chunk(args: argparse.Namespace) -> None:
     from replication.config import condition
-    from replication.workflow import run_chunk
+    from replication.jobs import run_chunk
 
     condition(args.study, args.condition, args.scale)  # a bad config fails before the probe
     check_writable(Path(args.out))

@@ -56,18 +56,10 @@ def _strip_docstrings(tree: ast.AST) -> ast.AST:
     return tree
 
 
-@lru_cache(maxsize=4096)
-def normalised_code(source: str) -> str:
-    """The code of a module as its syntax tree: no docstrings, comments, layout or line numbers
-    (cached by source text: a workflow digests the same modules for every condition)."""
-    return ast.dump(_strip_docstrings(ast.parse(source)), include_attributes=False)
-
-
-@lru_cache(maxsize=4096)
-def _imports(name: str, source: str) -> frozenset[str]:
-    """``replication`` modules named by the import statements of one module."""
+def _imported(tree: ast.AST) -> frozenset[str]:
+    """``replication`` modules named by the import statements of one module's tree."""
     found: set[str] = set()
-    todo: list[ast.AST] = [ast.parse(source)]
+    todo: list[ast.AST] = [tree]
     while todo:
         node = todo.pop()
         if _is_type_checking(node):
@@ -81,6 +73,26 @@ def _imports(name: str, source: str) -> frozenset[str]:
             found.add(node.module)
             found.update(f"{node.module}.{a.name}" for a in node.names)  # submodules imported by name
     return frozenset(found)
+
+
+@lru_cache(maxsize=4096)
+def _parsed(source: str) -> tuple[frozenset[str], str]:
+    """(the modules a module imports, its normalised code) from one parse of its source (cached
+    by source text: a workflow digests the same modules for every condition, and every trial
+    job digests its closure once)."""
+    tree = ast.parse(source)
+    imports = _imported(tree)
+    return imports, ast.dump(_strip_docstrings(tree), include_attributes=False)
+
+
+def normalised_code(source: str) -> str:
+    """The code of a module as its syntax tree: no docstrings, comments, layout or line numbers."""
+    return _parsed(source)[1]
+
+
+def _imports(name: str, source: str) -> frozenset[str]:
+    """``replication`` modules named by the import statements of one module."""
+    return _parsed(source)[0]
 
 
 @cache

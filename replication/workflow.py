@@ -1,9 +1,7 @@
-"""What the Snakemake rules call: run a job's chunk of seeds, load a condition's results, analyse.
+"""What the Snakemake analysis rules call: load a condition's results, check them, analyse.
 
-A chunk file ``chunk_<k>.json`` is the job's declared output: it lists the summaries of its
-seeds and is written (atomically) only when every seed has finished, so a killed job leaves no
-chunk file and Snakemake reruns it; the rerun resumes each seed from its checkpoint. A job's
-seeds run in lockstep where the task allows it (``replication.lockstep``), with the same bytes.
+A trial job's side (a chunk of seeds, its chunk file ``chunk_<k>.json``) is
+``replication.jobs``.
 
 The analysis trusts nothing it reads: every trial summary of a chunk and every file it records
 must match their digests, a manifest (``test_scores.done``) the files it lists, and every file
@@ -13,7 +11,6 @@ only when it has succeeded.
 
 from __future__ import annotations
 
-import json
 import shutil
 import tempfile
 from pathlib import Path
@@ -21,31 +18,15 @@ from pathlib import Path
 import pandas as pd
 
 from replication.analysis.files import read_csv, verify_manifest
-from replication.atomic import atomic_write, replace_dir
-from replication.config import Condition, condition, conditions
+from replication.atomic import replace_dir
+from replication.config import Condition, conditions
 from replication.integrity import IntegrityError, read_json, summary_problem
-from replication.lockstep import run_trials
+from replication.jobs import chunk_path
 from replication.studies import get_study
 from replication.trial import TrialPaths
 
 #: an analysis input named so is a manifest: ``sha256sum`` lines of the files it vouches for
 MANIFEST_SUFFIX = ".done"
-
-
-def chunk_path(results: Path, cond: Condition, chunk: int) -> Path:
-    """Declared output of one job."""
-    return results / cond.name / f"chunk_{chunk}.json"
-
-
-def run_chunk(study: str, name: str, scale: str, chunk: int, out: Path) -> Path:
-    """Run the seeds of job ``chunk`` of a condition, then write the chunk file."""
-    cond = condition(study, name, scale)
-    if not 0 <= chunk < len(cond.chunks):
-        raise ValueError(f"--chunk {chunk} out of range: {name} has {len(cond.chunks)} chunks")
-    summaries = run_trials(cond, cond.chunks[chunk], Path(out))
-    path = Path(out) / f"chunk_{chunk}.json"
-    atomic_write(path, json.dumps(summaries, indent=1, sort_keys=True) + "\n")
-    return path
 
 
 def rerun_hint(study: str, scale: str, path: Path) -> str:

@@ -82,3 +82,19 @@ def test_snakemake_rejects_unknown_scale_and_config_key(tmp_path):
                               "--directory", str(tmp_path), "--config", bad], capture_output=True, text=True)
         assert res.returncode != 0
         assert ("huge" in res.stderr + res.stdout) or ("scael" in res.stderr + res.stdout)
+
+
+def test_a_trial_job_imports_what_its_trials_run_and_not_the_analysis(tmp_path):
+    """About 300 trial jobs start in a quick run: none of them imports pandas or matplotlib
+    (the analysis side, ``replication.workflow``); the chunk still gets written."""
+    probe = ("import runpy, sys\n"
+             "sys.argv = ['replication', 'chunk', 'neat_esn_scaling', 'plain_4_unc', '--scale', 'smoke',"
+             f" '--chunk', '0', '--out', {str(tmp_path)!r}]\n"
+             "try:\n    runpy.run_module('replication', run_name='__main__')\n"
+             "except SystemExit as exc:\n    assert not exc.code, exc.code\n"
+             "print(sorted(m for m in ('pandas', 'matplotlib', 'replication.workflow') if m in sys.modules))\n")
+    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT,
+                         timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip().splitlines()[-1] == "[]"
+    assert (tmp_path / "chunk_0.json").is_file()

@@ -9,7 +9,7 @@ import pytest
 from replication.analysis import figures
 from replication.analysis.report import claims_table, markdown, original_values
 from replication.config import StudyConfigError, condition
-from replication.workflow import run_chunk
+from replication.jobs import run_chunk
 
 
 def _digests(paths):
