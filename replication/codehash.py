@@ -90,11 +90,6 @@ def normalised_code(source: str) -> str:
     return _parsed(source)[1]
 
 
-def _imports(name: str, source: str) -> frozenset[str]:
-    """``replication`` modules named by the import statements of one module."""
-    return _parsed(source)[0]
-
-
 @cache
 def _closure(names: tuple[str, ...], root: Path) -> tuple[str, ...]:
     seen: set[str] = set()
@@ -107,7 +102,7 @@ def _closure(names: tuple[str, ...], root: Path) -> tuple[str, ...]:
         if not path.is_file():  # ``from pkg import function``: not a module
             continue
         seen.add(name)
-        todo.extend(_imports(name, path.read_text()))
+        todo.extend(_parsed(path.read_text())[0])  # the modules it imports
         todo.extend(_parents(name))
     return tuple(sorted(seen))
 
