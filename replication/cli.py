@@ -76,9 +76,11 @@ def _analyse(args: argparse.Namespace) -> None:
 
 def _report(args: argparse.Namespace) -> None:
     from replication.analysis.report import write_report
+    from replication.studies import STUDIES, get_study
 
     check_writable(Path(args.paper))
-    write_report(args.studies, args.scale, Path(args.paper), Path(args.results))
+    findings = [s for s in args.studies if s in STUDIES and get_study(s).findings]
+    write_report(args.studies, args.scale, Path(args.paper), Path(args.results), findings)
 
 
 def _bench(args: argparse.Namespace) -> None:

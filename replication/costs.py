@@ -137,6 +137,18 @@ def job_seconds(study: str, scale: str, experiments: Path | None = None) -> dict
             for w in work(study, scale, experiments)}
 
 
+def run_core_hours(study: str, scale: str = "paper", experiments: Path | None = None) -> dict[str, float]:
+    """Core-hours of one run (trial) of each condition at ``scale``, at the study's measured rates
+    (an upper bound where a run may stop early, as :func:`count` says): what a claim's
+    ``testable_at`` costs (``analysis.basis.testable_at``)."""
+    from replication.studies import get_study
+
+    part = get_study(study).part("costs")
+    rates = read_rates(study, part.UNITS, experiments)
+    return {w.condition: w.units / rates[w.unit] / max(w.trials, 1) / 3600
+            for w in work(study, scale, experiments)}
+
+
 # -- measured rates ------------------------------------------------------------------------
 def trial_rate(study: str, name: str, generations: int, scale: str = "quick") -> dict[str, float]:
     """Generations, evaluations and steps per core-second of a real job of ``name`` at ``scale``

@@ -148,8 +148,11 @@ def test_zero_anchor_of_xor_is_an_all_zero_answer():
 # -- the report -----------------------------------------------------------------------------------
 def test_cross_study_is_a_registered_study_of_findings():
     assert "cross_study" in STUDIES and get_study("cross_study").findings
-    assert report.is_findings("cross_study") and not report.is_findings("neat_a1")
     assert report.original_values("cross_study").empty
+
+
+#: the findings studies, as the entry points hand them to the report writer
+FINDINGS = [s for s in STUDIES if get_study(s).findings]
 
 
 def _paper(tmp_path, claims_rows: int = 0):
@@ -165,11 +168,11 @@ def _paper(tmp_path, claims_rows: int = 0):
 
 def test_summary_leaves_a_findings_study_out_and_says_so(tmp_path):
     paper = _paper(tmp_path)
-    rows = report.summary_rows(["neat_a1", "cross_study"], "quick", paper)
+    rows = report.summary_rows(["neat_a1", "cross_study"], "quick", paper, FINDINGS)
     assert list(rows.study) == ["`neat_a1`"]
-    table = report.summary_table(["neat_a1", "cross_study"], "quick", paper)
+    table = report.summary_table(["neat_a1", "cross_study"], "quick", paper, FINDINGS)
     assert "Not in this table: `cross_study`, findings of this package, not claims of a source" in table
-    assert "cross_study" not in report.summary_table(["neat_a1"], "quick", paper)
+    assert "cross_study" not in report.summary_table(["neat_a1"], "quick", paper, FINDINGS)
 
 
 def test_report_gives_a_findings_study_its_own_section_and_counts_no_claims(tmp_path):
@@ -181,16 +184,16 @@ def test_report_gives_a_findings_study_its_own_section_and_counts_no_claims(tmp_
     shutil.rmtree(paper / "neat_a1")
     shutil.copytree(ROOT / "paper" / "neat_a1", paper / "neat_a1")
     n_a1 = len(pd.read_csv(paper / "neat_a1" / "claims.csv"))
-    report.write_report(["neat_a1", "cross_study"], "quick", paper, tmp_path / "results")
+    report.write_report(["neat_a1", "cross_study"], "quick", paper, tmp_path / "results", FINDINGS)
     text = (paper / "replication.md").read_text()
     assert "## cross_study: findings of this package, not claims of a source" in text
     assert "**Findings of this package.** table here" in text
-    verdicts = text.split("Verdicts over all claims: ")[1].split(".\n")[0]
+    verdicts = text.split("Verdicts over all claims (configuration reviews included): ")[1].split(".\n")[0]
     assert sum(int(part.rsplit(": ", 1)[1]) for part in verdicts.split(", ")) == n_a1
     # a findings study whose claims.csv holds rows is refused
     pd.DataFrame({"claim_id": ["x"], "verdict": ["replicated"]}).to_csv(paper / "cross_study" / "claims.csv")
     with pytest.raises(ValueError, match="a findings study has no claims"):
-        report.write_report(["neat_a1", "cross_study"], "quick", paper, tmp_path / "results")
+        report.write_report(["neat_a1", "cross_study"], "quick", paper, tmp_path / "results", FINDINGS)
 
 
 def test_publish_and_compare_accept_the_findings_study(tmp_path):
@@ -202,7 +205,7 @@ def test_publish_and_compare_accept_the_findings_study(tmp_path):
     for study in STUDIES:
         (new / study).mkdir(parents=True)
         cols = report.CLAIM_COLUMNS
-        rows = [] if report.is_findings(study) else [dict.fromkeys(cols, "x")]
+        rows = [] if get_study(study).findings else [dict.fromkeys(cols, "x")]
         pd.DataFrame(rows, columns=cols).to_csv(new / study / "claims.csv", index=False)
     (new / "replication.md").write_text("# Replication report\n")
     (new / "PROVENANCE.json").write_text(json.dumps({"scale": compare.default_scale(),

@@ -185,11 +185,17 @@ def test_parts_from_leaves_out_only_underpowered_failures():
     from replication.analysis import stats as st
     from replication.studies.neat_esn_scaling.claims import _parts_from
 
-    def part(p: float, cells: dict) -> tuple:
-        return ("part", st.Verdict("c", "partly", "JT", 0.0, p, 0.3, "n", ""), True, cells)
+    def part(p: float, cells: dict, ok: bool = True) -> tuple:
+        return ("part", st.Verdict("c", "partly", "JT", 0.0, p, 0.3, "n", ""), ok, cells)
 
     powered, few = {"x": (20, 0)}, {"x": (4, 0)}
     assert _parts_from("c", [part(0.001, few), part(0.5, few)]).verdict == "replicated"
     assert _parts_from("c", [part(0.5, few)]).verdict == "not testable at this scale"
     assert _parts_from("c", [part(0.001, powered), part(0.5, powered)]).verdict == "partly"
-    assert _parts_from("c", [part(0.5, powered), part(0.5, few)]).verdict == "not replicated"
+    assert _parts_from("c", [part(0.5, powered, ok=False), part(0.5, few)]).verdict == "not replicated"
+    # every part the claimed way, none significant: no evidence against (was "not replicated")
+    assert _parts_from("c", [part(0.5, powered), part(0.5, few)]).verdict == "partly"
+    # Holm over the parts that take part: the underpowered failure is left out before the
+    # correction, so 0.03 stays 0.03 (the old rule corrected it to 0.06 and read "not replicated")
+    v = _parts_from("c", [part(0.03, powered), part(0.5, few)])
+    assert v.verdict == "replicated" and "p_holm=0.03)" in v.detail

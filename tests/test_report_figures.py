@@ -34,9 +34,9 @@ def test_markdown_table():
 def test_claims_table_demands_one_verdict_per_source_row():
     ids = list(original_values("neat_a1").claim_id)
     rows = [{"claim_id": c, "verdict": "replicated"} for c in ids]
-    assert list(claims_table("neat_a1", rows[::-1]).claim_id) == ids
+    assert list(claims_table("neat_a1", rows[::-1], "quick").claim_id) == ids
     with pytest.raises(ValueError, match="missing"):
-        claims_table("neat_a1", rows[1:])
+        claims_table("neat_a1", rows[1:], "quick")
 
 
 def test_chunk_out_of_range_and_condition_fingerprint(tmp_path):

@@ -23,19 +23,33 @@ def test_readme_summary_block_is_what_the_committed_paper_gives():
 
 def test_summary_rows_count_every_claim_and_name_the_replicated_ones():
     prov = json.loads((PAPER / "PROVENANCE.json").read_text())
-    rows = report.summary_rows(prov["studies"], prov["scale"], PAPER)
+    findings = prov["findings"]
+    rows = report.summary_rows(prov["studies"], prov["scale"], PAPER, findings)
     with_claims = [s for s in prov["studies"] if not get_study(s).findings]  # findings: no row
-    assert with_claims != prov["studies"] or not any(get_study(s).findings for s in STUDIES)
+    assert sorted(findings) == sorted(s for s in prov["studies"] if get_study(s).findings)
     assert list(rows.study) == [f"`{s}`" for s in with_claims]
     for row, study in zip(rows.to_dict("records"), with_claims):
         claims = pd.read_csv(PAPER / study / "claims.csv")
-        counts = [int((claims.verdict == v).sum()) for v in report.VERDICTS]
-        assert [row[v] for v in report.VERDICTS] == counts
-        assert sum(row[v] for v in report.VERDICTS) == len(claims)
-        head, _, tail = row["headline"].partition("; not replicated: ")
-        assert all(f"`{c}`" in head for c in claims.claim_id[claims.verdict == "replicated"])
-        assert all(f"`{c}`" in tail for c in claims.claim_id[claims.verdict == "not replicated"])
+        results = claims[claims.claim_id != report.SETUP_CLAIM]
+        counts = [int((results.verdict == v).sum()) for v in report.SUMMARY_VERDICTS]
+        assert [row[label] for label in report.SUMMARY_VERDICTS.values()] == counts
+        assert sum(counts) == len(results) == len(claims) - (claims.claim_id == "setup").sum()
+        head, _, tail = row["headline"].partition("; not replicated at a matched budget: ")
+        assert all(f"`{c}`" in head for c in results.claim_id[results.verdict == "replicated"])
+        assert all(f"`{c}`" in tail.split("; differs")[0]
+                   for c in results.claim_id[results.verdict == "not replicated"])
         assert row["scale"] == prov["scale"]
+
+
+def test_summary_counts_the_configuration_review_apart(tmp_path):
+    (tmp_path / "neat_a1").mkdir()
+    pd.DataFrame({"claim_id": ["a", "b", "setup"], "verdict": ["not replicated", report.DIFFERS, "partly"]}
+                 ).to_csv(tmp_path / "neat_a1" / "claims.csv", index=False)
+    row = report.summary_rows(["neat_a1"], "quick", tmp_path).iloc[0]
+    assert row["not replicated (matched budget, power and setup)"] == 1
+    assert row["differs by reconstruction"] == 1 and row["partly"] == 0
+    assert row["configuration review"] == "partly"
+    assert "differs by reconstruction: `b`" in row["headline"]
 
 
 def test_summary_rejects_an_unknown_verdict(tmp_path):
@@ -45,15 +59,16 @@ def test_summary_rejects_an_unknown_verdict(tmp_path):
         report.summary_rows(["neat_a1"], "quick", tmp_path)
 
 
-@pytest.mark.parametrize("study", STUDIES)
+@pytest.mark.parametrize("study", [s for s in STUDIES if not get_study(s).findings])
 def test_every_not_testable_claim_of_the_committed_paper_names_a_larger_scale(study):
     scale = json.loads((PAPER / "PROVENANCE.json").read_text())["scale"]
-    claims = pd.read_csv(PAPER / study / "claims.csv")
+    claims = pd.read_csv(PAPER / study / "claims.csv", keep_default_na=False)
     needs = report.scale_needs(study)
     assert set(needs) - {"*"} <= set(report.original_values(study).claim_id), "unknown claims in scales.csv"
-    for c in claims.claim_id[claims.verdict == report.NOT_TESTABLE]:
-        text = report.needs_text(study, c, scale, needs)
-        assert text.startswith(("paper scale, ~", "no scale: ")), (c, text)
+    for c, t in zip(claims.claim_id[claims.verdict == report.NOT_TESTABLE],
+                    claims.testable_at[claims.verdict == report.NOT_TESTABLE]):
+        text = t or report.needs_text(study, c, scale, needs)
+        assert text.startswith(("paper scale, ", "no scale: ")), (c, text)
         if text.startswith("paper"):
             assert "core-hours" in text
 

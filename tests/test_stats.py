@@ -286,12 +286,16 @@ def test_verdict_from_tests():
     v = S.verdict_from_tests("c1", [("a", 0.001, True), ("b", 0.01, True)])
     assert v.verdict == "replicated" and v.claim_id == "c1" and "p_holm=0.002" in v.detail
     assert S.verdict_from_tests("c", [("a", 0.001, True), ("b", 0.4, True)]).verdict == "partly"
-    assert S.verdict_from_tests("c", [("a", 0.001, True), ("b", np.nan, True)]).verdict == "partly"
+    # a part without a p-value was not tested: left out, as in combine_verdicts (was "partly")
+    v = S.verdict_from_tests("c", [("a", 0.001, True), ("b", np.nan, True)])
+    assert v.verdict == "replicated" and "not tested, left out" in v.detail
     v = S.verdict_from_tests("c", [("a", 0.001, False), ("b", 0.3, True)])
     assert v.verdict == "not replicated" and "wrong direction" in v.detail
-    # Holm matters: 0.03 and 0.04 are each < 0.05 but 0.03 * 2 is not
+    # Holm matters: 0.03 and 0.04 are each < 0.05 but 0.03 * 2 is not; both point the claimed
+    # way, so the claim is not contradicted: "partly" (the old rule said "not replicated")
     v = S.verdict_from_tests("c", [("a", 0.03, True), ("b", 0.04, True)])
-    assert v.verdict == "not replicated"
+    assert v.verdict == "partly" and "none significantly" in v.detail
+    assert S.verdict_from_tests("c", [("a", 0.03, True), ("b", 0.04, False)]).verdict == "not replicated"
     assert S.verdict_from_tests("c", []).verdict == "not testable at this scale"
     assert S.verdict_from_tests("c", [("a", np.nan, True)]).verdict == "not testable at this scale"
 
@@ -301,7 +305,9 @@ def test_verdict_number():
     assert S.verdict_number("n", 101.0, x, rng(0)).verdict == "replicated"
     assert S.verdict_number("n", 140.0, x, rng(0)).verdict == "partly"
     v = S.verdict_number("n", 200.0, x, rng(0))
-    assert v.verdict == "not replicated" and v.effect == pytest.approx(1.0, abs=0.1)
+    # the deviation is relative to the source's value and signed: (100 - 200) / 200
+    assert v.verdict == "not replicated" and v.effect == pytest.approx(-0.5, abs=0.05)
+    assert v.effect_name == S.DEVIATION and "deviation from the source -51%" in v.detail
     assert S.verdict_number("n", 100.0, x, rng(0), statistic="mean").test.endswith("mean")
     assert S.verdict_number("n", 1.0, [], rng(0)).verdict == "not testable at this scale"
     assert S.verdict_number("n", 5.0, [5, 5, 5], rng(0)).verdict == "replicated"
@@ -379,3 +385,43 @@ def test_power_gate_makes_underpowered_failures_not_testable():
     assert S.power_gate(fail, ok).verdict == "not replicated"  # enough runs: the failure stands
     assert S.power_gate(win, few).verdict == "replicated"  # conservative test: significance stands
     assert S.power_gate(win, few, always=True).verdict == "not testable at this scale"
+
+
+# --------------------------------------------------------------------------- the fixed rules
+def test_number_rule_measures_the_deviation_against_the_source_with_its_sign():
+    """The old rule divided by the replicated value: 15 vs 211.75 read as 1311%, and a verdict
+    flipped with the denominator (-0.258 vs -0.33: 28% "partly" that way, 22% "replicated")."""
+    verdict, dev = S.number_rule(211.75, 15.0)
+    assert dev == pytest.approx((15 - 211.75) / 211.75) and verdict == "not replicated"
+    verdict, dev = S.number_rule(-0.33, -0.2582)
+    assert dev == pytest.approx(0.2176, abs=1e-3) and verdict == "replicated"
+    assert S.number_rule(-0.33, -0.4)[1] < 0  # worse than the source: negative
+    assert S.number_rule(0.0, 0.0) == ("replicated", 0.0)
+    assert S.number_rule(0.0, 1.0)[1] == math.inf
+
+
+def test_holm_runs_over_the_tested_parts_only():
+    """A part its study gated out (testable False) is neither corrected for nor counted: with
+    the old rule, 0.03 alone among two parts became 0.06 and the claim "not replicated"."""
+    v = S.verdict_from_tests("c", [("a", 0.03, True), ("b", 0.5, True, False)])
+    assert v.verdict == "replicated" and "p_holm=0.03)" in v.detail and "left out" in v.detail
+    assert "1 tested of 2" in v.test
+    v = S.verdict_from_tests("c", [("a", 0.03, True), ("b", 0.5, True)])  # both tested
+    assert v.verdict == "partly" and "p_holm=0.06" in v.detail
+    assert S.verdict_from_tests("c", [("a", 0.01, True, False)]).verdict == S.NOT_TESTABLE
+
+
+def test_combine_verdicts_leaves_out_what_the_run_could_not_show():
+    assert S.combine_verdicts(["replicated", S.DIFFERS]) == "replicated"
+    assert S.combine_verdicts([S.DIFFERS, S.NOT_TESTABLE]) == S.DIFFERS
+    assert S.combine_verdicts([S.NOT_TESTABLE]) == S.NOT_TESTABLE
+    assert S.combine_verdicts(["not replicated", S.NOT_TESTABLE]) == "not replicated"
+
+
+def test_each_verdict_names_its_effect_statistic():
+    g = rng(3)
+    a, b = g.normal(1, 1, 20), g.normal(0, 1, 20)
+    assert S.verdict_difference("d", a, b).effect_name == "A12"
+    assert S.verdict_equivalence("e", a, b, 0.5).effect_name == "A12"
+    assert S.verdict_trend("t", [b, a], [0, 1]).effect_name == "Kendall tau"
+    assert S.verdict_number("n", 1.0, a, rng(0)).effect_name == S.DEVIATION

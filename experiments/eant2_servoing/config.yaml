@@ -75,7 +75,7 @@ budgets:
     main: {runs: 5, max_generations: 100000, max_evaluations: 50000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     gen5: {runs: 5, max_generations: 100000, max_evaluations: 3000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     long: {runs: 1, max_generations: 100000, max_evaluations: 9000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
-    dense: {runs: 5, max_generations: 100000, max_evaluations: 25000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
+    dense: {runs: 5, max_generations: 3000, max_evaluations: 450000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
   paper:
     main: {runs: 5, max_generations: 100000, max_evaluations: 15000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     gen5: {runs: 5, max_generations: 100000, max_evaluations: 3000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}

@@ -19,15 +19,17 @@ leaves it out and says so.
 from __future__ import annotations
 
 import json
+import math
 import platform
 import re
 import subprocess
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Collection, Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from replication.analysis import basis
 from replication.analysis import stats as st
 from replication.analysis.files import read_csv
 from replication.atomic import atomic_write
@@ -35,20 +37,32 @@ from replication.config import SCALES
 from replication.paths import EXPERIMENTS, ROOT
 from replication.versions import installed
 
-VERDICTS = ("replicated", "partly", "not replicated", "not testable at this scale")
-NOT_TESTABLE = VERDICTS[-1]
+VERDICTS = st.VERDICTS
+NOT_TESTABLE, DIFFERS = st.NOT_TESTABLE, st.DIFFERS
+#: the summary's columns: a claim per verdict, "not replicated" only where the run matched the
+#: source (``analysis.basis``); configuration reviews (claim ``setup``) counted apart
+SUMMARY_VERDICTS = {"replicated": "replicated", "partly": "partly",
+                    "not replicated": "not replicated (matched budget, power and setup)",
+                    DIFFERS: "differs by reconstruction",
+                    NOT_TESTABLE: "not testable at this scale (budget or power)"}
+SETUP_CLAIM = "setup"
 SCALES_COLUMNS = ["claim_id", "scale", "core_hours", "basis"]
 FIGURES_COLUMNS = ["figure", "source_figure", "claim_id", "what"]
 SUMMARY_BEGIN = "<!-- summary: generated from paper/ by `python -m replication summary --write` -->"
 SUMMARY_END = "<!-- /summary -->"
 CLAIM_COLUMNS = ["claim_id", "quantity", "original", "replicated", "ci_95", "n", "test", "p",
-                 "effect", "verdict", "detail"]
+                 "effect", "effect_stat", "power", "verdict", "reason", "source_budget",
+                 "budget_ratio", "testable_at", "detail"]
 
 
-def claim_row(v, original: str, replicated: str, ci: str = "") -> dict:
-    """A row of ``claims.csv`` from a ``stats.Verdict`` and the values set beside it."""
+def claim_row(v, original: str, replicated: str, ci: str = "", power: float | None = None) -> dict:
+    """A row of ``claims.csv`` from a ``stats.Verdict`` and the values set beside it; ``power``:
+    the test's power at this run's n if the source's effect were true, where the study can
+    derive it (``analysis.basis``)."""
     return {"claim_id": v.claim_id, "original": original, "replicated": replicated, "ci_95": ci,
-            "n": v.n, "test": v.test, "p": v.p, "effect": v.effect, "verdict": v.verdict,
+            "n": v.n, "test": v.test, "p": v.p, "effect": v.effect,
+            "effect_stat": v.effect_name if v.effect is not None else "",
+            "power": math.nan if power is None else float(power), "verdict": v.verdict,
             "detail": v.detail}
 
 
@@ -134,17 +148,40 @@ def original_table(study: str, name: str) -> pd.DataFrame:
     return pd.read_csv(EXPERIMENTS / study / f"original_{name}.csv", dtype=str, keep_default_na=False)
 
 
-def claims_table(study: str, rows: Iterable[dict]) -> pd.DataFrame:
-    """Claim rows in source order; every source row must have exactly one verdict."""
-    df = pd.DataFrame(list(rows)).reindex(columns=CLAIM_COLUMNS)
+def claims_table(study: str, rows: Iterable[dict], scale: str,
+                 computed: Mapping[str, tuple[str, bool]] | None = None,
+                 run_hours: Mapping[str, float] | None = None) -> pd.DataFrame:
+    """Claim rows in source order, each with why its verdict is what it is (``basis.explain``:
+    budget, power, reconstruction; ``computed``: the study's measured diagnostics, see
+    ``basis.diagnostics``; ``run_hours`` defaults to the cost table's per-run core-hours at the
+    paper scale); every source row must have exactly one verdict."""
+    rows = list(rows)
+    df = pd.DataFrame(rows).reindex(columns=CLAIM_COLUMNS)
     orig = original_values(study)
     missing = sorted(set(orig.claim_id) - set(df.claim_id))
     extra = sorted(set(df.claim_id) - set(orig.claim_id))
     if missing or extra or df.claim_id.duplicated().any():
         raise ValueError(f"{study}: claims do not match original.csv (missing {missing}, extra {extra})")
+    if not len(df):
+        return df
+    diagnostics = basis.diagnostics(study, computed or {})
     df = df.set_index("claim_id").loc[orig.claim_id].reset_index()
     df["quantity"] = orig["quantity"].to_numpy()
-    return df
+    df["effect_stat"] = df["effect_stat"].astype(object).where(df["effect_stat"].notna(), "")
+    if run_hours is None:
+        from replication.costs import run_core_hours
+        run_hours = run_core_hours(study, "paper")
+    out = basis.explain(study, scale, df, list(diagnostics), run_hours)
+    fig = out.index[(out.claim_id == "figures") & (out.test == FIGURES_TEST)]
+    if len(fig):  # the figures row combines the gated verdicts of the claims its figures show
+        row = out.loc[fig[0]]
+        note = next((r.get("note", "") for r in rows if r.get("claim_id") == "figures"), "")
+        again = figures_claim(study, out.drop(index=fig).to_dict("records"), row.original,
+                              row.replicated, note)
+        redo = basis.explain(study, scale, pd.DataFrame([again]).reindex(columns=CLAIM_COLUMNS),
+                             list(diagnostics), run_hours, claim_ids=list(orig.claim_id))
+        out.loc[fig[0]] = redo.iloc[0].reindex(out.columns)
+    return out.reindex(columns=CLAIM_COLUMNS)
 
 
 def _git(*args: str) -> str:
@@ -243,47 +280,49 @@ def _ids(claims: pd.DataFrame, verdict: str) -> str:
     return ", ".join(f"`{c}`" for c in ids) if len(ids) else "none"
 
 
-def is_findings(study: str) -> bool:
-    """Whether ``study`` is a registered study of findings (``Study.findings``): no source, no
-    claims, a report section of findings."""
-    from replication.studies import STUDIES, get_study
-
-    return study in STUDIES and get_study(study).findings
-
-
-def summary_rows(studies: list[str], scale: str, paper: Path) -> pd.DataFrame:
-    """One row per study: the scale, the claims per verdict and a generated headline."""
+def summary_rows(studies: list[str], scale: str, paper: Path,
+                 findings: Collection[str] = ()) -> pd.DataFrame:
+    """One row per study (``findings``, studies without a source, left out): the scale, the claims
+    per verdict, "not replicated" (at a matched budget, power and setup) apart from "differs by
+    reconstruction" and "not testable at this scale", the configuration review apart from the
+    sources' results, and a headline naming the replicated and the not replicated claims."""
     rows = []
     for study in studies:
-        if is_findings(study):
+        if study in findings:
             continue
-        claims = pd.read_csv(Path(paper) / study / "claims.csv")
+        path = Path(paper) / study / "claims.csv"
+        claims = read_csv(path)
         unknown = sorted(set(claims.verdict) - set(VERDICTS))
         if unknown:
-            raise ValueError(f"{Path(paper) / study / 'claims.csv'}: verdict {unknown[0]!r} is none of "
-                             f"{', '.join(VERDICTS)}")
-        counts = {v: int((claims.verdict == v).sum()) for v in VERDICTS}
-        headline = (f"replicated: {_ids(claims, 'replicated')}; "
-                    f"not replicated: {_ids(claims, 'not replicated')}")
-        rows.append({"study": f"`{study}`", "scale": scale, **counts, "headline": headline})
+            raise ValueError(f"{path}: verdict {unknown[0]!r} is none of {', '.join(VERDICTS)}")
+        review = claims[claims.claim_id == SETUP_CLAIM]
+        results = claims[claims.claim_id != SETUP_CLAIM]
+        counts = {label: int((results.verdict == v).sum()) for v, label in SUMMARY_VERDICTS.items()}
+        headline = (f"replicated: {_ids(results, 'replicated')}; "
+                    f"not replicated at a matched budget: {_ids(results, 'not replicated')}; "
+                    f"differs by reconstruction: {_ids(results, DIFFERS)}")
+        rows.append({"study": f"`{study}`", "scale": scale, **counts,
+                     "configuration review": review.verdict.iloc[0] if len(review) else "",
+                     "headline": headline})
     return pd.DataFrame(rows)
 
 
-def summary_table(studies: list[str], scale: str, paper: Path) -> str:
+def summary_table(studies: list[str], scale: str, paper: Path, findings: Collection[str] = ()) -> str:
     """The summary table (Markdown) that opens replication.md and sits in the README; a
     findings study has no claims and no row: a line below the table names it."""
-    table = markdown(summary_rows(studies, scale, paper))
-    findings = [f"`{s}`" for s in studies if is_findings(s)]
-    if findings:
-        table += (f"\nNot in this table: {', '.join(findings)}, findings of this package, not "
+    table = markdown(summary_rows(studies, scale, paper, findings))
+    named = [f"`{s}`" for s in studies if s in findings]
+    if named:
+        table += (f"\nNot in this table: {', '.join(named)}, findings of this package, not "
                   "claims of a source (no verdicts; its section below).\n")
     return table
 
 
 def summary_block(paper: Path) -> str:
-    """The README's marked summary block, from a report folder (its PROVENANCE.json and claims)."""
+    """The README's marked summary block, from a report folder (its PROVENANCE.json, which lists
+    the studies and the findings studies, and their claims)."""
     prov = json.loads((Path(paper) / "PROVENANCE.json").read_text())
-    table = summary_table(prov["studies"], prov["scale"], paper)
+    table = summary_table(prov["studies"], prov["scale"], paper, prov.get("findings", ()))
     return "\n".join([SUMMARY_BEGIN, "", table, SUMMARY_END])
 
 
@@ -307,12 +346,17 @@ def figure_rows(study: str) -> dict[str, dict]:
     return rows
 
 
+FIGURES_TEST = "verdicts of the claims each figure shows"
+
+
 def figures_claim(study: str, rows: list[dict], original: str, replicated: str, note: str = "") -> dict:
     """The claim row ``figures``: a regenerated figure shows what the source's figure shows when
     the claim it shows replicates, so the row combines the verdicts of the claims that the
     figures of a source figure show (``figures.csv``; rows whose ``source_figure`` is "none ..."
-    are figures beyond the source). Parts "not testable at this scale" are left out, as in
-    ``stats.combine_verdicts``; ``note`` is appended to the detail."""
+    are figures beyond the source). Parts the run could not show ("not testable at this scale",
+    "differs by reconstruction") are left out, as in ``stats.combine_verdicts``; ``note`` is
+    appended to the detail. :func:`claims_table` combines them again after the other rows'
+    verdicts are gated by their basis, so the row never counts a part the run could not show."""
     verdict_of = {r["claim_id"]: r["verdict"] for r in rows}
     shown: dict[str, list[str]] = {}
     for r in figure_rows(study).values():
@@ -324,16 +368,16 @@ def figures_claim(study: str, rows: list[dict], original: str, replicated: str, 
     if missing:
         raise ValueError(f"{EXPERIMENTS / study / 'figures.csv'}: claims {missing} have no claim row")
     parts = [(" + ".join(figs), claim, verdict_of[claim]) for claim, figs in shown.items()]
-    untested = sum(v == "not testable at this scale" for *_, v in parts)
+    untested = sum(v in st.UNDECIDED for *_, v in parts)
     detail = " / ".join(f"{figs} ({claim}): {v}" for figs, claim, v in parts)
     if untested and untested < len(parts):
-        detail += f" [{untested} part(s) not testable, left out]"
+        detail += f" [{untested} part(s) the run could not show, left out]"
     if note:
         detail += f"; {note}"
     return {"claim_id": "figures", "original": original, "replicated": replicated, "ci_95": "",
-            "n": f"{len(parts)} parts", "test": "verdicts of the claims each figure shows",
-            "p": float("nan"), "effect": None,
-            "verdict": st.combine_verdicts([v for *_, v in parts]), "detail": detail}
+            "n": f"{len(parts)} parts", "test": FIGURES_TEST,
+            "p": float("nan"), "effect": None, "effect_stat": "",
+            "verdict": st.combine_verdicts([v for *_, v in parts]), "detail": detail, "note": note}
 
 
 def figure_label(study: str, claims_csv: Path, figure: str) -> dict[str, str]:
@@ -357,18 +401,45 @@ def figure_labels(study: str) -> Callable:
     return labels
 
 
-def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> None:
-    """Assemble ``replication.md`` from every study's claims and notes, plus PROVENANCE.json."""
+REPORT_HEAD = (
+    "Verdicts: *replicated*; *partly*; *not replicated*, only where the run could have shown the "
+    "claim (the source's budget, power >= 0.8 where it can be derived, and a reconstruction whose "
+    "diagnostics agree with the source's: `reason` `matched`); *differs by reconstruction*, where a "
+    "diagnostic the claim rests on differs from the source's (named in the row and in the study's "
+    "diagnostics table); *not testable at this scale*, where the budget or the power fell short or "
+    "the runs were too few or too censored for the test (the test's own outcome is kept in the "
+    "detail, and `testable_at` names the smallest run that would test the claim and its cost). "
+    "Rules: `replication/analysis/stats.py` and `replication/analysis/basis.py`. Columns: `ci_95` "
+    "a bootstrap 95% CI of the replicated value; `effect` the statistic `effect_stat` names "
+    "(Vargha-Delaney A12 for two samples; for a reported number the signed deviation from the "
+    "source's value, relative to it); `power` the probability that the test gives *replicated* at "
+    "this run's n if the source's effect were true, simulated from the source's values with this "
+    "run's spread (blank where the source gives nothing to derive it from); `source_budget` what "
+    "the source ran, and `budget_ratio` this run's budget over it, on the unit that bounds the "
+    "claim; `reason` `matched`, `budget`, `power` or `setup`.\n")
+
+
+def _testable_at(study: str, claims: pd.DataFrame, scale: str) -> list[str]:
+    """Each claim's ``testable_at``: the basis's smallest run, else (a claim its study gated
+    for another reason) the scale of ``scales.csv`` that tests it."""
+    needs = scale_needs(study)
+    return [str(t) if isinstance(t, str) and t else
+            needs_text(study, c, scale, needs) if v == NOT_TESTABLE else ""
+            for c, v, t in zip(claims.claim_id, claims.verdict, claims.testable_at)]
+
+
+def write_report(studies: list[str], scale: str, paper: Path, results: Path,
+                 findings: Collection[str] = ()) -> None:
+    """Assemble ``replication.md`` from every study's claims, diagnostics and notes, plus
+    PROVENANCE.json; ``findings``: the studies of findings of this package (no source)."""
     paper = Path(paper)
     parts = ["# Replication report\n", f"Generated by `snakemake` at scale **{scale}** from seeded "
              "trials of this package; every number below comes from `results/` of that run (see "
-             "`PROVENANCE.json`). Verdicts: *replicated*, *partly*, *not replicated*, or *not testable at this scale* (too few or too censored runs for the test; the reason is given) (rules in "
-             "`replication/analysis/stats.py`); `ci_95` is a bootstrap 95% CI of the replicated value; "
-             "`effect` is Vargha-Delaney A12 for two-sample comparisons.\n"]
+             "`PROVENANCE.json`). " + REPORT_HEAD]
     tally: dict[str, int] = {}
     for study in studies:
         claims = read_csv(paper / study / "claims.csv")
-        if is_findings(study):
+        if study in findings:
             if len(claims):
                 raise ValueError(f"{paper / study / 'claims.csv'}: a findings study has no claims, "
                                  f"but the file holds {len(claims)} rows")
@@ -377,6 +448,10 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
             if notes.is_file():
                 parts.append(notes.read_text().strip() + "\n")
             continue
+        missing = [c for c in CLAIM_COLUMNS if c not in claims.columns]
+        if missing:
+            raise ValueError(f"{paper / study / 'claims.csv'}: no column(s) {', '.join(missing)} "
+                             "(an analysis older than this report writer: rerun it)")
         for v in claims.verdict:
             tally[v] = tally.get(v, 0) + 1
         notes = paper / study / "notes.md"
@@ -386,19 +461,25 @@ def write_report(studies: list[str], scale: str, paper: Path, results: Path) -> 
         calibration = paper / study / "calibration.md"
         if calibration.is_file():
             parts.append(calibration.read_text().strip() + "\n")
-        needs = scale_needs(study)
+        diags = paper / study / "tables" / "diagnostics.csv"
+        if diags.is_file():
+            table = read_csv(diags)
+            if len(table):
+                parts.append("Reconstruction against the source's own diagnostics (a claim resting on "
+                             "one that does not agree reads *differs by reconstruction* where it "
+                             "would otherwise be *not replicated*):\n\n" + markdown(table))
         table = claims.drop(columns=["quantity"]).rename(columns={"claim_id": "claim"})
-        table.insert(table.columns.get_loc("verdict") + 1, "testable_at",
-                     [needs_text(study, c, scale, needs) if v == NOT_TESTABLE else ""
-                      for c, v in zip(claims.claim_id, claims.verdict)])
+        table["testable_at"] = _testable_at(study, claims, scale)
         parts.append(markdown(table))
         parts.append("Claims as the source states them:\n\n" + "\n".join(
             f"- **{c}**: {q}" for c, q in zip(claims.claim_id, claims.quantity)) + "\n")
-    parts.insert(2, "Verdicts over all claims: " + ", ".join(f"{k}: {v}" for k, v in sorted(tally.items())) + ".\n")
-    parts.insert(1, "Summary (generated from the claims below; a *not testable* claim's row names "
-                    "the smallest scale that would test it and its cost, column `testable_at`):\n\n"
-                 + summary_table(studies, scale, paper))
+    parts.insert(2, "Verdicts over all claims (configuration reviews included): "
+                 + ", ".join(f"{k}: {v}" for k, v in sorted(tally.items())) + ".\n")
+    parts.insert(1, "Summary (generated from the claims below; configuration reviews, the claims "
+                    "`setup`, counted apart from the sources' results; a *not testable* claim's row "
+                    "names the smallest run that would test it and its cost, column `testable_at`):\n\n"
+                 + summary_table(studies, scale, paper, findings))
     # both made before either is written: a failure leaves the previous pair whole
-    prov = json.dumps(provenance(scale, results, studies), indent=1) + "\n"
+    prov = json.dumps(provenance(scale, results, studies) | {"findings": sorted(findings)}, indent=1) + "\n"
     atomic_write(paper / "replication.md", "\n".join(parts))
     atomic_write(paper / "PROVENANCE.json", prov)

@@ -21,7 +21,13 @@ from scipy import stats as st
 
 ArrayLike = Sequence[float] | np.ndarray
 Rng = np.random.Generator | int
-VERDICTS = ("replicated", "partly", "not replicated", "not testable at this scale")
+VERDICTS = ("replicated", "partly", "not replicated", "differs by reconstruction",
+            "not testable at this scale")
+NOT_TESTABLE, DIFFERS = "not testable at this scale", "differs by reconstruction"
+#: verdicts that say nothing for or against a claim: the run could not show it
+UNDECIDED = (DIFFERS, NOT_TESTABLE)
+#: names of the ``effect`` column's statistic (``Verdict.effect_name``, column ``effect_stat``)
+DEVIATION = "relative deviation from the source, (replicated - original) / |original|"
 
 
 def _sample(x: ArrayLike, name: str = "sample", allow_empty: bool = False) -> np.ndarray:
@@ -325,17 +331,21 @@ class Verdict:
     #: the 95% CI the verdict was decided on, where it was decided on one (``verdict_number``):
     #: a row that shows the CI beside the verdict shows this one, not a second bootstrap
     ci: tuple[float, float] | None = None
+    #: what ``effect`` is (column ``effect_stat``): "A12", "Kendall tau", :data:`DEVIATION` ...
+    effect_name: str = ""
 
 
 _CONST = "all values are equal (no variation, e.g. every run hit the cap)"
 
 
 def combine_verdicts(verdicts: Sequence[str]) -> str:
-    """One verdict from the verdicts of a claim's parts ("not testable at this scale" parts left out):
-    all replicated -> replicated; some replicated or partly -> partly; else not replicated."""
-    tested = [v for v in verdicts if v != "not testable at this scale"]
+    """One verdict from the verdicts of a claim's parts (parts the run could not show, "not
+    testable at this scale" or "differs by reconstruction", left out): all replicated ->
+    replicated; some replicated or partly -> partly; else not replicated. With no part left:
+    "differs by reconstruction" if a part did, else "not testable at this scale"."""
+    tested = [v for v in verdicts if v not in UNDECIDED]
     if not tested:
-        return "not testable at this scale"
+        return DIFFERS if DIFFERS in verdicts else NOT_TESTABLE
     if all(v == "replicated" for v in tested):
         return "replicated"
     return "partly" if any(v in ("replicated", "partly") for v in tested) else "not replicated"
@@ -385,42 +395,67 @@ def _directional(p: float, side: bool, alpha: float, two_sided: bool) -> str:
     return "partly" if side and not two_sided else "not replicated"
 
 
-def verdict_from_tests(claim_id: str, parts: list[tuple[str, float, bool]],
-                       alpha: float = 0.05) -> Verdict:
-    """Combine (description, p or NaN, direction_ok) parts: a part counts if its Holm p < alpha
-    and its direction is as claimed. All -> "replicated", some -> "partly", none -> "not
-    replicated"; no finite p -> "not testable at this scale"."""
+def verdict_from_tests(claim_id: str, parts: Sequence[tuple], alpha: float = 0.05) -> Verdict:
+    """Combine parts ``(description, p or NaN, direction_ok[, testable])`` of one claim.
+
+    Only the parts actually tested enter (a finite p and ``testable`` not False: a part gated out
+    by its study, e.g. too few runs, is neither corrected for nor counted); Holm over those. A
+    part counts if its Holm p < alpha and its direction is as claimed. All -> "replicated";
+    some -> "partly"; none significant but every tested part pointing the claimed way ->
+    "partly" too (as ``verdict_difference`` reads one such test: the direction holds, the
+    significance was not reached, which at low power is no evidence against the claim); else
+    "not replicated". No part tested -> "not testable at this scale"."""
     test = f"Holm over {len(parts)} parts"
-    ps = np.array([p for _, p, _ in parts], dtype=float)
-    if not np.isfinite(ps).any():
+    tested = [i for i, part in enumerate(parts)
+              if np.isfinite(float(part[1])) and (len(part) < 4 or bool(part[3]))]
+    if not tested:
         return not_testable(claim_id, test, "no part yielded a p-value", f"{len(parts)} parts")
-    adj = holm(ps)
-    ok = [bool(pa < alpha and d) for pa, (_, _, d) in zip(adj, parts)]
-    k = sum(ok)
-    verdict = "replicated" if k == len(parts) else "partly" if k else "not replicated"
-    desc = "; ".join(f"{s} (p_holm={pa:.3g}{'' if d else ', wrong direction'})"
-                     for (s, _, d), pa in zip(parts, adj))
+    adj = np.full(len(parts), np.nan)
+    adj[tested] = holm([float(parts[i][1]) for i in tested])
+    ok = [bool(adj[i] < alpha and parts[i][2]) for i in tested]
+    k, m = sum(ok), len(tested)
+    all_side = all(bool(parts[i][2]) for i in tested)
+    verdict = ("replicated" if k == m else "partly" if k or all_side else "not replicated")
+    if m < len(parts):
+        test = f"Holm over the {m} tested of {len(parts)} parts"
+
+    def said(i: int) -> str:
+        s, _, d = parts[i][:3]
+        if i not in tested:
+            return f"{s} (not tested, left out of the correction)"
+        return f"{s} (p_holm={adj[i]:.3g}{'' if d else ', wrong direction'})"
+
+    detail = f"{k}/{m} tested parts significant: " + "; ".join(said(i) for i in range(len(parts))) + "."
+    if not k and all_side:
+        detail += " Every tested part points the claimed way, none significantly."
     return Verdict(claim_id, verdict, test, float(k), float(np.nanmax(adj)), None,
-                   f"{len(parts)} parts", f"{k}/{len(parts)} parts significant: {desc}.")
+                   f"{len(parts)} parts", detail)
+
+
+def relative_deviation(original: float, estimate: float) -> float:
+    """(estimate - original) / |original|: signed, relative to the source's value (0 vs 0 is 0,
+    anything else vs 0 is +-inf)."""
+    if original:
+        return (estimate - original) / abs(original)
+    return 0.0 if estimate == original else math.copysign(math.inf, estimate - original)
 
 
 def number_rule(original: float, estimate: float, lo: float = math.nan, hi: float = math.nan,
                 rel_tol: float = 0.25) -> tuple[str, float]:
-    """The rule of every reported-number claim: (verdict, relative deviation). "replicated" if
-    the original lies in the CI [lo, hi] (none: NaN) or within ``rel_tol`` of the estimate
-    (relative to it), "partly" if within ``2 * rel_tol``, else "not replicated"."""
-    dev = (abs(original - estimate) / abs(estimate) if estimate
-           else (0.0 if original == estimate else math.inf))
-    verdict = ("replicated" if lo <= original <= hi or dev <= rel_tol
-               else "partly" if dev <= 2 * rel_tol else "not replicated")
+    """The rule of every reported-number claim: (verdict, signed relative deviation from the
+    source, :func:`relative_deviation`). "replicated" if the original lies in the CI [lo, hi]
+    (none: NaN) or the replicated value lies within ``rel_tol`` of the original (relative to
+    the original's magnitude), "partly" if within ``2 * rel_tol``, else "not replicated"."""
+    dev = relative_deviation(original, estimate)
+    verdict = ("replicated" if lo <= original <= hi or abs(dev) <= rel_tol
+               else "partly" if abs(dev) <= 2 * rel_tol else "not replicated")
     return verdict, dev
 
 
 def verdict_number(claim_id: str, original: float, sample: ArrayLike, rng: Rng,
                    rel_tol: float = 0.25, statistic: str = "median") -> Verdict:
-    """A reported number vs the replicated median (or mean) and its 95% bootstrap CI. Rule:
-    "replicated" if the original lies in the CI or within ``rel_tol`` of the estimate (relative
-    to it), "partly" if within ``2 * rel_tol``, else "not replicated"."""
+    """A reported number vs the replicated median (or mean) and its 95% bootstrap CI, by
+    :func:`number_rule`; the effect is the signed relative deviation from the source."""
     test = f"bootstrap 95% CI of the {statistic}"
     x = _sample(sample, allow_empty=True)
     if x.size == 0:
@@ -432,10 +467,11 @@ def verdict_number(claim_id: str, original: float, sample: ArrayLike, rng: Rng,
     lo, hi = bootstrap_ci(x, fn, rng=rng)
     verdict, dev = number_rule(original, est, lo, hi, rel_tol)
     detail = (f"original {original:.4g} vs replicated {statistic} {est:.4g} "
-              f"[95% CI {lo:.4g}, {hi:.4g}], relative deviation {dev:.0%} "
+              f"[95% CI {lo:.4g}, {hi:.4g}], deviation from the source {dev:+.0%} "
               f"(tolerance {rel_tol:.0%}).")
     return Verdict(claim_id, verdict, test, est, math.nan,
-                   dev if math.isfinite(dev) else None, f"n={x.size}", detail, ci=(lo, hi))
+                   dev if math.isfinite(dev) else None, f"n={x.size}", detail, ci=(lo, hi),
+                   effect_name=DEVIATION)
 
 
 def verdict_difference(claim_id: str, a: ArrayLike, b: ArrayLike, alternative: str = "greater",
@@ -455,7 +491,7 @@ def verdict_difference(claim_id: str, a: ArrayLike, b: ArrayLike, alternative: s
     verdict = _directional(r.p, side, alpha, alternative == "two-sided")
     detail = (f"A12={r.a12:.2f}, p={r.p:.3g} ({'significant' if r.p < alpha else 'not significant'}"
               f" at alpha={alpha}), direction {'as' if side else 'not as'} claimed.")
-    return Verdict(claim_id, verdict, test, r.u, r.p, r.a12, n, detail)
+    return Verdict(claim_id, verdict, test, r.u, r.p, r.a12, n, detail, effect_name="A12")
 
 
 def verdict_equivalence(claim_id: str, a: ArrayLike, b: ArrayLike, margin: float | None = None,
@@ -475,7 +511,7 @@ def verdict_equivalence(claim_id: str, a: ArrayLike, b: ArrayLike, margin: float
                     ("not replicated", f"significantly different (MWU p={mw.p:.3g})"))
     detail = (f"{why}: HL shift {t.shift:.4g} [{1 - 2 * alpha:.0%} CI {t.ci[0]:.4g}, "
               f"{t.ci[1]:.4g}] vs margin +/-{t.margin:.4g}, TOST p={t.p:.3g}, A12={mw.a12:.2f}.")
-    return Verdict(claim_id, verdict, test, t.shift, t.p, mw.a12, n, detail)
+    return Verdict(claim_id, verdict, test, t.shift, t.p, mw.a12, n, detail, effect_name="A12")
 
 
 def verdict_trend(claim_id: str, groups: Sequence[ArrayLike], x: Sequence[float],
@@ -496,4 +532,5 @@ def verdict_trend(claim_id: str, groups: Sequence[ArrayLike], x: Sequence[float]
     verdict = _directional(r.p, side, alpha, alternative == "two-sided")
     detail = (f"J={r.statistic:g}, p={r.p:.3g} ({r.method}), Kendall tau={r.tau:.2f}, "
               f"Spearman rho={r.rho:.2f}; trend {'as' if side else 'not as'} claimed.")
-    return Verdict(claim_id, verdict, test, r.statistic, r.p, r.tau, n, detail)
+    return Verdict(claim_id, verdict, test, r.statistic, r.p, r.tau, n, detail,
+                   effect_name="Kendall tau")

@@ -263,5 +263,5 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     write_table(ranks, out / "tables" / "rankings")
     figures.save(heat_map(cells, f"every method on every task at equal cost ({scale})"),
                  out / "figures" / "heat_map")
-    write_table(claims_table(STUDY, []), out / "claims")
+    write_table(claims_table(STUDY, [], scale), out / "claims")
     (out / "notes.md").write_text(notes(cells, ranks, anchors, scale))

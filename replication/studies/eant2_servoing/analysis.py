@@ -20,9 +20,11 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import figures
-from replication.analysis.report import claims_table, write_table
+from replication.analysis import stats as st
+from replication.analysis.basis import diagnostics, diagnostics_table
+from replication.analysis.report import claims_table, original_numbers, write_table
 from replication.atomic import atomic_write
-from replication.studies.eant2_servoing.claims import all_claims
+from replication.studies.eant2_servoing.claims import all_claims, eigenvalue_claim
 
 STUDY = "eant2_servoing"
 EANT2, GEN5, LONG = "eant2", "eant2_gen5", "eant2_long"
@@ -120,6 +122,33 @@ def baselines(results_dir: Path | None) -> pd.DataFrame:
     return pd.read_csv(Path(results_dir) / "settings" / "baselines.csv")
 
 
+def eigenvalues(results_dir: Path | None) -> np.ndarray:
+    """The training inputs' covariance eigenvalues, largest first (written by the rule ``settings``)."""
+    path = None if results_dir is None else Path(results_dir) / "settings" / "input_eigenvalues.csv"
+    if path is None or not path.is_file():
+        raise FileNotFoundError(f"missing results file {path} (run its Snakemake job `settings` first)")
+    return pd.read_csv(path).eigenvalue.to_numpy(float)
+
+
+def eigenvalue_parts(values: np.ndarray) -> list[tuple[str, float, float, str]]:
+    """(name, source, ours, verdict by ``stats.number_rule``) of the intrinsic dimension and each of
+    the source's non-zero eigenvalues: the diagnostic ``input_eigenvalues`` and its claim."""
+    source = original_numbers(STUDY, "input_eigenvalues")
+    dim = int((values > 1e-9 * values[0]).sum())
+    parts = [("intrinsic dimension", float(len(source)), float(dim),
+              "replicated" if dim == len(source) else "not replicated")]
+    for k, (o, x) in enumerate(zip(source, values), start=1):
+        parts.append((f"eigenvalue {k}", o, float(x), st.number_rule(o, float(x))[0]))
+    return parts
+
+
+def reconstruction_diagnostics(results_dir: Path | None) -> dict[str, tuple[str, bool]]:
+    """The computed diagnostics of ``diagnostics.csv``: the reconstruction against the source's own."""
+    parts = eigenvalue_parts(eigenvalues(results_dir))
+    text = "; ".join(f"{name} {x:.3g} (source {o:.3g})" for name, o, x, _ in parts)
+    return {"input_eigenvalues": (text, all(v == "replicated" for *_, v in parts))}
+
+
 def fig6(grid: pd.DataFrame, base: pd.DataFrame) -> plt.Figure:
     fig = figures.curves(grid, "evaluations", "best_so_far", "condition",
                          title="Fig 6: best fitness vs fitness evaluations (median, IQR)",
@@ -201,6 +230,9 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     if len(scored):
         figures.save(fig8(scored), fdir / "fig8_train_test")
     rows, notes = all_claims(final, logs, gens, nets, scored, base, scale)
-    claims = claims_table(STUDY, rows)
+    rows.append(eigenvalue_claim(eigenvalue_parts(eigenvalues(results_dir))))
+    computed = reconstruction_diagnostics(results_dir)
+    write_table(diagnostics_table(diagnostics(STUDY, computed)), tdir / "diagnostics")
+    claims = claims_table(STUDY, rows, scale, computed)
     write_table(claims, out / "claims")
     atomic_write(out / "notes.md", notes)

@@ -72,7 +72,19 @@ def baseline_table(tasks: TaskSet, penalty: float = PENALTY_MM,
     return table
 
 
+def input_eigenvalues(tasks: TaskSet) -> np.ndarray:
+    """Eigenvalues of the covariance of the 10 network inputs over the tasks, largest first: the
+    source's check of the data set's intrinsic dimension (Siebel and Sommer 2007, sec. 4.1)."""
+    return np.sort(np.linalg.eigvalsh(np.cov(tasks.obs.T)))[::-1]
+
+
 # -- data files the analysis reads (it imports no task code) ---------------------------------
+
+
+def eigenvalues_frame() -> pd.DataFrame:
+    """:func:`input_eigenvalues` of the committed training tasks, one row per eigenvalue."""
+    values = input_eigenvalues(load_tasks("train"))
+    return pd.DataFrame({"rank": np.arange(1, values.size + 1), "eigenvalue": values})
 
 
 def baselines_frame() -> pd.DataFrame:

@@ -60,7 +60,8 @@ def number(cid: str, original: float, sample, why_empty: str, original_text: str
         verdict, dev = st.number_rule(original, float(x[0]))
         v = st.Verdict(cid, verdict, "relative deviation of one value (tolerance 25%)", float(x[0]),
                        math.nan, dev if math.isfinite(dev) else None, "n=1",
-                       f"original {original:.4g} vs replicated {x[0]:.4g}, relative deviation {dev:.0%}.")
+                       f"original {original:.4g} vs replicated {x[0]:.4g}, deviation from the source "
+                       f"{dev:+.0%}.", effect_name=st.DEVIATION)
     else:
         v = st.verdict_number(cid, original, x, _rng(cid), statistic="mean")
     if note:
@@ -196,7 +197,8 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
         rows.append(number(cid, orig(cid), fit, note, note=note if len(fit) else ""))
     done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
     completed = int(done.eant_generation.max()) if len(done) else -1
-    rows += [better_than_neat(final, completed), beat_jacobian(final, jac)]
+    rows += [better_than_neat(final, completed), beat_jacobian(final, jac), pop30_slightly_worse(final),
+             neat_stagnates(logs, int(orig("neat_fitness_better_runs", "generations")))]
     sparse = final[final.condition.isin(NEAT)]
     rows += [number("neat_sparse_size", orig("neat_sparse_size"), sparse.connections, "no NEAT run"),
              number("neat_sparse_hidden", orig("neat_sparse_hidden"), sparse.nodes - N_OUT,
@@ -270,3 +272,62 @@ def _notes(final: pd.DataFrame, base: pd.DataFrame, gens: pd.DataFrame, dev: np.
               f"Train/test deviation over {dev.size} networks: "
               + (f"max {dev.max():.3f} %, mean {dev.mean():.3f} %." if dev.size else "n/a."), ""]
     return "\n".join(lines)
+
+
+def eigenvalue_claim(parts: list[tuple[str, float, float, str]]) -> dict:
+    """The claim ``input_eigenvalues``: the intrinsic dimension and each eigenvalue of the
+    training inputs' covariance against the source's, each part by ``stats.number_rule``
+    (computed exactly: n = 1 data set, no CI)."""
+    cid = "input_eigenvalues"
+    verdict = st.combine_verdicts([v for *_, v in parts])
+    detail = " / ".join(f"{name}: {v} (source {o:.3g}, here {x:.3g}"
+                        + (f", deviation {st.relative_deviation(o, x):+.0%})" if name != "intrinsic dimension" else ")")
+                        for name, o, x, v in parts)
+    v = st.Verdict(cid, verdict, "relative deviation of each value (tolerance 25%); dimension exact",
+                   math.nan, math.nan, None, "n=1", detail)
+    return claim_row(v, original_text(STUDY, cid), ", ".join(f"{x:.3g}" for _, _, x, _ in parts[1:])
+                     + f" (dimension {parts[0][2]:.0f})")
+
+
+def pop30_slightly_worse(final: pd.DataFrame, rel_margin: float = 0.1) -> dict:
+    """Sec. 5.3: "in most cases the smaller population only performed slightly worse": NEAT at
+    population 30 against 150 at equal evaluations, as equivalence (rank TOST) within a margin
+    of ``rel_margin`` of the population-150 runs' median fitness, and its direction."""
+    cid = "neat_pop30_slightly_worse"
+    a = final.loc[final.condition == NEAT[0], "fitness"].to_numpy(float)
+    b = final.loc[final.condition == NEAT[1], "fitness"].to_numpy(float)
+    if len(a) < 2 or len(b) < 2:
+        v = st.not_testable(cid, "rank TOST", "fewer than 2 runs of a NEAT population", f"n={len(a)} vs {len(b)}")
+        return claim_row(v, original_text(STUDY, cid), "")
+    margin = rel_margin * abs(float(np.median(b)))
+    v = st.verdict_equivalence(cid, a, b, margin) if margin > 0 else st.not_testable(
+        cid, "rank TOST", "the population-150 median is 0: no margin", f"n={len(a)} vs {len(b)}")
+    v = dataclasses.replace(v, detail=v.detail + f" Margin {rel_margin:.0%} of the population-150 median; "
+                            f"medians {np.median(a):.4g} (30) vs {np.median(b):.4g} (150), the smaller "
+                            f"population {'worse' if np.median(a) < np.median(b) else 'not worse'}.")
+    return claim_row(v, original_text(STUDY, cid), f"median {np.median(a):.4g} (30) vs {np.median(b):.4g} (150)")
+
+
+def neat_stagnates(logs: pd.DataFrame, from_generation: int, rel_margin: float = 0.1) -> dict:
+    """Sec. 5.3.1: NEAT's best fitness does not improve significantly from about generation
+    25 000 to 100 000: per sparse NEAT run that reached ``from_generation``, the best so far
+    there against the run's final best, as equivalence (rank TOST) within ``rel_margin`` of the
+    earlier median."""
+    cid = "neat_stagnates"
+    runs = logs[logs.condition.isin(NEAT)]
+    at, end = [], []
+    for _, run in runs.groupby(["condition", "seed"], sort=False):
+        best = run.best.cummax().to_numpy(float)
+        reached = run.generation.to_numpy() >= from_generation
+        if reached.any():
+            at.append(best[np.argmax(reached)])
+            end.append(best[-1])
+    last = int(runs.generation.max()) if len(runs) else 0
+    if len(at) < 2:
+        v = st.not_testable(cid, "rank TOST", f"{len(at)} NEAT runs reached generation {from_generation} "
+                            f"(the longest reached {last})", f"n={len(at)}")
+        return claim_row(v, original_text(STUDY, cid), f"runs reach generation {last}")
+    margin = rel_margin * abs(float(np.median(at)))
+    v = st.verdict_equivalence(cid, np.array(end), np.array(at), margin)
+    return claim_row(v, original_text(STUDY, cid), f"median best {np.median(at):.4g} at generation "
+                     f"{from_generation} vs {np.median(end):.4g} at the end ({last})")

@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import pandas as pd
 
-from replication.studies.eant2_servoing.baselines import baselines_frame
+from replication.studies.eant2_servoing.baselines import baselines_frame, eigenvalues_frame
 
 
 def tables() -> dict[str, pd.DataFrame]:
-    """The baselines table (one row per split and baseline)."""
-    return {"baselines": baselines_frame()}
+    """The baselines table (one row per split and baseline) and the eigenvalues of the training
+    inputs' covariance (the source's diagnostic of its data set)."""
+    return {"baselines": baselines_frame(), "input_eigenvalues": eigenvalues_frame()}

@@ -20,6 +20,7 @@ from scipy import stats
 
 from replication.analysis import figures
 from replication.analysis import stats as st
+from replication.analysis.basis import diagnostics, diagnostics_table
 from replication.analysis.report import (
     claim_row,
     claims_table,
@@ -392,6 +393,11 @@ def claims(results: dict, scale: str) -> tuple[list[dict], pd.DataFrame, pd.Data
     v = _too_few("large_nets", "rank TOST", ga_l, pso_l) or \
         st.verdict_equivalence("large_nets", ga_l, pso_l, rel_margin=EQUIV_REL_MARGIN)
     rows.append(claim_row(v, original_text(STUDY, "large_nets"), _means(ga_l, pso_l, "GA", "PSO")))
+    # chapter 8: "the GA is better at optimising larger networks" (networks of 20 and 30 neurons)
+    ga_b, pso_b = _band_sample(results, "ga", (20, 30)), _band_sample(results, "pso", (20, 30))
+    v = _too_few("ga_better_large_nets", "Mann-Whitney U (greater)", ga_b, pso_b) or \
+        st.verdict_difference("ga_better_large_nets", ga_b, pso_b, "greater")
+    rows.append(claim_row(v, original_text(STUDY, "ga_better_large_nets"), _means(ga_b, pso_b, "GA", "PSO")))
 
     # XOR
     solved = {m: results[f"xor_{m}"][0].solved.astype(bool).to_numpy() if f"xor_{m}" in results else np.array([], bool)
@@ -482,7 +488,14 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                                             title=f"Fig. 7.4: best fitness during evolution, {band}",
                                             ylabel="best fitness so far"),
                              out / "figures" / f"fig7_4_{band.split()[0]}")
-    claims_df = claims_table(STUDY, rows)
+    if len(power):  # the order rule's power at this run's runs per cell (rank_power)
+        at_n = power[power.runs_per_cell == power.measured_runs].set_index("table").p_replicated
+        for row in rows:
+            table = {"ga_tuning": "table7_1", "pso_tuning": "table7_2"}.get(row["claim_id"])
+            if table in at_n.index:
+                row["power"] = float(at_n[table])
+    write_table(diagnostics_table(diagnostics(STUDY, {})), out / "tables" / "diagnostics")
+    claims_df = claims_table(STUDY, rows, scale)
     write_table(claims_df, out / "claims")
     logged = [c for c in results if "failures" in results[c][0]]
     nan = (f"{sum(int(f.get('nonfinite', 0)) for c in logged for f in results[c][0].failures if isinstance(f, dict)):d}"
@@ -493,8 +506,9 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
              f"every generation, so it is an optimistic, noisy maximum). Non-finite worlds (scored 0): {nan}.\n\n"
              "Why results can differ from the source: the quick scale runs 10-20 generations with 2 rows "
              "of 200-step snapshots instead of 300 generations with 4 rows of 2000-step snapshots, so "
-             "absolute fitness is far lower and only orderings are compared; the PSO inertia decays over "
-             "300 generations, so a short run sees w near 1.4; Jarsim's unstated constants (arena, balls, "
+             "absolute fitness is far lower and only orderings are compared; the PSO inertia decays from "
+             "1.4 to 0.4 over the trial's own budget of generations, so a short run decays it in fewer, "
+             "larger steps than the thesis's 300 generations; Jarsim's unstated constants (arena, balls, "
              "IR rays, receivers, touch radius, m) are ARSim defaults or documented choices "
              "(experiments/ga_pso_robot_ball/README.md).")
     if len(power):

@@ -11,6 +11,7 @@ from scipy import stats as sps
 
 from replication.analysis import figures
 from replication.analysis import stats as st
+from replication.analysis.basis import diagnostics, diagnostics_table
 from replication.analysis.report import claim_row, claims_table, original_number, original_values, write_table
 from replication.atomic import atomic_write
 from replication.config import EXPERIMENTS, read_study
@@ -77,7 +78,44 @@ def _ci(sample, rng: np.random.Generator, stat=np.mean) -> tuple[float, str]:
     return float(stat(np.asarray(sample, float))), f"[{lo:.3g}, {hi:.3g}]"
 
 
-def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFrame) -> list[dict]:
+#: the source's names of the four inputs, in its order (original_numbers.csv)
+INPUT_KEYS = {-4: "pole_angular_velocity", -3: "pole_angle", -2: "cart_velocity", -1: "cart_position"}
+
+
+def _input_connections(w: pd.DataFrame) -> dict[int, int]:
+    """Connections from each input over all winners (one row of ``input_weights`` each)."""
+    return {k: int((w.input == k).sum()) for k in INPUT_KEYS}
+
+
+def discount_weights_claim(w_plain: pd.DataFrame, w_disc: pd.DataFrame, n_disc: int) -> dict:
+    """Appendix E: with the cart-position discount the cart position gains weight (its share of
+    the input connections rises over the plain fitness's: one-sided Fisher exact test of the
+    connection counts), while both pole inputs keep larger mean weights than the cart position."""
+    cid = "cartpole_discount_weights"
+    plain, disc = _input_connections(w_plain), _input_connections(w_disc)
+    table = [[disc[-1], sum(disc.values()) - disc[-1]], [plain[-1], sum(plain.values()) - plain[-1]]]
+    p = float(sps.fisher_exact(table, alternative="greater").pvalue)
+    means = w_disc.groupby("input").weight.mean()
+    order_ok = bool(min(means.get(-4, np.nan), means.get(-3, np.nan)) > means.get(-1, np.nan))
+    gained = p < 0.05
+    verdict = "replicated" if gained and order_ok else "partly" if gained or order_ok else "not replicated"
+    src = ", ".join(f"{source(cid, 'weight_' + k):g}" for k in INPUT_KEYS.values())
+    src_c = " / ".join(f"{source(cid, 'connections_' + k):g}" for k in INPUT_KEYS.values())
+    share = lambda c: c[-1] / max(sum(c.values()), 1)  # noqa: E731
+    detail = (f"share of input connections from the cart position: discount {disc[-1]}/{sum(disc.values())} "
+              f"({share(disc):.1%}) vs plain {plain[-1]}/{sum(plain.values())} ({share(plain):.1%}), one-sided "
+              f"Fisher exact p={p:.3g}; mean weights in the discount's winners: "
+              + ", ".join(f"{INPUT_NAMES[k]} {means.get(k, np.nan):.2f}" for k in INPUT_KEYS)
+              + f"; both pole inputs above the cart position: {order_ok}.")
+    return {"claim_id": cid, "original": f"mean weights {src}; connections {src_c}",
+            "replicated": ", ".join(f"{means.get(k, np.nan):.2f}" for k in INPUT_KEYS) + "; connections "
+                          + " / ".join(str(disc[k]) for k in INPUT_KEYS),
+            "ci_95": "", "n": f"{n_disc} winners", "test": "one-sided Fisher exact test (cart-position share of connections)",
+            "p": p, "effect": None, "verdict": verdict, "detail": detail}
+
+
+def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFrame,
+                    w_disc: pd.DataFrame) -> list[dict]:
     """Verdicts of the CartPole rows of the source. Each part (claim, column) draws its CI from its
     own generator, the same for the verdict and the CI column."""
     rows = []
@@ -97,13 +135,14 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
         rows.append(claim_row(v, f"generations mean {orig[0]}, num_n {orig[1]}, num_c {orig[2]}",
                          rep + f" ({censored} of {len(df)} runs censored at the cap)",
                          "; ".join(e[1] for e in est)))
-    # Fig. 4: pole angular velocity and pole angle carry the largest mean weights; the cart
-    # position is used by few winners (10 of 150)
-    used = plain_used = int(w_plain.loc[w_plain.input == -1, "seed"].nunique())
+    # Fig. 4 / Appendix D: pole angular velocity and pole angle carry the largest mean weights;
+    # the cart position is used by few connections: the Appendix's counts (173 / 121 / 88 / 10
+    # for the four inputs over 150 winners) count connections, not winners
+    counts = _input_connections(w_plain)
+    src_counts = {k: int(source("cartpole_plain_weights", f"connections_{name}")) for k, name in INPUT_KEYS.items()}
+    n_conn, src_conn = int(sum(counts.values())), sum(src_counts.values())
     n = len(plain)
-    src_used = int(source("cartpole_plain_weights", "winners_using_cart_position"))
-    src_n = int(source("cartpole_plain_weights", "winners"))
-    bt = sps.binomtest(used, n, src_used / src_n)
+    bt = sps.binomtest(counts[-1], n_conn, src_counts[-1] / src_conn)
     ci = bt.proportion_ci()
     means = w_plain.groupby("input").weight.mean()
     order_ok = bool(min(means.get(-4, np.nan), means.get(-3, np.nan)) >
@@ -111,15 +150,19 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
     verdict = ("replicated" if bt.pvalue >= 0.05 and order_ok else
                "partly" if (bt.pvalue >= 0.05 or order_ok) else "not replicated")
     detail = ("mean input weights: " + ", ".join(f"{INPUT_NAMES[k]} {means.get(k, np.nan):.2f}" for k in (-4, -3, -2, -1))
-              + f"; pole inputs above cart inputs: {order_ok}; share of winners using cart position "
-              f"{used}/{n} vs {src_used}/{src_n} (binomial test p={bt.pvalue:.3g})")
-    src_w = ", ".join(str(source("cartpole_plain_weights", f"weight_{k}")) for k in
-                      ("pole_angular_velocity", "pole_angle", "cart_velocity", "cart_position"))
-    rows.append({"claim_id": "cartpole_plain_weights", "original": f"{src_w}; cart position {src_used}/{src_n}",
+              + f"; pole inputs above cart inputs: {order_ok}; connections from each input (pole angular "
+              "velocity, pole angle, cart velocity, cart position) " + " / ".join(str(counts[k]) for k in INPUT_KEYS)
+              + " vs the source's " + " / ".join(str(src_counts[k]) for k in INPUT_KEYS)
+              + f"; share from the cart position {counts[-1]}/{n_conn} vs {src_counts[-1]}/{src_conn} "
+              f"(binomial test p={bt.pvalue:.3g})")
+    src_w = ", ".join(str(source("cartpole_plain_weights", f"weight_{k}")) for k in INPUT_KEYS.values())
+    rows.append({"claim_id": "cartpole_plain_weights",
+                 "original": f"{src_w}; cart position {src_counts[-1]} of {src_conn} input connections",
                  "replicated": f"{means.get(-4, np.nan):.2f}, {means.get(-3, np.nan):.2f}, {means.get(-2, np.nan):.2f}, "
-                               f"{means.get(-1, np.nan):.2f}; cart position {plain_used}/{n}",
-                 "ci_95": f"share [{ci.low:.3f}, {ci.high:.3f}]", "n": str(n), "test": "exact binomial test",
+                               f"{means.get(-1, np.nan):.2f}; cart position {counts[-1]} of {n_conn} input connections",
+                 "ci_95": f"share [{ci.low:.3f}, {ci.high:.3f}]", "n": f"{n} winners", "test": "exact binomial test",
                  "p": bt.pvalue, "effect": None, "verdict": verdict, "detail": detail})
+    rows.append(discount_weights_claim(w_plain, w_disc, len(disc)))
     # "far more generations" (212 vs 10): significant AND a large effect (A12 >= 0.71, the
     # Vargha-Delaney threshold of a large effect); significant but smaller -> partly
     v = st.verdict_difference("discount_harder", disc.generations, plain.generations, "greater")
@@ -139,7 +182,7 @@ def cartpole_claims(plain: pd.DataFrame, disc: pd.DataFrame, w_plain: pd.DataFra
     least = bool(use[-1] == use.min())
     verdict = ("replicated" if bt2.pvalue < 0.05 and least else
                "partly" if (bt2.pvalue < 0.05 or least) else "not replicated")
-    rows.append({"claim_id": "cartpole_minimal", "original": "usually no hidden nodes; cart position least used",
+    rows.append({"claim_id": "cartpole_minimal", "original": "often no hidden nodes; cart position least used",
                  "replicated": f"{no_hidden}/{n} winners without hidden nodes; winners using each input: "
                                + ", ".join(f"{INPUT_NAMES[k]} {use[k]}" for k in use.index),
                  "ci_95": "", "n": str(n), "test": "one-sided binomial test (share without hidden > 0.5)",
@@ -401,7 +444,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                                 title="A1: size of the generation's best network",
                                 ylabel="enabled connections"), out / "figures" / "a1_winner_size")
     write_table(a1_cost_table(results_dir, scale), out / "tables" / "a1_cost")
-    rows = cartpole_claims(plain, disc, w_plain) + a1_claims(a1_trials, a1_logs, scale)
+    rows = cartpole_claims(plain, disc, w_plain, w_disc) + a1_claims(a1_trials, a1_logs, scale)
     rows.append({"claim_id": "setup", "original": "see quantity", "replicated": "as configured",
                  "ci_95": "", "n": "", "test": "configuration review", "p": float("nan"), "effect": None,
                  "verdict": "partly",
@@ -413,7 +456,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
         calibration(results, scale, out)
     fixes = sum(int(results[k][0].spawn_fixes.gt(0).sum()) for k in results
                 if "spawn_fixes" in results[k][0] and k not in calibrated)
-    claims = claims_table(STUDY, rows)
+    write_table(diagnostics_table(diagnostics(STUDY, {})), out / "tables" / "diagnostics")
+    claims = claims_table(STUDY, rows, scale)
     write_table(claims, out / "claims")
     pipeline = ""
     if check is not None and check.is_file():

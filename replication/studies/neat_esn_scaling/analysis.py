@@ -16,6 +16,7 @@ import pandas as pd
 
 from replication.analysis import figures
 from replication.analysis import stats as st
+from replication.analysis.basis import diagnostics, diagnostics_table
 from replication.analysis.report import claims_table, original_number, write_table
 from replication.config import read_study
 
@@ -271,6 +272,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     rows, tables = claims.claim_rows(runs, scale)
     for name, df in tables.items():
         write_table(df, out / "tables" / name)
-    table = claims_table(STUDY, rows)
+    write_table(diagnostics_table(diagnostics(STUDY, {})), out / "tables" / "diagnostics")
+    table = claims_table(STUDY, rows, scale)
     write_table(table, out / "claims")
     (out / "notes.md").write_text(claims.notes(runs, scale) + "\n")

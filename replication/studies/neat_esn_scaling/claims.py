@@ -61,23 +61,30 @@ def _parts_from(claim_id: str, parts: list[tuple[str, st.Verdict, bool, dict]],
     replicated; no part left -> not testable at this scale."""
     kept = [(d, v, ok, c) for d, v, ok, c in parts if v.verdict != "not testable at this scale"]
     dropped = [f"{d} ({v.detail.rstrip('.')})" for d, v, ok, c in parts if v.verdict == "not testable at this scale"]
-    adj = st.holm([v.p for _, v, _, _ in kept]) if kept else []
-    counted, shown = [], []
-    for (d, v, ok, cells), pa in zip(kept, adj):
-        sig = bool(pa < alpha and ok)
-        why = "" if sig else st.underpowered(cells)
-        if why:
-            dropped.append(f"{d} (p_holm={pa:.3g}, {why})")
-        else:
-            counted.append(sig)
-            shown.append(f"{d}: {v.test}, {v.n} (p_holm={pa:.3g}{'' if ok else ', wrong direction'})")
+    # Holm over the parts that take part only: an underpowered part that is not significant is
+    # left out and the correction redone without it (dropping parts only lowers the others' p)
+    while True:
+        adj = st.holm([v.p for _, v, _, _ in kept]) if kept else np.array([])
+        out = [i for i, ((_, _, ok, cells), pa) in enumerate(zip(kept, adj))
+               if not (pa < alpha and ok) and st.underpowered(cells)]
+        if not out:
+            break
+        for i in reversed(out):
+            d, v, ok, cells = kept.pop(i)
+            dropped.append(f"{d} (p_holm={adj[i]:.3g} before it was left out, {st.underpowered(cells)})")
+    counted = [bool(pa < alpha and ok) for (_, _, ok, _), pa in zip(kept, adj)]
+    shown = [f"{d}: {v.test}, {v.n} (p_holm={pa:.3g}{'' if ok else ', wrong direction'})"
+             for (d, v, ok, _), pa in zip(kept, adj)]
     test = f"Holm over {len(kept)} parts"
     if not counted:
         return st.not_testable(claim_id, test, "no part could show the claim: " + "; ".join(dropped),
                                 f"{len(parts)} parts")
     k = sum(counted)
-    verdict = "replicated" if k == len(counted) else "partly" if k else "not replicated"
+    all_side = all(ok for _, _, ok, _ in kept)
+    verdict = "replicated" if k == len(counted) else "partly" if k or all_side else "not replicated"
     detail = f"{k}/{len(counted)} parts significant: " + "; ".join(shown) + "."
+    if not k and all_side:
+        detail += " Every part points the claimed way, none significantly."
     if dropped:
         detail += " Not testable, left out: " + "; ".join(dropped) + "."
     return st.Verdict(claim_id, verdict, test, float(k), float(np.nanmax(adj)), None,
@@ -300,13 +307,13 @@ def generation_times(runs: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
                 parts.append((name, st.not_testable(cid, "ratio", "no timing files")))
                 continue
             r, (lo, hi), informative = _log_ratio(a, b)
-            dev = abs(text - r) / r
-            verdict = ("replicated" if (informative and lo <= text <= hi) or dev <= RATIO_TOL
-                       else "partly" if dev <= 2 * RATIO_TOL else "not replicated")
+            verdict, dev = st.number_rule(text, r, lo if informative else math.nan,
+                                          hi if informative else math.nan, RATIO_TOL)
             parts.append((name, st.Verdict(cid, verdict, "ratio", r, math.nan, dev, f"n={len(a)} vs {len(b)}",
                                            f"ratio {r:.3g} " + (f"[95% CI {lo:.3g}, {hi:.3g}]" if informative
                                                                 else "(too few runs for a CI)")
-                                           + f" vs text {text:.3g}")))
+                                           + f" vs text {text:.3g} (deviation from the text {dev:+.0%})",
+                                           effect_name=st.DEVIATION)))
             rows.append({"scheme": scheme, "initial_connection": ic, "s_per_gen_4": b.median(),
                          "s_per_gen_500": a.median(), "ratio_500_to_4": r, "ci_low": lo if informative else math.nan,
                          "ci_high": hi if informative else math.nan,

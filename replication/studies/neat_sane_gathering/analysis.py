@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from replication.analysis import figures
+from replication.analysis.basis import diagnostics, diagnostics_table
 from replication.analysis.report import claims_table, write_table
 from replication.atomic import atomic_write
 from replication.studies.neat_sane_gathering.claims import all_claims
@@ -105,7 +106,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     if results_dir is not None:  # Tables 1-4 as run, written by the trial side (rule settings)
         for f in sorted((Path(results_dir) / "settings").glob("*.csv")):
             write_table(pd.read_csv(f, keep_default_na=False), out / "tables" / f.stem)
-    claims = claims_table(STUDY, all_claims(runs, scale))  # CIs: claims.REPORT_SEED, keyed per claim
+    write_table(diagnostics_table(diagnostics(STUDY, {})), out / "tables" / "diagnostics")
+    claims = claims_table(STUDY, all_claims(runs, scale), scale)  # CIs: claims.REPORT_SEED, keyed per claim
     write_table(claims, out / "claims")
     n = runs.groupby("condition").size()
     gens = int(runs.generations.max()) if len(runs) else 0

@@ -72,15 +72,15 @@ def best_of_runs(claim_id: str, original: float, sample: np.ndarray,
     lo, hi = st.bootstrap_ci(sample, np.max, rng=st.keyed_rng(REPORT_SEED, claim_id))
     verdict, dev = st.number_rule(original, est, lo, hi, REL_TOL)
     detail = (f"original {original:g}% vs replicated maximum {est:.3g}% [95% CI {lo:.3g}, {hi:.3g}], "
-              f"median {np.median(sample):.3g}%; relative deviation "
-              f"{'inf' if not math.isfinite(dev) else f'{dev:.0%}'} (tolerance {REL_TOL:.0%}).")
+              f"median {np.median(sample):.3g}%; deviation from the source "
+              f"{'inf' if not math.isfinite(dev) else f'{dev:+.0%}'} (tolerance {REL_TOL:.0%}).")
     if generations < source:
         tested, verdict = verdict, NOT_TESTABLE
         detail = (f"not testable at this scale: runs of {generations} generations (the source's value "
                   f"is after {source}, with longer episodes); would be '{tested}' "
                   f"by the rule. " + detail)
     return st.Verdict(claim_id, verdict, test, est, math.nan, dev if math.isfinite(dev) else None,
-                      f"n={len(sample)}", detail)
+                      f"n={len(sample)}", detail, effect_name=st.DEVIATION)
 
 
 def _holm(claim_id: str, parts: list[tuple[str, np.ndarray, np.ndarray, str]]) -> st.Verdict:
