@@ -385,4 +385,24 @@ def write_scales(rows: list[CostRow], experiments: Path | None = None) -> list[P
         path = (EXPERIMENTS if experiments is None else Path(experiments)) / study / "scales.csv"
         atomic_write(path, scales_text(study, rows, experiments))
         paths.append(path)
+        path = path.with_name(RUN_COSTS)
+        atomic_write(path, run_costs_text(study, experiments))
+        paths.append(path)
     return paths
+
+
+#: ``experiments/<study>/run_costs.csv``: core-hours of one run of each condition at the paper
+#: scale, generated with scales.csv; a claim's ``testable_at`` reads it (``analysis.basis``),
+#: so the analysis needs no cost code
+RUN_COSTS = "run_costs.csv"
+
+
+def run_costs_text(study: str, experiments: Path | None = None) -> str:
+    """The text of ``run_costs.csv`` (``condition, core_hours_per_run``): :func:`run_core_hours`
+    at the paper scale."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["condition", "core_hours_per_run"])
+    for cond, hours in run_core_hours(study, "paper", experiments).items():
+        w.writerow([cond, f"{hours:.4g}"])
+    return buf.getvalue()

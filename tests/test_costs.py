@@ -194,6 +194,14 @@ def test_scales_csv_core_hours_are_the_tables(rows, study):
         f"{path} is stale: run `python -m replication budgets --cost --write`"
 
 
+@pytest.mark.parametrize("study", STUDIES)
+def test_run_costs_csv_is_the_cost_tables(study):
+    """A claim's testable_at reads each condition's per-run core-hours from run_costs.csv."""
+    path = EXPERIMENTS / study / costs.RUN_COSTS
+    assert path.read_text() == costs.run_costs_text(study), \
+        f"{path} is stale: run `python -m replication budgets --cost --write`"
+
+
 def test_cli_prints_the_table_with_the_total_last(capsys):
     assert main(["budgets", "neat_sane_gathering", "--cost"]) == 0
     out = capsys.readouterr().out.strip().splitlines()

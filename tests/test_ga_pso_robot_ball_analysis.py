@@ -77,8 +77,15 @@ def test_planted_effects_are_found(written):
     assert v["best_ga_mutation"] == "replicated"
     assert v["pso_small_nets"] == "replicated"
     assert v["xor_check"] == "replicated"
-    # below the paper scale the tables are tested for their order: 10 runs per cell decide
-    assert v["ga_tuning"] != "not testable at this scale" and v["pso_tuning"] != "not testable at this scale"
+    # below the paper scale the tables are tested for their order at 10 runs per cell; a failed
+    # order at the quick budget (a small share of the thesis's world-steps) is gated by the
+    # budget, and the row keeps what the test gave
+    claims = pd.read_csv(out / "claims.csv", keep_default_na=False).set_index("claim_id")
+    for cid in ("ga_tuning", "pso_tuning"):
+        row = claims.loc[cid]
+        assert row.reason == "budget" and float(row.budget_ratio) < 0.01
+        assert row.verdict != "not testable at this scale" or "At this scale the test gave" in row.detail
+        assert 0 <= float(row.power) <= 1  # the order rule's power at this run's runs per cell
     power = pd.read_csv(out / "tables" / "tuning_order_power.csv")
     assert list(power.table.unique()) == ["table7_1", "table7_2"] and power.p_replicated.between(0, 1).all()
     assert "Order of the tuning tables" in (out / "notes.md").read_text()

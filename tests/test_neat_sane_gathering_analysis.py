@@ -70,7 +70,10 @@ def test_too_few_runs_are_not_testable():
     assert all("not testable at this scale" in r["detail"] for r in rows)
 
 
-@pytest.mark.parametrize("sample, verdict", [(np.full(10, 94.0), "replicated"), (np.linspace(10, 50, 10), "not replicated"),
+# the deviation is relative to the source's 94: a best of 50 is -47% ("partly"; relative to
+# the replicated 50 it was 88%, "not replicated"), a best of 40 -57%
+@pytest.mark.parametrize("sample, verdict", [(np.full(10, 94.0), "replicated"), (np.linspace(10, 50, 10), "partly"),
+                                             (np.linspace(10, 40, 10), "not replicated"),
                                              (np.linspace(50, 80, 10), "replicated"), (np.linspace(40, 70, 10), "partly")])
 def test_best_of_runs_rule(sample, verdict):
     assert cl.best_of_runs("neat_env1", 94.0, sample).verdict == verdict

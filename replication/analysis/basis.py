@@ -163,6 +163,25 @@ def amount(cond: Condition, unit: str) -> float:
     return value
 
 
+def run_hours(study: str, experiments: Path = EXPERIMENTS) -> dict[str, float]:
+    """Core-hours of one run of each condition at the paper scale, from
+    ``experiments/<study>/run_costs.csv`` (written with scales.csv by ``python -m replication
+    budgets --cost --write`` from the measured rates; a test keeps it current)."""
+    path = experiments / study / "run_costs.csv"
+    table = _read(path, ["condition", "core_hours_per_run"])
+    out = {}
+    for r in table.itertuples():
+        try:
+            hours = float(r.core_hours_per_run)
+        except ValueError:
+            hours = math.nan
+        if not (math.isfinite(hours) and hours >= 0):
+            raise BasisError(f"{path}: condition {r.condition!r}: core_hours_per_run "
+                             f"{r.core_hours_per_run!r} must be a non-negative number")
+        out[r.condition] = hours
+    return out
+
+
 def _hours(h: float) -> str:
     return f"{h:.2g}" if h < 1 else f"{h:,.0f}"
 

@@ -154,7 +154,8 @@ def claims_table(study: str, rows: Iterable[dict], scale: str,
     """Claim rows in source order, each with why its verdict is what it is (``basis.explain``:
     budget, power, reconstruction; ``computed``: the study's measured diagnostics, see
     ``basis.diagnostics``; ``run_hours`` defaults to the cost table's per-run core-hours at the
-    paper scale); every source row must have exactly one verdict."""
+    paper scale, ``experiments/<study>/run_costs.csv``); every source row must have exactly one
+    verdict."""
     rows = list(rows)
     df = pd.DataFrame(rows).reindex(columns=CLAIM_COLUMNS)
     orig = original_values(study)
@@ -169,8 +170,7 @@ def claims_table(study: str, rows: Iterable[dict], scale: str,
     df["quantity"] = orig["quantity"].to_numpy()
     df["effect_stat"] = df["effect_stat"].astype(object).where(df["effect_stat"].notna(), "")
     if run_hours is None:
-        from replication.costs import run_core_hours
-        run_hours = run_core_hours(study, "paper")
+        run_hours = basis.run_hours(study)
     out = basis.explain(study, scale, df, list(diagnostics), run_hours)
     fig = out.index[(out.claim_id == "figures") & (out.test == FIGURES_TEST)]
     if len(fig):  # the figures row combines the gated verdicts of the claims its figures show
