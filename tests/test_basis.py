@@ -51,14 +51,16 @@ def test_a_claim_short_of_budget_is_not_testable_not_failed():
 
 def test_a_claim_on_a_differing_reconstruction_says_so():
     study = "eant2_servoing"
-    diags = basis.diagnostics(study, {"input_eigenvalues": ("2.02, 1.34, 0.018, 0.002", False)})
+    diags = basis.diagnostics(study, {"input_eigenvalues": ("2.02, 1.34, 0.018, 0.002", False),
+                                      "task_difficulty": ("-0.15", False)})
     out = basis.explain(study, "quick", _claims(study, eant2_fitness_gen5="not replicated",
                                                 neat_dense_size="not replicated"),
                         diags, _hours(study)).set_index("claim_id")
     row = out.loc["eant2_fitness_gen5"]
     assert row.verdict == st.DIFFERS and row.reason == "setup" and "input_eigenvalues" in row.detail
     # the eigenvalues agreeing, the same claim at the source's budget stays "not replicated"
-    ok = basis.diagnostics(study, {"input_eigenvalues": ("1.70, 0.71, 0.13, 0.04", True)})
+    ok = basis.diagnostics(study, {"input_eigenvalues": ("1.70, 0.71, 0.13, 0.04", True),
+                                   "task_difficulty": ("-0.3", True)})
     again = basis.explain(study, "quick", _claims(study, eant2_fitness_gen5="not replicated"),
                           ok, _hours(study)).set_index("claim_id")
     assert again.loc["eant2_fitness_gen5"].verdict == "not replicated"
@@ -81,7 +83,7 @@ def test_the_detail_says_when_the_replication_does_better_than_the_source():
     claims = _claims(study)
     i = claims.index[claims.claim_id == "neat_fitness_better_runs"][0]
     claims.loc[i, ["effect", "effect_stat"]] = [0.4, st.DEVIATION]  # higher fitness than the source's
-    diags = basis.diagnostics(study, {"input_eigenvalues": ("x", True)})
+    diags = basis.diagnostics(study, {"input_eigenvalues": ("x", True), "task_difficulty": ("x", True)})
     out = basis.explain(study, "quick", claims, diags, _hours(study)).set_index("claim_id")
     assert "does better than the source (+40%" in out.loc["neat_fitness_better_runs"].detail
 

@@ -22,7 +22,7 @@ import pandas as pd
 from replication.analysis import figures
 from replication.analysis import stats as st
 from replication.analysis.basis import diagnostics, diagnostics_table
-from replication.analysis.report import claims_table, original_numbers, write_table
+from replication.analysis.report import claims_table, original_number, original_numbers, write_table
 from replication.atomic import atomic_write
 from replication.studies.eant2_servoing.claims import all_claims, eigenvalue_claim
 
@@ -142,11 +142,22 @@ def eigenvalue_parts(values: np.ndarray) -> list[tuple[str, float, float, str]]:
     return parts
 
 
-def reconstruction_diagnostics(results_dir: Path | None) -> dict[str, tuple[str, bool]]:
-    """The computed diagnostics of ``diagnostics.csv``: the reconstruction against the source's own."""
+def reconstruction_diagnostics(results_dir: Path | None, final: pd.DataFrame) -> dict[str, tuple[str, bool]]:
+    """The computed diagnostics of ``diagnostics.csv``: the reconstruction against the source's own
+    (the inputs' eigenvalues; whether a linear map tuned by CMA-ES, ``cmaes_linear``, already
+    beats the best evolved networks the source reports, which would make the task easier)."""
     parts = eigenvalue_parts(eigenvalues(results_dir))
     text = "; ".join(f"{name} {x:.3g} (source {o:.3g})" for name, o, x, _ in parts)
-    return {"input_eigenvalues": (text, all(v == "replicated" for *_, v in parts))}
+    out = {"input_eigenvalues": (text, all(v == "replicated" for *_, v in parts))}
+    best = original_number(STUDY, "eant2_fitness_gen15")
+    lin = final.loc[final.condition == "cmaes_linear", "fitness"].to_numpy(float)
+    if len(lin):
+        m = float(np.median(lin))
+        out["task_difficulty"] = (f"linear map (cmaes_linear, {len(lin)} runs) median F {m:.4g} vs the "
+                                  f"source's best evolved networks {best:g}", m <= best)
+    else:
+        out["task_difficulty"] = ("no cmaes_linear runs", True)
+    return out
 
 
 def fig6(grid: pd.DataFrame, base: pd.DataFrame) -> plt.Figure:
@@ -231,7 +242,7 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
         figures.save(fig8(scored), fdir / "fig8_train_test")
     rows, notes = all_claims(final, logs, gens, nets, scored, base, scale)
     rows.append(eigenvalue_claim(eigenvalue_parts(eigenvalues(results_dir))))
-    computed = reconstruction_diagnostics(results_dir)
+    computed = reconstruction_diagnostics(results_dir, final)
     write_table(diagnostics_table(diagnostics(STUDY, computed)), tdir / "diagnostics")
     claims = claims_table(STUDY, rows, scale, computed)
     write_table(claims, out / "claims")
