@@ -82,13 +82,13 @@ def _report(args: argparse.Namespace) -> None:
 
 
 def _bench(args: argparse.Namespace) -> None:
-    from replication.studies import run_benchmark, with_bench
+    from replication.studies import get_study, run_benchmark, with_bench
 
     if args.write_rates:
         from replication.costs import write_rates
 
         for study in ([args.study] if args.study else with_bench()):
-            print(write_rates(study, quick=args.quick))
+            print(write_rates(get_study(study), quick=args.quick))
         return
     if not args.study:
         raise ValueError("bench needs a study (or --write-rates for every study)")
@@ -116,14 +116,16 @@ def _test_scores(args: argparse.Namespace) -> None:
 
 def _compare(args: argparse.Namespace) -> None:
     from replication.analysis.compare import write_comparison
+    from replication.studies import registry
 
-    write_comparison(Path(args.new), Path(args.committed))
+    write_comparison(Path(args.new), Path(args.committed), registry())
 
 
 def _publish(args: argparse.Namespace) -> None:
     from replication.analysis.compare import publish
+    from replication.studies import registry
 
-    files = publish(Path(args.new), Path(args.committed), force=args.force)
+    files = publish(Path(args.new), Path(args.committed), registry(), force=args.force)
     print(f"published {len(files)} files from {args.new} to {args.committed}")
 
 
@@ -137,8 +139,10 @@ def _costs(args: argparse.Namespace) -> None:
         readme_cost_block,
         write_scales,
     )
+    from replication.studies import get_study, registry
 
-    rows = cost_rows([args.study] if args.study else None)
+    studies = [get_study(args.study)] if args.study else list(registry())
+    rows = cost_rows(studies)
     if not args.write:
         print(cost_table(rows))
         return
@@ -148,7 +152,7 @@ def _costs(args: argparse.Namespace) -> None:
     old = readme_cost_block(readme)
     if old is None:
         raise ValueError(f"{readme}: no '{COST_BEGIN}' block to update")
-    atomic_write(readme, readme.read_text().replace(old, cost_block(rows)))
+    atomic_write(readme, readme.read_text().replace(old, cost_block(rows, studies)))
     for path in write_scales(rows):
         print(path)
 

@@ -17,6 +17,7 @@ from importlib import metadata
 from pathlib import Path
 
 from replication.codehash import PACKAGE_ROOT, module_closure, module_file
+from replication.study import Study
 
 #: the distributions that shape results, as PROVENANCE.json records them
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "neat-python", "gymnasium", "mujoco",
@@ -88,12 +89,10 @@ def imported_packages(modules: list[str], root: Path = PACKAGE_ROOT) -> set[str]
     return {p for p in PACKAGES if p in found}
 
 
-def study_packages(study: str) -> set[str]:
+def study_packages(spec: Study) -> set[str]:
     """The distributions that a study's trials and analysis import."""
     from replication.config import conditions
-    from replication.studies import get_study
 
-    spec = get_study(study)
-    modules = {m for c in conditions(study, "smoke") for m in c.code_modules}
+    modules = {m for c in conditions(spec.name, "smoke") for m in c.code_modules}
     modules |= {spec.module_name(p) for p in ("analysis", "settings") if spec.has(p)}
     return imported_packages(sorted(modules))

@@ -4,14 +4,15 @@ README block and scales.csv columns equal to the command's output."""
 
 import shutil
 
+import numpy as np
 import pytest
 from conftest import EXPERIMENTS, ROOT
 
 from replication import costs
 from replication.cli import main
-from replication.config import read_study
+from replication.config import SCALES, read_study
 from replication.costs import CostRow, RatesError, Unit
-from replication.studies import STUDIES, get_study
+from replication.studies import STUDIES, get_study, registry
 
 
 def _study_copy(tmp_path, study):
@@ -31,7 +32,7 @@ def test_gathering_counts_by_hand(tmp_path):
                                "seeds_per_job: 1}")
     text = text.replace("n_blueprints: 100", "n_blueprints: 20", 1)  # sane_env1
     path.write_text(text)
-    work = {w.condition: w for w in costs.work("neat_sane_gathering", "smoke", exp)}
+    work = {w.condition: w for w in costs.work(get_study("neat_sane_gathering"), "smoke", exp)}
     assert {w.unit for w in work.values()} == {"world_steps"}
     assert {n: (w.trials, w.units) for n, w in work.items()} == {
         "neat_env1": (3, 3 * 4 * 100 * 2 * 7), "neat_env2": (3, 16800), "neat_env3": (3, 16800),
@@ -41,7 +42,7 @@ def test_gathering_counts_by_hand(tmp_path):
 def test_evaluation_caps_and_generations_by_hand(tmp_path):
     """eant2_servoing's budgets cap evaluations (runs x max_evaluations); neat_a1's CartPole work
     is counted in generations (runs x max_generations), its A1 work in steps."""
-    work = {w.condition: w for w in costs.work("eant2_servoing", "paper")}
+    work = {w.condition: w for w in costs.work(get_study("eant2_servoing"), "paper")}
     assert {n: (w.unit, w.trials, w.units) for n, w in work.items()} == {
         "eant2": ("cma_evaluations", 5, 5 * 15_000_000), "eant2_long": ("cma_evaluations", 1, 100_000_000),
         "eant2_gen5": ("cma_evaluations", 5, 5 * 3_000_000),
@@ -49,7 +50,7 @@ def test_evaluation_caps_and_generations_by_hand(tmp_path):
         "neat_sparse_150": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_dense_150": ("neat_evaluations", 5, 5 * 450_000),
         "cmaes_linear": ("cma_evaluations", 5, 5 * 15_000_000)}
-    a1 = {w.condition: w for w in costs.work("neat_a1", "smoke")}
+    a1 = {w.condition: w for w in costs.work(get_study("neat_a1"), "smoke")}
     assert (a1["cartpole_plain"].unit, a1["cartpole_plain"].units) == ("cartpole_generations", 4 * 30)
     from replication.algorithms.neat.config import load_config
 
@@ -65,7 +66,7 @@ def test_esn_cartpole_cells_with_500_connected_inputs_are_counted_heavy():
     light one, BipedalWalker in steps; the paper scale's generations are the text's 100 runs x
     500 per cell."""
     raw = read_study("neat_esn_scaling")
-    work = {w.condition: w for w in costs.work("neat_esn_scaling", "paper")}
+    work = {w.condition: w for w in costs.work(get_study("neat_esn_scaling"), "paper")}
     for name, cond in raw["conditions"].items():
         assert work[name].unit == ("bipedal_steps" if cond["task"] == "bipedal" else
                                    "cartpole_generations_heavy" if "_heavy" in cond["budget"]
@@ -117,8 +118,8 @@ def test_job_seconds_are_a_jobs_share_of_its_conditions_cost(tmp_path):
     """units / rate / chunks per condition; the long EANT2 run is the study's longest job (the
     trial rule's priority), and a study without rates raises instead of guessing."""
     rates = costs.read_rates("eant2_servoing", get_study("eant2_servoing").part("costs").UNITS)
-    seconds = costs.job_seconds("eant2_servoing", "quick")
-    work = {w.condition: w for w in costs.work("eant2_servoing", "quick")}
+    seconds = costs.job_seconds(get_study("eant2_servoing"), "quick")
+    work = {w.condition: w for w in costs.work(get_study("eant2_servoing"), "quick")}
     chunks = {c.name: len(c.chunks) for c in costs.conditions("eant2_servoing", "quick")}
     for name, w in work.items():
         assert seconds[name] == pytest.approx(w.units / rates[w.unit] / chunks[name])
@@ -126,7 +127,7 @@ def test_job_seconds_are_a_jobs_share_of_its_conditions_cost(tmp_path):
     exp, _ = _study_copy(tmp_path, "eant2_servoing")
     (exp / "eant2_servoing" / "rates.csv").unlink()
     with pytest.raises(RatesError, match="no rates file"):
-        costs.job_seconds("eant2_servoing", "quick", exp)
+        costs.job_seconds(get_study("eant2_servoing"), "quick", exp)
 
 
 @pytest.mark.parametrize("text,message", [
@@ -170,20 +171,20 @@ def test_every_study_declares_its_units_and_rates(study):
     assert callable(spec.part("bench").rates)
     assert set(costs.read_rates(study, part.UNITS)) == set(part.UNITS)  # the committed rates.csv
     for scale in ("smoke", "quick", "paper"):
-        work = costs.work(study, scale)
+        work = costs.work(get_study(study), scale)
         assert {w.condition for w in work} == set(read_study(study)["conditions"])
         assert all(w.units > 0 and w.trials > 0 for w in work)
 
 
 @pytest.fixture(scope="module")
 def rows():
-    return costs.cost_rows()
+    return costs.cost_rows(registry())
 
 
 def test_readme_block_is_the_commands_output(rows):
     block = costs.readme_cost_block(ROOT / "README.md")
     assert block is not None, "README.md has no cost block"
-    assert block == costs.cost_block(rows), \
+    assert block == costs.cost_block(rows, registry()), \
         "README.md's cost block is stale: run `python -m replication budgets --cost --write`"
 
 
@@ -202,3 +203,23 @@ def test_cli_prints_the_table_with_the_total_last(capsys):
 
 # its module-scoped fixtures run once: every test of the file on one xdist worker
 pytestmark = [pytest.mark.xdist_group("costs")]
+
+
+def test_a_method_declares_the_individuals_its_generations_evaluate():
+    """``Algorithm.individuals`` (counted without building the method) is the first ``ask``'s
+    population of every condition whose work is counted by individuals, at every scale."""
+    from replication.trial import make_setup
+
+    seen = set()
+    for study in STUDIES:
+        for scale in SCALES:
+            for cond in costs.conditions(study, scale):
+                setup = make_setup(cond)
+                n = cond.method_class.individuals(setup)
+                key = (cond.method, repr(cond.method_params), cond.task, repr(cond.task_params))
+                if n is None or key in seen:
+                    continue
+                seen.add(key)
+                algo = cond.method_class.create(setup, np.random.default_rng(0))
+                assert n == algo.ask().n_individuals, (study, scale, cond.name)
+    assert len(seen) > 10

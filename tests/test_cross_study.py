@@ -12,7 +12,7 @@ from conftest import EXPERIMENTS
 from replication.analysis import report
 from replication.analysis import stats as st
 from replication.config import conditions
-from replication.studies import STUDIES, get_study
+from replication.studies import STUDIES, get_study, registry
 from replication.studies.cross_study import analysis as cx
 
 
@@ -207,16 +207,16 @@ def test_publish_and_compare_accept_the_findings_study(tmp_path):
     (new / "replication.md").write_text("# Replication report\n")
     (new / "PROVENANCE.json").write_text(json.dumps({"scale": compare.default_scale(),
                                                      "studies": list(STUDIES)}))
-    assert compare.publish_problem(new) is None
+    assert compare.publish_problem(new, registry()) is None
     (new / "cross_study" / "claims.csv").unlink()
-    assert "no claims.csv for cross_study" in compare.publish_problem(new)
+    assert "no claims.csv for cross_study" in compare.publish_problem(new, registry())
     # the comparison treats an empty claims table like any file: identical when equal
     old = tmp_path / "old"
     (old / "cross_study").mkdir(parents=True)
     for d in (new, old):
         pd.DataFrame(columns=report.CLAIM_COLUMNS).to_csv(d / "cross_study" / "claims.csv", index=False)
         pd.DataFrame({"task": ["xor"], "median_normalised": [0.5]}).to_csv(d / "cross_study" / "cells.csv", index=False)
-    res = compare.compare(new, old)
+    res = compare.compare(new, old, registry())
     assert {"cross_study/claims.csv", "cross_study/cells.csv"} <= set(res["identical"])
 
 

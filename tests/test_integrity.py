@@ -21,7 +21,7 @@ from replication.atomic import atomic_write
 from replication.cli import main
 from replication.config import condition
 from replication.integrity import IntegrityError, read_json, sha256_file
-from replication.studies import STUDIES
+from replication.studies import STUDIES, registry
 from replication.trial import TrialPaths, run_trial
 
 COND = ("neat_a1", "cartpole_discount", "smoke")
@@ -336,7 +336,7 @@ def test_publish_takes_a_complete_report_at_the_default_scale(tmp_path):
     (committed / "stale" / "x.csv").write_text("a\n")
     (new / ".neat_a1.staging.x").mkdir()  # a killed analysis's leftover is not published
     (new / ".neat_a1.staging.x" / "y").write_text("y\n")
-    files = publish(new, committed)
+    files = publish(new, committed, registry())
     assert "replication.md" in files and not (committed / "stale").exists()
     assert not (committed / ".neat_a1.staging.x").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["committed", "new"]

@@ -145,6 +145,10 @@ class Fixed(Algorithm):
     params_schema = {"type": "object"}
 
     @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        return P
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Fixed:
         algo = cls()
         algo.generation, algo.best = 0, (-np.inf, 0)

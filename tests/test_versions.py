@@ -12,6 +12,7 @@ from packaging.utils import canonicalize_name
 
 from replication import versions
 from replication.analysis.compare import compare, markdown
+from replication.studies import registry
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -72,7 +73,7 @@ def test_comparison_heads_with_version_changes_and_names_the_imported_package(tm
     new = {"mujoco": "4.1.0", "pymunk": "7.4.0", "numpy": "2.4.6"}
     committed = _report(tmp_path / "committed", old, "1.0")
     regenerated = _report(tmp_path / "new", new, "2.0")
-    result = compare(regenerated, committed)
+    result = compare(regenerated, committed, registry())
     assert result["versions"] == {"mujoco": ["4.0.1", "4.1.0"], "pymunk": ["7.3.1", "7.4.0"]}
     assert list(result["explained"]) == ["neat_a1"]  # the gathering outputs are identical
     assert "mujoco 4.0.1 -> 4.1.0 differs and the study's code imports mujoco" in result["explained"]["neat_a1"]

@@ -43,7 +43,7 @@ def _priority(study, scale):
     seconds = {}
     if study in _REGISTERED:
         try:
-            seconds = _job_seconds(study, scale)
+            seconds = _job_seconds(_get_study(study), scale)
         except ValueError:  # no rates file yet (`bench --write-rates`): no order
             seconds = {}
     return lambda w: int(seconds.get(w.condition, 0))

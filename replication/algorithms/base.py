@@ -13,7 +13,8 @@ Higher fitness is better everywhere (adapters flip the sign at a minimiser's bou
 random number comes from the ``numpy.random.Generator`` given to ``create`` (a method that
 needs another library's RNG, such as neat-python's ``random`` or pycma's sampler, owns that
 state and checkpoints it). A method declares its parameters as a JSON schema
-(``params_schema``, unknown keys rejected) and may check more in :meth:`Algorithm.check`.
+(``params_schema``, unknown keys rejected), may check more in :meth:`Algorithm.check`, and
+declares how many individuals a generation evaluates (:meth:`Algorithm.individuals`).
 A "generation" is one ask/tell round; its meaning is the method's (for EANT2, one round of
 CMA-ES iterations), and it must say so in its docstring.
 """
@@ -81,6 +82,13 @@ class Algorithm(ABC):
     def fingerprint_data(cls, params: Mapping[str, Any], base_dir: Path) -> str:
         """Text that determines a trial besides ``params`` themselves (e.g. an INI's contents)."""
         return ""
+
+    @classmethod
+    @abstractmethod
+    def individuals(cls, setup: Setup) -> int | None:
+        """Individuals each generation evaluates (every ``ask``'s ``n_individuals``), from the
+        parameters alone, so a budget's cost is counted without building the method; ``None``
+        where the number varies from generation to generation."""
 
     @classmethod
     @abstractmethod

@@ -71,6 +71,14 @@ class CmaEs(Algorithm):
                              self.p["output_activation"])
 
     @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """``popsize``, else pycma's default ``4 + int(3 ln N)`` for N weights."""
+        p = {**cls.DEFAULTS, **dict(setup.params)}
+        if p["popsize"] is not None:
+            return int(p["popsize"])
+        return 4 + int(3 * math.log(n_params(setup.n_inputs, p["hidden"], setup.n_outputs)))
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> CmaEs:
         """x0 = zeros (or N(0, 1) weights from ``rng``), step size ``sigma0``."""
         p = {**cls.DEFAULTS, **dict(setup.params)}

@@ -68,6 +68,11 @@ class Ga(Algorithm):
         self.lower, self.upper = self.layout.lower, self.layout.upper
 
     @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """``pop_size``."""
+        return int(setup.params.get("pop_size", 20))
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Ga:
         self = cls.__new__(cls)
         self._configure(setup)

@@ -80,6 +80,11 @@ class Pso(Algorithm):
         return self.w_start - (self.w_start - self.w_end) * frac
 
     @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """``pop_size``."""
+        return int(setup.params.get("pop_size", 20))
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Pso:
         self = cls.__new__(cls)
         self._configure(setup)

@@ -107,6 +107,11 @@ class Sane(Algorithm):
         cls.params(params)
 
     @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """One network per blueprint: ``n_blueprints``."""
+        return int({**DEFAULTS, **dict(setup.params)}["n_blueprints"])
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Sane:
         """Random neurons (unique labels, weights U(-1, 1)) and blueprints (distinct pointers)."""
         p = cls.params(setup.params, setup.n_inputs + setup.n_outputs)

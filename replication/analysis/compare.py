@@ -1,9 +1,10 @@
 """Compare a regenerated report folder with the committed ``paper/``: what is byte-identical,
 what differs and by how much; wall-clock outputs shown beside, not compared.
 
-Every study declares (``replication.studies.Study``) its wall-clock outputs (globs relative to
+Every study declares (``replication.study.Study``) its wall-clock outputs (globs relative to
 its folder), the claim ids whose values are timings and the table columns of timings. Those
 cannot be byte-reproducible: they are listed, never counted as differences. A Markdown table with a CSV twin is judged by the CSV.
+The entry points hand every function here the registered studies (:class:`replication.study.Registry`).
 """
 
 from __future__ import annotations
@@ -19,16 +20,16 @@ import pandas as pd
 from replication.analysis.files import read_csv
 from replication.atomic import atomic_write, replace_dir
 from replication.integrity import IntegrityError, read_json
-from replication.studies import STUDIES, get_study
+from replication.study import Registry
 from replication.versions import changes, describe, study_packages
 
 IGNORED = (".snakemake_timestamp", "COMPARISON.md", "comparison.json")
 PROVENANCE_VOLATILE = ("commit", "dirty", "trial_wall_seconds", "machine", "cpu")
 
 
-def _study_attr(study: str, name: str) -> tuple[str, ...]:
+def _study_attr(studies: Registry, study: str, name: str) -> tuple[str, ...]:
     """A study's wall-clock declaration ``name``; nothing for a folder that is no study."""
-    return getattr(get_study(study), name) if study in STUDIES else ()
+    return getattr(studies.get(study), name) if study in studies else ()
 
 
 def _files(folder: Path) -> set[str]:
@@ -39,12 +40,12 @@ def _files(folder: Path) -> set[str]:
             if r.name not in IGNORED and not any(part.startswith(".") for part in r.parts)}
 
 
-def is_wall_clock(rel: str) -> bool:
+def is_wall_clock(rel: str, studies: Registry) -> bool:
     """Whether report file ``rel`` (``<study>/<file>``) is one its study declares wall-clock."""
     parts = rel.split("/", 1)
     if len(parts) < 2:
         return False
-    return any(fnmatch.fnmatch(parts[1], g) for g in _study_attr(parts[0], "wall_clock"))
+    return any(fnmatch.fnmatch(parts[1], g) for g in _study_attr(studies, parts[0], "wall_clock"))
 
 
 def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...],
@@ -91,14 +92,15 @@ def _text_difference(a: Path, b: Path, skip_prefixes: tuple[str, ...]) -> str:
     return f"{n} lines added or removed (of {len(kb)} committed lines)"
 
 
-def compare(new: Path, committed: Path) -> dict:
-    """Compare every file of ``new`` with ``committed``; returns a JSON-able summary."""
+def compare(new: Path, committed: Path, registry: Registry) -> dict:
+    """Compare every file of ``new`` with ``committed`` (the studies' declarations in
+    ``registry``); returns a JSON-able summary."""
     new, committed = Path(new), Path(committed)
     a, b = _files(new), _files(committed)
     studies = sorted({f.split("/", 1)[0] for f in a | b if "/" in f})
-    timing_claims = tuple(c for s in studies for c in _study_attr(s, "wall_clock_claims"))
+    timing_claims = tuple(c for s in studies for c in _study_attr(registry, s, "wall_clock_claims"))
     prefixes = tuple(f"| {c} |" for c in timing_claims) + tuple(f"{c}," for c in timing_claims)
-    timing_columns = tuple(c for s in studies for c in _study_attr(s, "wall_clock_columns"))
+    timing_columns = tuple(c for s in studies for c in _study_attr(registry, s, "wall_clock_columns"))
     out: dict = {"versions": {}, "identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
                  "only_committed": sorted(b - a), "timing_claims": list(timing_claims)}
     for rel in sorted(a & b):
@@ -114,7 +116,7 @@ def compare(new: Path, committed: Path) -> dict:
                 out["differ"][rel] = "versions, scale or studies differ: " + ", ".join(
                     sorted(k for k in p.keys() | q.keys() if p.get(k) != q.get(k)))
             continue
-        if is_wall_clock(rel):
+        if is_wall_clock(rel, registry):
             out["wall_clock"].append(rel)
             continue
         if x.read_bytes() == y.read_bytes():
@@ -136,18 +138,18 @@ def compare(new: Path, committed: Path) -> dict:
             out["wall_clock"].append(rel)
         else:
             out["differ"][rel] = how
-    out["explained"] = _explained(out)
+    out["explained"] = _explained(out, registry)
     return out
 
 
-def _explained(result: dict) -> dict[str, str]:
+def _explained(result: dict, registry: Registry) -> dict[str, str]:
     """Per study whose outputs differ: the changed packages that its code imports."""
     if not result["versions"]:
         return {}
     changed = {p: tuple(v) for p, v in result["versions"].items()}
     found = {}
-    for study in sorted({f.split("/", 1)[0] for f in result["differ"] if "/" in f} & set(STUDIES)):
-        used = study_packages(study) & set(changed)
+    for study in sorted({f.split("/", 1)[0] for f in result["differ"] if "/" in f} & set(registry.names)):
+        used = study_packages(registry.get(study)) & set(changed)
         n = sum(1 for f in result["differ"] if f.startswith(study + "/"))
         found[study] = (f"{study}: {n} outputs differ; " + (
             "; ".join(f"{p} {changed[p][0]} -> {changed[p][1]} differs and the study's code imports {p}"
@@ -180,9 +182,9 @@ def markdown(result: dict, new: Path, committed: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_comparison(new: Path, committed: Path) -> dict:
+def write_comparison(new: Path, committed: Path, registry: Registry) -> dict:
     """Compare, write ``COMPARISON.md`` and ``comparison.json`` into ``new``, print the summary."""
-    result = compare(new, committed)
+    result = compare(new, committed, registry)
     text = markdown(result, new, committed)
     atomic_write(Path(new) / "comparison.json", json.dumps(result, indent=1) + "\n")
     atomic_write(Path(new) / "COMPARISON.md", text)
@@ -199,7 +201,7 @@ def default_scale() -> str:
     return yaml.safe_load((ROOT / "workflow.schema.yaml").read_text())["properties"]["scale"]["default"]
 
 
-def publish_problem(new: Path) -> str | None:
+def publish_problem(new: Path, registry: Registry) -> str | None:
     """Why ``new`` is not a complete report to publish, or ``None``: it must hold
     ``replication.md`` and a ``PROVENANCE.json`` of the default scale listing every registered
     study in order, and every study's ``claims.csv``."""
@@ -217,16 +219,16 @@ def publish_problem(new: Path) -> str | None:
     if prov.get("scale") != scale:
         return (f"{new / 'PROVENANCE.json'}: scale {prov.get('scale')!r}, but paper/ holds the "
                 f"default scale {scale!r}")
-    if prov.get("studies") != list(STUDIES):
+    if prov.get("studies") != list(registry.names):
         return (f"{new / 'PROVENANCE.json'}: studies {prov.get('studies')!r}, but paper/ holds "
-                f"every registered study {list(STUDIES)!r}")
-    missing = [s for s in STUDIES if not (new / s / "claims.csv").is_file()]
+                f"every registered study {list(registry.names)!r}")
+    missing = [s for s in registry.names if not (new / s / "claims.csv").is_file()]
     if missing:
         return f"{new}: no claims.csv for {', '.join(missing)}"
     return None
 
 
-def publish(new: Path, committed: Path, force: bool = False) -> list[str]:
+def publish(new: Path, committed: Path, registry: Registry, force: bool = False) -> list[str]:
     """Replace the committed report folder by the regenerated one (outputs only).
 
     Refused (``ValueError`` with the reason) unless ``new`` is a complete report of every study
@@ -236,7 +238,7 @@ def publish(new: Path, committed: Path, force: bool = False) -> list[str]:
     import shutil
 
     new, committed = Path(new), Path(committed)
-    problem = publish_problem(new)
+    problem = publish_problem(new, registry)
     if problem is not None and not force:
         raise ValueError(f"not published: {problem} (--force publishes anyway)")
     if not (new / "replication.md").is_file():

@@ -1,12 +1,12 @@
-"""The study registry and the contract every study meets.
+"""The study registry: the registered studies, handed by the entry points to the framework.
 
 A study is two places side by side: ``experiments/<name>/`` holds its data (``config.yaml``,
 INIs and task files, ``original.csv`` with the source's values, ``README.md`` with every
 assumption), and the package ``replication/studies/<name>/`` holds its code:
 
 ``__init__.py``
-    ``SPEC = Study(name, ...)``: the study's declarations (below). Imports nothing but this
-    module, so reading a declaration imports no task, method or analysis code.
+    ``SPEC = Study(name, ...)``: the study's declarations (:class:`replication.study.Study`).
+    Imports nothing but that module, so reading a declaration imports no task, method or analysis code.
 ``analysis.py``
     ``analyse(results, scale, paper, results_dir) -> None``: tables, figures and
     ``claims.csv`` from the tidy results of every condition (``results[name] = (trials,
@@ -38,62 +38,16 @@ every registered study meets this contract.
 from __future__ import annotations
 
 import importlib
-import importlib.util
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 from pathlib import Path
-from types import ModuleType
 
-import pandas as pd
+from replication.study import PARTS, Analyse, Registry, Results, Study
+
+__all__ = ["PARTS", "STUDIES", "Analyse", "Registry", "Results", "Study", "get_study", "registry",
+           "run_benchmark", "with_bench", "write_settings"]
 
 #: the registered studies, in report order (the root Snakefile takes this list)
 STUDIES: tuple[str, ...] = ("neat_a1", "neat_esn_scaling", "eant2_servoing", "ga_pso_robot_ball",
                             "neat_sane_gathering", "cross_study")
-
-#: the module of each part of a study package, and the function it must define
-PARTS: Mapping[str, str] = {"analysis": "analyse", "settings": "tables", "bench": "run",
-                            "costs": "unit_of"}
-
-Results = Mapping[str, tuple[pd.DataFrame, pd.DataFrame]]
-Analyse = Callable[[Results, str, Path, Path], None]
-
-
-@dataclass(frozen=True)
-class Study:
-    """What a study declares in ``replication/studies/<name>/__init__.py`` as ``SPEC``.
-
-    ``wall_clock``: globs (relative to the study's report folder) of outputs that hold wall-clock
-    seconds; ``wall_clock_claims``: claim ids whose values are timings; ``wall_clock_columns``:
-    table columns of timings. ``analysis_inputs``: files under ``results/<name>/<scale>/``
-    besides the trial chunks that the analysis reads (outputs of the study's own rules).
-    ``findings``: the study replicates no source: its rows are findings of this package, so
-    its ``original.csv`` and ``claims.csv`` hold no rows, its report section says so, and the
-    summary of verdicts leaves it out (``replication.analysis.report``).
-    """
-
-    name: str
-    wall_clock: tuple[str, ...] = ()
-    wall_clock_claims: tuple[str, ...] = ()
-    wall_clock_columns: tuple[str, ...] = ()
-    analysis_inputs: tuple[str, ...] = ()
-    findings: bool = False
-
-    def module_name(self, part: str) -> str:
-        """The module of ``part`` (a key of :data:`PARTS`) of this study."""
-        if part not in PARTS:
-            raise ValueError(f"unknown study part {part!r}; known: {', '.join(PARTS)}")
-        return f"{__name__}.{self.name}.{part}"
-
-    def has(self, part: str) -> bool:
-        """Whether the study has the (optional) part; a study without a package (an ad-hoc
-        study of the tests) has none."""
-        if importlib.util.find_spec(f"{__name__}.{self.name}") is None:
-            return False
-        return importlib.util.find_spec(self.module_name(part)) is not None
-
-    def part(self, part: str) -> ModuleType:
-        """The imported module of ``part``."""
-        return importlib.import_module(self.module_name(part))
 
 
 def get_study(name: str) -> Study:
@@ -104,6 +58,12 @@ def get_study(name: str) -> Study:
     if not isinstance(spec, Study) or spec.name != name:
         raise TypeError(f"{__name__}.{name}.SPEC must be Study(name={name!r}, ...)")
     return spec
+
+
+def registry() -> Registry:
+    """Every registered study's declaration, in report order: what the entry points hand to the
+    framework (which never imports this package)."""
+    return Registry(tuple(get_study(s) for s in STUDIES))
 
 
 def write_settings(name: str, out: Path) -> list[Path]:

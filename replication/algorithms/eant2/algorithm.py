@@ -126,6 +126,12 @@ class Eant2(Algorithm):
         self._asked: list | None = None
 
     @classmethod
+    def individuals(cls, setup: Setup) -> None:
+        """Varies: a generation evaluates the CMA-ES samples of every structure's runs, whose
+        sizes follow the (random) structures."""
+        return None
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Eant2:
         cls.check(setup.params)
         n = {**DEFAULTS, **dict(setup.params)}["population"]

@@ -310,6 +310,11 @@ class Neat(Algorithm):
         return config
 
     @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """The INI's ``pop_size``."""
+        return int(cls._config(setup.params, setup.base_dir).pop_size)
+
+    @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Neat:
         """A new population; neat-python's ``random`` is seeded from ``rng``."""
         config = cls._checked_config(setup)

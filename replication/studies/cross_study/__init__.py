@@ -4,6 +4,6 @@ findings of this package, not claims of a source.
 
 Data, budgets, anchors and assumptions: ``experiments/cross_study/``."""
 
-from replication.studies import Study
+from replication.study import Study
 
 SPEC = Study("cross_study", findings=True)

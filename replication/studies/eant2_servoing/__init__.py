@@ -3,7 +3,7 @@ servoing.
 
 Data and assumptions: ``experiments/eant2_servoing/``."""
 
-from replication.studies import Study
+from replication.study import Study
 
 SPEC = Study("eant2_servoing",
              analysis_inputs=("eant2/test_scores.done", "eant2_long/test_scores.done"))

@@ -3,6 +3,6 @@
 
 Data and assumptions: ``experiments/ga_pso_robot_ball/``."""
 
-from replication.studies import Study
+from replication.study import Study
 
 SPEC = Study("ga_pso_robot_ball")

@@ -2,7 +2,7 @@
 
 Data and assumptions: ``experiments/neat_a1/``."""
 
-from replication.studies import Study
+from replication.study import Study
 
 SPEC = Study("neat_a1",
              wall_clock=("tables/a1_cost.*",),

@@ -3,7 +3,7 @@ CartPole and BipedalWalker.
 
 Data and assumptions: ``experiments/neat_esn_scaling/``."""
 
-from replication.studies import Study
+from replication.study import Study
 
 SPEC = Study("neat_esn_scaling",
              wall_clock=("tables/generation_times.*", "tables/generation_time_ratio.*",

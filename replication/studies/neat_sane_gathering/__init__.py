@@ -3,6 +3,6 @@ environments.
 
 Data and assumptions: ``experiments/neat_sane_gathering/``."""
 
-from replication.studies import Study
+from replication.study import Study
 
 SPEC = Study("neat_sane_gathering")
