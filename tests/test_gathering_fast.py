@@ -21,8 +21,9 @@ from replication.references.gathering import sensors as ref_sensors
 from replication.references.gathering import world as ref_world
 from replication.tasks.gathering import sensors as gs
 from replication.tasks.gathering import world as gw
+from replication.tasks.gathering.constants import ENVIRONMENTS
 from replication.tasks.gathering.env import advance, observe, rollout
-from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Layout, Worlds, random_layout
+from replication.tasks.gathering.world import Arena, Layout, Worlds, random_layout
 
 QUICK = Arena(8.0, 4.0, 1.6)  # the config's task_params: arena 8 m (4 robots)
 SOURCE = Arena(40.0, 20.0, 8.0)  # the source's world: 40 m, 20 robots

@@ -16,9 +16,9 @@ from conftest import EXPERIMENTS, grown_genomes
 
 from replication.algorithms.neat import fast_species as neat_fast_species
 from replication.algorithms.neat.algorithm import NeatPopulation, load_config
-from replication.algorithms.neat.config import SpawnFixReproduction
 from replication.algorithms.neat.fast import FastReproduction
 from replication.algorithms.neat.fast_species import FastSpeciesSet
+from replication.algorithms.neat.spawn_fix import SpawnFixReproduction
 
 SCALING_INI = EXPERIMENTS / "neat_esn_scaling" / "neat-cartpole.ini"
 

@@ -40,7 +40,8 @@ import neat
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.neat.config import ConfigError, SpawnFixReproduction, load_config, validate_ini
+from replication.algorithms.neat.config import ConfigError, load_config, validate_ini
+from replication.algorithms.neat.spawn_fix import SpawnFixReproduction
 from replication.algorithms.neat.threshold import AdjustingThreshold, ThresholdRule, check_fits
 from replication.nets.neat_compile import CompileCache, CompiledPopulation, compile_population
 

@@ -1,11 +1,12 @@
-"""neat-python 2.0 INI files: validation that names the bad key, loading, the spawn-count fix.
+"""neat-python 2.0 INI files: validation that names the bad key, loading with the spawn-count fix.
 
 neat-python ignores unknown ``[DefaultGenome]`` keys, fills several missing keys with defaults
 (some as the truthy string ``'false'``) and reads ``value  # comment`` as part of the value;
 :func:`validate_ini` makes each of these an error. ``DefaultReproduction._adjust_spawn_exact``
 stops after one pass over the species and then raises ``RuntimeError: Internal error adjusting
-spawn counts`` although further passes would succeed: :class:`SpawnFixReproduction` keeps
-passing until a pass removes nothing and counts how often the fix changed the outcome.
+spawn counts`` although further passes would succeed:
+:class:`~replication.algorithms.neat.spawn_fix.SpawnFixReproduction` keeps passing until a pass
+removes nothing and counts how often the fix changed the outcome.
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ from typing import Any
 
 import neat
 
+from replication.algorithms.neat.fast import FastReproduction
+from replication.algorithms.neat.fast_species import FastSpeciesSet
 from replication.algorithms.neat.threshold import ThresholdRule, adjusting
 
 
@@ -199,7 +202,7 @@ def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | N
     """Validate and load a neat-python config with the spawn fix and the exact shortcuts.
 
     Reproduction is :class:`~replication.algorithms.neat.fast.FastReproduction` (the
-    :class:`SpawnFixReproduction` with exact shortcuts) and speciation
+    :class:`~replication.algorithms.neat.spawn_fix.SpawnFixReproduction` with exact shortcuts) and speciation
     :class:`~replication.algorithms.neat.fast_species.FastSpeciesSet`: neat-python's genomes
     and species, bit for bit (``tests/test_neat_fast.py``), in less time.
 
@@ -225,43 +228,7 @@ def load_config(path: str | Path, overrides: Mapping[str, Mapping[str, Any]] | N
     finally:
         if tmp:
             os.unlink(tmp)
-    from replication.algorithms.neat.fast import FastReproduction
-    from replication.algorithms.neat.fast_species import FastSpeciesSet
-
     config.reproduction_type = FastReproduction  # SpawnFixReproduction, faster, same genomes
     config.species_set_type = (FastSpeciesSet if threshold_rule is None
                                else adjusting(FastSpeciesSet, threshold_rule))
     return config
-
-
-class SpawnFixReproduction(neat.DefaultReproduction):
-    """neat-python's reproduction with the spawn-count adjustment repaired (see module doc)."""
-
-    def __init__(self, config, reporters, stagnation) -> None:
-        super().__init__(config, reporters, stagnation)
-        self.spawn_fixes = 0
-
-    def _adjust_spawn_exact(self, spawn_amounts, pop_size, min_species_size):
-        total = sum(spawn_amounts)
-        if total <= pop_size:
-            return super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
-        if len(spawn_amounts) * min_species_size > pop_size:
-            return super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
-        amounts = list(spawn_amounts)
-        order = sorted(range(len(amounts)), key=lambda i: amounts[i], reverse=True)
-        remaining, passes = total - pop_size, 0
-        while remaining > 0:  # one pass = neat-python's loop; repeat while a pass removes some
-            removed = 0
-            for idx in order:
-                if remaining > 0 and amounts[idx] > min_species_size:
-                    amounts[idx] -= 1
-                    remaining -= 1
-                    removed += 1
-            passes += 1
-            if removed == 0:
-                break
-        if passes > 1:
-            self.spawn_fixes += 1  # neat-python 2.0 would have raised here
-        if sum(amounts) != pop_size:
-            raise RuntimeError(f"cannot match pop_size={pop_size} with min_species_size={min_species_size}")
-        return amounts

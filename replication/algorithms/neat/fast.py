@@ -38,8 +38,8 @@ import neat
 from neat.genes import DefaultConnectionGene, DefaultNodeGene
 from neat.math_util import mean
 
-from replication.algorithms.neat.config import SpawnFixReproduction
 from replication.algorithms.neat.fast_mutate import gene_mutator, nodes_supported
+from replication.algorithms.neat.spawn_fix import SpawnFixReproduction
 
 _new = object.__new__
 

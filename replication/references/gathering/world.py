@@ -22,7 +22,7 @@ import numpy as np
 import pymunk
 import pymunk.batch
 
-from replication.tasks.gathering.world import (
+from replication.tasks.gathering.constants import (
     ANGULAR_GAIN,
     BOX_ELASTICITY,
     BOX_FRICTION,
@@ -48,12 +48,9 @@ from replication.tasks.gathering.world import (
     WALL_FRICTION,
     WHEEL_FMAX,
     WHEEL_OFFSET,
-    Arena,
     G,
-    Layout,
-    drive_ramp,
-    wheels_for_angle,
 )
+from replication.tasks.gathering.world import Arena, Layout, drive_ramp, wheels_for_angle
 
 F = pymunk.batch.BodyFields
 READ_FIELDS = F.POSITION | F.ANGLE | F.VELOCITY | F.ANGULAR_VELOCITY

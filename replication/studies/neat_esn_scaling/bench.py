@@ -51,7 +51,7 @@ def run(quick: bool = False) -> dict:
     import neat
 
     from replication.algorithms.neat.algorithm import NeatPopulation, load_config
-    from replication.algorithms.neat.config import SpawnFixReproduction
+    from replication.algorithms.neat.spawn_fix import SpawnFixReproduction
     from replication.inputs import make_input_scheme
     from replication.nets.neat_compile import compile_population
     from replication.tasks.classic_control import cartpole

@@ -15,7 +15,7 @@ import pandas as pd
 from replication.algorithms.sane import DEFAULTS as SANE_DEFAULTS
 from replication.config import EXPERIMENTS, read_study
 from replication.tasks.gathering import sensors as gs
-from replication.tasks.gathering.world import BOX_MASS, BOX_NEEDS, BOX_SIZE, BOX_VALUE, ENVIRONMENTS
+from replication.tasks.gathering.constants import BOX_MASS, BOX_NEEDS, BOX_SIZE, BOX_VALUE, ENVIRONMENTS
 
 STUDY = "neat_sane_gathering"
 ENVS = (1, 2, 3)

@@ -23,11 +23,13 @@ import numpy as np
 from gymnasium import spaces
 
 from replication.protocols import GatheringWorlds
+from replication.tasks import env_id
 from replication.tasks.base import NONFINITE
+from replication.tasks.gathering.constants import ENVIRONMENTS
 from replication.tasks.gathering.sensors import N_OBS
-from replication.tasks.gathering.world import ENVIRONMENTS, Arena, Layout, Worlds, random_layout
+from replication.tasks.gathering.world import Arena, Layout, Worlds, random_layout
 
-ENV_ID = "replication/Gathering-v0"
+ENV_ID = env_id(f"{__name__}:GatheringEnv")
 TIME_BONUS = 20.0
 
 

@@ -27,11 +27,12 @@ Input order (the study's later phenotype): IR +40, -40, +140, -140, 180, floor, 
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import numba
 import numpy as np
 
-from replication.tasks.gathering.world import ROBOT_RADIUS, Worlds
+from replication.tasks.gathering.constants import ROBOT_RADIUS
 
 N_OBS = 11
 NONE, WALL, ROBOT, RESOURCE, TRASH = 0, 1, 2, 3, 4
@@ -46,6 +47,29 @@ FLOOR_OFFSET = 0.95 * ROBOT_RADIUS
 RAYS = {"ir": 1, "us": 3, "colour": 3}
 #: colour reading of the nearest thing in the cone (the study's ColourRangedSensor)
 COLOUR_OF = np.array([0.0, 1.0, 0.5, 0.0, 1.0])  # none, wall, robot, resource, trash
+
+
+
+class SensedArena(Protocol):
+    """The arena as the sensors read it: its side and its home strip."""
+
+    size: float
+    home: tuple[float, float, float, float]
+
+
+class SensedWorlds(Protocol):
+    """What the sensors read of a batch of worlds: the state arrays of ``world.Worlds`` (this
+    module imports no world: the world calls :func:`observe`)."""
+
+    shape: tuple[int, int, int]
+    rpos: np.ndarray
+    rang: np.ndarray
+    bpos: np.ndarray
+    bang: np.ndarray
+    half: np.ndarray
+    box_kind: np.ndarray
+    needs: np.ndarray
+    arena: SensedArena
 
 
 def _fan(bearing: float, fov: float, n: int) -> np.ndarray:
@@ -423,7 +447,7 @@ def _sensor_kernel(rpos: np.ndarray, rang: np.ndarray, bpos: np.ndarray, bang: n
             obs[w, r, 10] = n_rob / max(n_need, 1.0) if n_need > 0 and n_rob <= n_need else 0.0
 
 
-def _run(ws: Worlds, ray_range: np.ndarray, every: bool, obs: np.ndarray, geometry: dict[str, np.ndarray]) -> None:
+def _run(ws: SensedWorlds, ray_range: np.ndarray, every: bool, obs: np.ndarray, geometry: dict[str, np.ndarray]) -> None:
     """``_sensor_kernel`` on the state of ``ws``."""
     _sensor_kernel(ws.rpos, ws.rang, ws.bpos, ws.bang, ws.half, ws.box_kind, ws.needs.astype(np.float64),
                    float(ws.arena.size), np.array(ws.arena.home, dtype=np.float64),
@@ -441,7 +465,7 @@ def _geometry(n_w: int, n_r: int) -> dict[str, np.ndarray]:
 _NO_GEOMETRY = _geometry(0, 0)  # what ``observe`` passes: it writes no geometry
 
 
-def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray]:
+def sense(ws: SensedWorlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray]:
     """The geometry behind the readings (``_sensor_kernel`` with every view): ray hits (W, R, K),
     the nearest body in each cone (W, R, 4), the camera's robot count and box needs (W, R).
 
@@ -454,7 +478,7 @@ def sense(ws: Worlds, ray_range: np.ndarray = RAY_RANGE) -> dict[str, np.ndarray
     return out
 
 
-def observe(ws: Worlds) -> np.ndarray:
+def observe(ws: SensedWorlds) -> np.ndarray:
     """Sensor readings (W, R, 11) of every robot, all in [0, 1] (the reference's reading functions)."""
     n_w, n_r, _ = ws.shape
     obs = np.empty((n_w, n_r, N_OBS))
@@ -462,7 +486,7 @@ def observe(ws: Worlds) -> np.ndarray:
     return obs
 
 
-def observe_numpy(ws: Worlds) -> np.ndarray:
+def observe_numpy(ws: SensedWorlds) -> np.ndarray:
     """``observe`` with the readings in numpy, as the reference writes them (a test's cross-check)."""
     n_w, n_r, _ = ws.shape
     g = sense(ws)

@@ -28,10 +28,10 @@ import numpy as np
 
 from replication.protocols import BatchController, GatheringWorlds
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
+from replication.tasks.gathering.constants import ENVIRONMENTS
 from replication.tasks.gathering.env import ENV_ID, rollout, worst_score
 from replication.tasks.gathering.sensors import N_OBS
 from replication.tasks.gathering.world import (
-    ENVIRONMENTS,
     Arena,
     Layout,
     Worlds,
