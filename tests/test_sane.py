@@ -24,12 +24,12 @@ def _setup(params: dict, n_in: int = 11, n_out: int = 2) -> Setup:
 
 def _valid(algo: Sane) -> None:
     n_io = algo.setup.n_inputs + algo.setup.n_outputs
-    assert algo.labels.shape == (algo.p["n_neurons"], algo.p["genes"])
+    assert algo.labels.shape == (algo.p.n_neurons, algo.p.genes)
     assert ((algo.labels >= 0) & (algo.labels < n_io)).all()
     assert all(len(set(row)) == len(row) for row in algo.labels.tolist())  # unique labels
     assert (np.abs(algo.weights) <= 1.0).all()
-    assert ((algo.blueprints >= 0) & (algo.blueprints < algo.p["n_neurons"])).all()
-    assert algo.blueprints.shape == (algo.p["n_blueprints"], algo.p["hidden"])
+    assert ((algo.blueprints >= 0) & (algo.blueprints < algo.p.n_neurons)).all()
+    assert algo.blueprints.shape == (algo.p.n_blueprints, algo.p.hidden)
 
 
 @settings(max_examples=25, deadline=None)

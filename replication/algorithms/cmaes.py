@@ -19,16 +19,33 @@ from __future__ import annotations
 
 import math
 import pickle
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import cma
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.params import param, resolve, schema
 from replication.nets.fixed import OUTPUT_ACTIVATIONS, FixedNetworks, n_connections, n_params
 
 FLAT_STOPS_OFF = {"tolfun": 0, "tolfunhist": 0, "tolx": 0, "tolflatfitness": math.inf,
                   "tolstagnation": math.inf, "tolfunrel": 0}
 QUIET = {"verbose": -9, "verb_log": 0, "verb_disp": 0}
+
+
+@dataclass(frozen=True)
+class CmaEsParams:
+    """CMA-ES's parameters: type, default and bounds, declared once."""
+
+    hidden: int = param(0, 0)
+    sigma0: float = param(0.5, 0.0, open_lo=True)
+    popsize: int | None = param(None, 2)  # None: pycma's 4 + int(3 ln N)
+    init: str = param("zeros", choices=("zeros", "normal"))
+    output_activation: str = param("identity", choices=tuple(OUTPUT_ACTIVATIONS))
+    fitness_threshold: float | None = param(None)  # solved once the best reaches it
 
 
 class GeneratorSampler:
@@ -45,50 +62,43 @@ class CmaEs(Algorithm):
     """pycma's CMA-ES on a fixed network's weights (see the module docstring)."""
 
     name = "cmaes"
-    params_schema = {
-        "type": "object", "additionalProperties": False,
-        "properties": {
-            "hidden": {"type": "integer", "minimum": 0},
-            "sigma0": {"type": "number", "exclusiveMinimum": 0},
-            "popsize": {"type": ["integer", "null"], "minimum": 2},
-            "init": {"enum": ["zeros", "normal"]},
-            "output_activation": {"enum": list(OUTPUT_ACTIVATIONS)},
-            "fitness_threshold": {"type": ["number", "null"]},
-        },
-    }
-    DEFAULTS = {"hidden": 0, "sigma0": 0.5, "popsize": None, "init": "zeros",
-                "output_activation": "identity", "fitness_threshold": None}
+    params_schema = schema(CmaEsParams)
+
+    @classmethod
+    def check(cls, params: Mapping[str, Any], base_dir: Path | None = None) -> None:
+        """The declared bounds."""
+        resolve(CmaEsParams, params)
 
     def __init__(self, setup: Setup, es: cma.CMAEvolutionStrategy, generation: int = 0,
                  best: tuple[float, np.ndarray] | None = None) -> None:
         self.setup = setup
-        self.p = {**self.DEFAULTS, **dict(setup.params)}
+        self.p = resolve(CmaEsParams, setup.params)
         self.es, self.generation, self.best = es, generation, best
         self._asked: list[np.ndarray] | None = None
 
     def _networks(self, x: np.ndarray) -> FixedNetworks:
-        return FixedNetworks(x, self.setup.n_inputs, self.p["hidden"], self.setup.n_outputs,
-                             self.p["output_activation"])
+        return FixedNetworks(x, self.setup.n_inputs, self.p.hidden, self.setup.n_outputs,
+                             self.p.output_activation)
 
     @classmethod
     def individuals(cls, setup: Setup) -> int:
         """``popsize``, else pycma's default ``4 + int(3 ln N)`` for N weights."""
-        p = {**cls.DEFAULTS, **dict(setup.params)}
-        if p["popsize"] is not None:
-            return int(p["popsize"])
-        return 4 + int(3 * math.log(n_params(setup.n_inputs, p["hidden"], setup.n_outputs)))
+        p = resolve(CmaEsParams, setup.params)
+        if p.popsize is not None:
+            return int(p.popsize)
+        return 4 + int(3 * math.log(n_params(setup.n_inputs, p.hidden, setup.n_outputs)))
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> CmaEs:
         """x0 = zeros (or N(0, 1) weights from ``rng``), step size ``sigma0``."""
-        p = {**cls.DEFAULTS, **dict(setup.params)}
-        dim = n_params(setup.n_inputs, p["hidden"], setup.n_outputs)
-        x0 = np.zeros(dim) if p["init"] == "zeros" else rng.standard_normal(dim)
+        p = resolve(CmaEsParams, setup.params)
+        dim = n_params(setup.n_inputs, p.hidden, setup.n_outputs)
+        x0 = np.zeros(dim) if p.init == "zeros" else rng.standard_normal(dim)
         opts = {**FLAT_STOPS_OFF, **QUIET, "seed": math.nan, "randn": GeneratorSampler(rng),
                 "maxiter": math.inf}
-        if p["popsize"] is not None:
-            opts["popsize"] = p["popsize"]
-        return cls(setup, cma.CMAEvolutionStrategy(x0, p["sigma0"], opts))
+        if p.popsize is not None:
+            opts["popsize"] = p.popsize
+        return cls(setup, cma.CMAEvolutionStrategy(x0, p.sigma0, opts))
 
     @classmethod
     def from_state(cls, setup: Setup, state: dict) -> CmaEs:
@@ -115,14 +125,14 @@ class CmaEs(Algorithm):
             self.best = (float(fit[b]), np.array(self._asked[b]))
         self._asked = None
         self.generation += 1
-        thr = self.p["fitness_threshold"]
+        thr = self.p.fitness_threshold
         size = self._size()
         return GenerationStats(best=float(fit[b]), mean=float(fit.mean()), std=float(fit.std()),
                                best_nodes=size[0], best_connections=size[1],
                                solved=thr is not None and fit[b] >= thr)
 
     def _size(self) -> tuple[int, int]:
-        n_in, h, n_out = self.setup.n_inputs, self.p["hidden"], self.setup.n_outputs
+        n_in, h, n_out = self.setup.n_inputs, self.p.hidden, self.setup.n_outputs
         return h + n_out, n_connections(n_in, h, n_out)
 
     @property
@@ -138,8 +148,8 @@ class CmaEs(Algorithm):
         """Fitness, size and the weight vector."""
         nodes, conns = self._size()
         return {"fitness": self.best[0], "nodes": nodes, "connections": conns,
-                "weights": [float(w) for w in self.best[1]], "hidden": self.p["hidden"],
-                "output_activation": self.p["output_activation"]}
+                "weights": [float(w) for w in self.best[1]], "hidden": self.p.hidden,
+                "output_activation": self.p.output_activation}
 
     def summary(self) -> dict:
         """Why pycma stopped, if it did, and its final step size."""

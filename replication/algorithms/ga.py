@@ -20,57 +20,56 @@ One generation = one ask/tell round: ``ask`` returns the population as a batched
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.params import NetParams, param, resolve, schema
 from replication.nets import ctrnn
+
+
+@dataclass(frozen=True)
+class GaParams(NetParams):
+    """The GA's parameters: type, default (Table 7.3) and bounds, declared once."""
+
+    pc: float = param(0.2, 0.0, 1.0)
+    pm: float | str = param(0.05, 0.0, 1.0, also=("1/N^2",))
+    elitism: int = param(2, 0)
+    mutation_sigma: float = param(0.1, 0.0, 10.0, open_lo=True)  # x the gene's range
 
 
 class Ga(Algorithm):
     """The thesis's GA over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "ga"
-    params_schema = {
-        "type": "object",
-        "additionalProperties": False,
-        "properties": {
-            **ctrnn.NET_PARAMS_SCHEMA,
-            "pc": {"type": "number", "minimum": 0, "maximum": 1},
-            "pm": {"anyOf": [{"type": "number", "minimum": 0, "maximum": 1}, {"const": "1/N^2"}]},
-            "elitism": {"type": "integer", "minimum": 0},
-            "mutation_sigma": {"type": "number", "exclusiveMinimum": 0},
-        },
-    }
+    params_schema = schema(GaParams)
     extra_columns = ("pm",)
 
     @classmethod
     def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
-        p = dict(params)
-        ctrnn.check_net_params(p, set(cls.params_schema["properties"]))
-        ctrnn.check_range(p, "pc", 0.0, 1.0)
-        if p.get("pm") != "1/N^2":
-            ctrnn.check_range(p, "pm", 0.0, 1.0)
-        ctrnn.check_range(p, "elitism", 0, p.get("pop_size", 20), integer=True)
-        ctrnn.check_range(p, "mutation_sigma", 1e-12, 10.0)
+        """The declared bounds, and no more elites than the population."""
+        p = resolve(GaParams, params)
+        if p.elitism > p.pop_size:
+            raise ValueError(f"elitism: need an integer in [0, {p.pop_size}] (pop_size), got {p.elitism!r}")
 
     def _configure(self, setup: Setup) -> None:
-        p = dict(setup.params)
-        self.check(p)
-        self.layout = ctrnn.layout_from_params(p, setup.n_inputs, setup.n_outputs)
-        self.pop_size = int(p.get("pop_size", 20))
-        self.pc = float(p.get("pc", 0.2))
-        self.pm = 1.0 / self.layout.hidden**2 if p.get("pm") == "1/N^2" else float(p.get("pm", 0.05))
-        self.elitism = int(p.get("elitism", 2))
-        self.sigma = float(p.get("mutation_sigma", 0.1)) * (self.layout.upper - self.layout.lower)
-        self.target = p.get("target_fitness")
+        self.check(setup.params)
+        p = resolve(GaParams, setup.params)
+        self.layout = ctrnn.layout(p.network, p.hidden, setup.n_inputs, setup.n_outputs)
+        self.pop_size = p.pop_size
+        self.pc = p.pc
+        self.pm = 1.0 / self.layout.hidden**2 if p.pm == "1/N^2" else p.pm
+        self.elitism = p.elitism
+        self.sigma = p.mutation_sigma * (self.layout.upper - self.layout.lower)
+        self.target = p.target_fitness
         self.lower, self.upper = self.layout.lower, self.layout.upper
 
     @classmethod
     def individuals(cls, setup: Setup) -> int:
         """``pop_size``."""
-        return int(setup.params.get("pop_size", 20))
+        return resolve(GaParams, setup.params).pop_size
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Ga:

@@ -20,57 +20,52 @@ runs. Initial positions uniform in the bounds, velocities zero.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.params import NetParams, param, resolve, schema
 from replication.nets import ctrnn
+
+
+@dataclass(frozen=True)
+class PsoParams(NetParams):
+    """PSO's parameters: type, default (Table 7.3) and bounds, declared once."""
+
+    c1: float = param(0.5, 0.0, 10.0)
+    c2: float = param(0.5, 0.0, 10.0)
+    inertia: float | str = param("decay", 0.0, 10.0, also=("decay",))
+    w_start: float = param(1.4, 0.0, 10.0)
+    w_end: float = param(0.4, 0.0, 10.0)
+    w_generations: int | None = param(None, 1, 10**9)  # None: the trial's generation budget
+    v_max: float = param(1.0, 0.0, 100.0, open_lo=True)  # x the gene's range
 
 
 class Pso(Algorithm):
     """gbest PSO over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "pso"
-    params_schema = {
-        "type": "object",
-        "additionalProperties": False,
-        "properties": {
-            **ctrnn.NET_PARAMS_SCHEMA,
-            "c1": {"type": "number", "minimum": 0},
-            "c2": {"type": "number", "minimum": 0},
-            "inertia": {"anyOf": [{"type": "number", "minimum": 0}, {"const": "decay"}]},
-            "w_start": {"type": "number", "minimum": 0},
-            "w_end": {"type": "number", "minimum": 0},
-            "w_generations": {"type": "integer", "minimum": 1},
-            "v_max": {"type": "number", "exclusiveMinimum": 0},
-        },
-    }
+    params_schema = schema(PsoParams)
     extra_columns = ("inertia",)
 
     @classmethod
     def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
-        p = dict(params)
-        ctrnn.check_net_params(p, set(cls.params_schema["properties"]))
-        for key in ("c1", "c2", "w_start", "w_end"):
-            ctrnn.check_range(p, key, 0.0, 10.0)
-        if p.get("inertia") != "decay":
-            ctrnn.check_range(p, "inertia", 0.0, 10.0)
-        ctrnn.check_range(p, "w_generations", 1, 10**9, integer=True)
-        ctrnn.check_range(p, "v_max", 1e-12, 100.0)
+        """The declared bounds."""
+        resolve(PsoParams, params)
 
     def _configure(self, setup: Setup) -> None:
-        p = dict(setup.params)
-        self.check(p)
-        self.layout = ctrnn.layout_from_params(p, setup.n_inputs, setup.n_outputs)
-        self.pop_size = int(p.get("pop_size", 20))
-        self.c1, self.c2 = float(p.get("c1", 0.5)), float(p.get("c2", 0.5))
-        self.inertia = p.get("inertia", "decay")
-        self.w_start, self.w_end = float(p.get("w_start", 1.4)), float(p.get("w_end", 0.4))
-        self.w_generations = int(p.get("w_generations") or setup.max_generations or 300)
+        p = resolve(PsoParams, setup.params)
+        self.layout = ctrnn.layout(p.network, p.hidden, setup.n_inputs, setup.n_outputs)
+        self.pop_size = p.pop_size
+        self.c1, self.c2 = p.c1, p.c2
+        self.inertia = p.inertia
+        self.w_start, self.w_end = p.w_start, p.w_end
+        self.w_generations = int(p.w_generations or setup.max_generations or 300)
         self.lower, self.upper = self.layout.lower, self.layout.upper
-        self.v_max = float(p.get("v_max", 1.0)) * (self.upper - self.lower)
-        self.target = p.get("target_fitness")
+        self.v_max = p.v_max * (self.upper - self.lower)
+        self.target = p.target_fitness
 
     def w(self, generation: int) -> float:
         """The inertia weight of ``generation`` (0-based)."""
@@ -82,7 +77,7 @@ class Pso(Algorithm):
     @classmethod
     def individuals(cls, setup: Setup) -> int:
         """``pop_size``."""
-        return int(setup.params.get("pop_size", 20))
+        return resolve(PsoParams, setup.params).pop_size
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Pso:

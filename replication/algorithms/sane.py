@@ -25,24 +25,41 @@ them, with the study's code where the text is silent (study README):
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.params import defaults, param, resolve, schema
 from replication.nets.layered import LayeredPopulation, decode
 
-DEFAULTS: dict[str, Any] = {"n_neurons": 800, "n_blueprints": 100, "hidden": 8, "genes": 9,
-                            "breed": 0.25, "elite": 0.5, "neuron_mutation": 0.1, "tier1": 0.1,
-                            "tier2": 0.5}
+
+@dataclass(frozen=True)
+class SaneParams:
+    """SANE's parameters (Jang 2015, Table 4): type, default and bounds, declared once."""
+
+    n_neurons: int = param(800, 2)
+    n_blueprints: int = param(100, 2)
+    hidden: int = param(8, 1)
+    genes: int = param(9, 1)
+    breed: float = param(0.25, 0.0, 1.0, open_lo=True)
+    elite: float = param(0.5, 0.0, 1.0, open_hi=True)
+    neuron_mutation: float = param(0.1, 0.0, 1.0)
+    tier1: float = param(0.1, 0.0, 1.0)
+    tier2: float = param(0.5, 0.0, 1.0)
 
 
-def _sizes(n: int, p: Mapping[str, Any], what: str) -> tuple[int, int, int]:
+#: the defaults by name (derived from :class:`SaneParams`; the study's settings table shows them)
+DEFAULTS: Mapping[str, Any] = defaults(SaneParams)
+
+
+def _sizes(n: int, p: SaneParams, what: str) -> tuple[int, int, int]:
     """(elites, breeders, pairs) of a population of ``n``; ``ValueError`` if impossible."""
-    n_elite, n_breed = int(round(n * p["elite"])), int(round(n * p["breed"]))
+    n_elite, n_breed = int(round(n * p.elite)), int(round(n * p.breed))
     if n_breed < 2:
-        raise ValueError(f"breed: top {p['breed']} of {n} {what} is fewer than 2 parents")
+        raise ValueError(f"breed: top {p.breed} of {n} {what} is fewer than 2 parents")
     if (n - n_elite) % 2:
         raise ValueError(f"elite: {n - n_elite} {what} to replace is odd (two children per pair)")
     return n_elite, n_breed, (n - n_elite) // 2
@@ -52,20 +69,7 @@ class Sane(Algorithm):
     """Hierarchical SANE with its own numpy Generator (see the module docstring)."""
 
     name = "sane"
-    params_schema = {
-        "type": "object", "additionalProperties": False,
-        "properties": {
-            "n_neurons": {"type": "integer", "minimum": 2},
-            "n_blueprints": {"type": "integer", "minimum": 2},
-            "hidden": {"type": "integer", "minimum": 1},
-            "genes": {"type": "integer", "minimum": 1},
-            "breed": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
-            "elite": {"type": "number", "minimum": 0, "exclusiveMaximum": 1},
-            "neuron_mutation": {"type": "number", "minimum": 0, "maximum": 1},
-            "tier1": {"type": "number", "minimum": 0, "maximum": 1},
-            "tier2": {"type": "number", "minimum": 0, "maximum": 1},
-        },
-    }
+    params_schema = schema(SaneParams)
     extra_columns = ("neuron_best", "distinct_neurons")
 
     def __init__(self, setup: Setup, state: dict) -> None:
@@ -80,26 +84,18 @@ class Sane(Algorithm):
         self._asked = False
 
     @classmethod
-    def params(cls, params: Mapping[str, Any], n_io: int | None = None) -> dict:
-        """Parameters with defaults; ``ValueError`` naming a bad or unknown key."""
-        unknown = sorted(set(params) - set(DEFAULTS))
-        if unknown:
-            raise ValueError(f"unknown sane parameter {unknown[0]!r}; known: {', '.join(DEFAULTS)}")
-        p = {**DEFAULTS, **dict(params)}
-        for key in ("n_neurons", "n_blueprints", "hidden", "genes"):
-            if not isinstance(p[key], (int, np.integer)) or p[key] < 1:
-                raise ValueError(f"{key}: must be a positive integer, got {p[key]!r}")
-        for key in ("breed", "elite", "neuron_mutation", "tier1", "tier2"):
-            if not 0 <= p[key] <= 1:
-                raise ValueError(f"{key}: must lie in [0, 1], got {p[key]!r}")
-        if p["breed"] > p["elite"]:
-            raise ValueError(f"breed: {p['breed']} exceeds the elite fraction {p['elite']} (parents must survive)")
-        if n_io is not None and p["genes"] >= n_io:
-            raise ValueError(f"genes: {p['genes']} unique labels need more than {n_io} input+output nodes")
-        if p["hidden"] > p["n_neurons"]:
-            raise ValueError(f"hidden: {p['hidden']} pointers exceed n_neurons {p['n_neurons']}")
-        _sizes(p["n_neurons"], p, "neurons")
-        _sizes(p["n_blueprints"], p, "blueprints")
+    def params(cls, params: Mapping[str, Any], n_io: int | None = None) -> SaneParams:
+        """Parameters with defaults; ``ValueError`` naming a bad or unknown key (the declared
+        bounds, then the combinations)."""
+        p = resolve(SaneParams, params)
+        if p.breed > p.elite:
+            raise ValueError(f"breed: {p.breed} exceeds the elite fraction {p.elite} (parents must survive)")
+        if n_io is not None and p.genes >= n_io:
+            raise ValueError(f"genes: {p.genes} unique labels need more than {n_io} input+output nodes")
+        if p.hidden > p.n_neurons:
+            raise ValueError(f"hidden: {p.hidden} pointers exceed n_neurons {p.n_neurons}")
+        _sizes(p.n_neurons, p, "neurons")
+        _sizes(p.n_blueprints, p, "blueprints")
         return p
 
     @classmethod
@@ -109,16 +105,16 @@ class Sane(Algorithm):
     @classmethod
     def individuals(cls, setup: Setup) -> int:
         """One network per blueprint: ``n_blueprints``."""
-        return int({**DEFAULTS, **dict(setup.params)}["n_blueprints"])
+        return resolve(SaneParams, setup.params).n_blueprints
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Sane:
         """Random neurons (unique labels, weights U(-1, 1)) and blueprints (distinct pointers)."""
         p = cls.params(setup.params, setup.n_inputs + setup.n_outputs)
         n_io = setup.n_inputs + setup.n_outputs
-        labels = np.argsort(rng.random((p["n_neurons"], n_io)), axis=1)[:, :p["genes"]]
-        weights = rng.uniform(-1.0, 1.0, (p["n_neurons"], p["genes"]))
-        bps = np.argsort(rng.random((p["n_blueprints"], p["n_neurons"])), axis=1)[:, :p["hidden"]]
+        labels = np.argsort(rng.random((p.n_neurons, n_io)), axis=1)[:, :p.genes]
+        weights = rng.uniform(-1.0, 1.0, (p.n_neurons, p.genes))
+        bps = np.argsort(rng.random((p.n_blueprints, p.n_neurons)), axis=1)[:, :p.hidden]
         return cls(setup, {"rng": rng, "labels": labels, "weights": weights, "blueprints": bps,
                            "generation": 0, "best": None})
 
@@ -157,16 +153,16 @@ class Sane(Algorithm):
         self.generation += 1
         return GenerationStats(
             best=float(fit[b]), mean=float(fit.mean()), std=float(fit.std()),
-            best_nodes=self.p["hidden"] + self.setup.n_outputs,
-            best_connections=self.p["hidden"] * self.p["genes"],
+            best_nodes=self.p.hidden + self.setup.n_outputs,
+            best_connections=self.p.hidden * self.p.genes,
             extra={"neuron_best": float(np.nanmax(n_f)) if np.isfinite(n_f).any() else None,
                    "distinct_neurons": int(np.unique(self.blueprints).size)})
 
     def neuron_fitness(self, fit: np.ndarray) -> np.ndarray:
         """Mean fitness of the networks each neuron took part in (Fig. 7); NaN if none."""
-        n = self.p["n_neurons"]
+        n = self.p.n_neurons
         ptr = self.blueprints.ravel()
-        total = np.bincount(ptr, weights=np.repeat(fit, self.p["hidden"]), minlength=n)
+        total = np.bincount(ptr, weights=np.repeat(fit, self.p.hidden), minlength=n)
         count = np.bincount(ptr, minlength=n)
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(count > 0, total / np.maximum(count, 1), np.nan)
@@ -185,8 +181,8 @@ class Sane(Algorithm):
 
     def _breed_neurons(self, n_f: np.ndarray) -> dict[int, list[int]]:
         """Replace the bottom neurons by children; returns parent slot -> child slots."""
-        p, L, n_io = self.p, self.p["genes"], self.setup.n_inputs + self.setup.n_outputs
-        n_elite, n_breed, n_pairs = _sizes(p["n_neurons"], p, "neurons")
+        p, L, n_io = self.p, self.p.genes, self.setup.n_inputs + self.setup.n_outputs
+        n_elite, n_breed, n_pairs = _sizes(p.n_neurons, p, "neurons")
         order = self._rank(n_f)
         slots = order[n_elite:]
         first, mate = self._pairs(order[:n_breed], n_pairs)
@@ -213,7 +209,7 @@ class Sane(Algorithm):
 
     def _mutate(self, labels: np.ndarray, weights: np.ndarray, n_io: int) -> tuple[np.ndarray, np.ndarray]:
         """Per gene with rate ``neuron_mutation``: an unused label, weight x U(-2, 2) clamped to +-1."""
-        hits = np.flatnonzero(self.rng.random(len(labels)) < self.p["neuron_mutation"])
+        hits = np.flatnonzero(self.rng.random(len(labels)) < self.p.neuron_mutation)
         for j in hits:
             free = np.setdiff1d(np.arange(n_io), labels)
             labels[j] = free[self.rng.integers(len(free))]
@@ -222,8 +218,8 @@ class Sane(Algorithm):
 
     def _breed_blueprints(self, fit: np.ndarray, offspring: dict[int, list[int]]) -> None:
         """Replace the bottom blueprints by mutated 1-point crossover children of the top ones."""
-        p, H = self.p, self.p["hidden"]
-        n_elite, n_breed, n_pairs = _sizes(p["n_blueprints"], p, "blueprints")
+        p, H = self.p, self.p.hidden
+        n_elite, n_breed, n_pairs = _sizes(p.n_blueprints, p, "blueprints")
         order = self._rank(fit)
         slots = order[n_elite:]
         first, mate = self._pairs(order[:n_breed], n_pairs)
@@ -237,9 +233,9 @@ class Sane(Algorithm):
     def _mutate_blueprint(self, child: np.ndarray, offspring: dict[int, list[int]]) -> np.ndarray:
         """Tier-1: a random neuron; tier-2 (other pointers): a child of the neuron pointed at."""
         child = child.copy()
-        t1 = self.rng.random(len(child)) < self.p["tier1"]
-        child[t1] = self.rng.integers(0, self.p["n_neurons"], int(t1.sum()))
-        t2 = (self.rng.random(len(child)) < self.p["tier2"]) & ~t1
+        t1 = self.rng.random(len(child)) < self.p.tier1
+        child[t1] = self.rng.integers(0, self.p.n_neurons, int(t1.sum()))
+        t2 = (self.rng.random(len(child)) < self.p.tier2) & ~t1
         for j in np.flatnonzero(t2):
             kids = offspring.get(int(child[j]))
             if kids:
@@ -250,15 +246,15 @@ class Sane(Algorithm):
         """The best network seen: its fitness, size and neuron genes."""
         if self.best is None:
             raise RuntimeError("no generation told yet")
-        return {"fitness": self.best["fitness"], "nodes": self.p["hidden"] + self.setup.n_outputs,
-                "connections": self.p["hidden"] * self.p["genes"], "generation": self.best["generation"],
+        return {"fitness": self.best["fitness"], "nodes": self.p.hidden + self.setup.n_outputs,
+                "connections": self.p.hidden * self.p.genes, "generation": self.best["generation"],
                 "labels": self.best["labels"].tolist(), "weights": self.best["weights"].tolist()}
 
     def champion_controller(self) -> LayeredPopulation:
         """The champion as a one-network batch."""
         c = self.champion()
         return self._networks(np.array(c["labels"]), np.array(c["weights"]),
-                              np.arange(self.p["hidden"])[None, :])
+                              np.arange(self.p.hidden)[None, :])
 
     def summary(self) -> dict:
         return {"best_generation": None if self.best is None else self.best["generation"],

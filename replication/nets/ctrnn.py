@@ -230,42 +230,6 @@ def controller(genomes: np.ndarray, lay: Layout) -> CTRNN | Feedforward:
     return CTRNN(g, lay) if lay.network == "ctrnn" else Feedforward(g, lay)
 
 
-# What GA and PSO share about the network they tune (imported by both, never copied).
-NET_PARAMS_SCHEMA = {
-    "network": {"enum": list(NETWORKS)},
-    "hidden": {"type": "integer", "minimum": 1, "maximum": 200},
-    "pop_size": {"type": "integer", "minimum": 2},
-    "target_fitness": {"type": "number"},  # stop (solved) once the best fitness reaches it
-}
-
-
-def check_range(params: dict, key: str, lo: float, hi: float, integer: bool = False) -> None:
-    """``ValueError`` naming ``key`` unless ``params[key]`` (if present) is a number in [lo, hi]."""
-    if key not in params:
-        return
-    v = params[key]
-    ok_type = isinstance(v, (int, np.integer)) if integer else isinstance(v, (int, float, np.number))
-    if isinstance(v, bool) or not ok_type or not (lo <= v <= hi):
-        raise ValueError(f"{key}: need a {'integer' if integer else 'number'} in [{lo}, {hi}], got {v!r}")
-
-
-def check_net_params(params: dict, allowed: set[str]) -> None:
-    """Unknown keys and the shared network keys, each failing with a ``ValueError`` naming it."""
-    unknown = sorted(set(params) - allowed - set(NET_PARAMS_SCHEMA))
-    if unknown:
-        raise ValueError(f"{unknown[0]}: unknown parameter")
-    if "network" in params and params["network"] not in NETWORKS:
-        raise ValueError(f"network: unknown {params['network']!r}; known: {', '.join(NETWORKS)}")
-    check_range(params, "hidden", 1, 200, integer=True)
-    check_range(params, "pop_size", 2, 100000, integer=True)
-    check_range(params, "target_fitness", -1e300, 1e300)
-
-
-def layout_from_params(params: dict, n_in: int, n_out: int) -> Layout:
-    """The layout a method's params ask for (defaults: CTRNN, 5 hidden)."""
-    return layout(params.get("network", "ctrnn"), int(params.get("hidden", 5)), n_in, n_out)
-
-
 def generator_state(rng: np.random.Generator) -> dict:
     """A picklable snapshot of ``rng`` (its bit generator's state)."""
     return {"bit_generator": type(rng.bit_generator).__name__, "state": rng.bit_generator.state}
