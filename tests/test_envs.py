@@ -19,13 +19,16 @@ from gymnasium.utils.env_checker import check_env
 import replication  # noqa: F401  (registers the envs)
 from replication.tasks import ENVS, TASKS, get_task
 
-NAMES = ("A1", "Servoing", "RobotBall", "Gathering")
+#: the envs' names, from their one declaration (``replication.tasks.ENVS``)
+NAMES = tuple(i.removeprefix("replication/").removesuffix("-v0") for i in ENVS)
 #: the names as test parameters, Gathering on the compiled world's worker (conftest.GATHERING_WORLD)
 PARAMS = [pytest.param(n, marks=GATHERING_WORLD) if n == "Gathering" else n for n in NAMES]
 
 
-def test_every_named_env_is_registered():
-    assert set(ENVS) == {f"replication/{n}-v0" for n in NAMES}
+def test_every_declared_env_is_registered_by_its_entry_point():
+    assert NAMES and all(f"replication/{n}-v0" in ENVS for n in NAMES)
+    for env_id, entry_point in ENVS.items():
+        assert gymnasium.spec(env_id).entry_point == entry_point
 
 
 @pytest.mark.parametrize("name", PARAMS)

@@ -31,7 +31,9 @@ TASKS: dict[str, str] = {
     "gathering": "replication.tasks.gathering.task",
 }
 
-#: gymnasium id -> string entry point (``module:Class``): registering imports no task code
+#: gymnasium id -> string entry point (``module:Class``): registering imports no task code. The
+#: one declaration of each id: the env's module reads its own (:func:`env_id`), and so does its
+#: ``TaskSpec.env_id``.
 ENVS: dict[str, str] = {
     "replication/A1-v0": "replication.tasks.locomotion.a1:A1Env",
     "replication/Servoing-v0": "replication.tasks.servoing.task:ServoingEnv",
@@ -47,6 +49,15 @@ def register_envs() -> None:
     for env_id, entry_point in ENVS.items():
         if env_id not in gymnasium.registry:
             gymnasium.register(id=env_id, entry_point=entry_point)
+
+
+def env_id(entry_point: str) -> str:
+    """The gymnasium id of the env class ``entry_point`` (``module:Class``), from :data:`ENVS`;
+    ``ValueError`` for a class registered under no id."""
+    ids = [i for i, e in ENVS.items() if e == entry_point]
+    if len(ids) != 1:
+        raise ValueError(f"{entry_point}: registered under {len(ids)} ids in replication.tasks.ENVS")
+    return ids[0]
 
 
 def get_task(name: str) -> TaskSpec:

@@ -55,9 +55,10 @@ from gymnasium import spaces
 from mujoco import batch as mjbatch
 
 from replication.protocols import BatchController
+from replication.tasks import env_id
 from replication.tasks.base import NONFINITE, Evaluation, LinearController, TaskSpec
 
-ENV_ID = "replication/A1-v0"
+ENV_ID = env_id(f"{__name__}:A1Env")
 FRAME_SKIP = 5
 KP, KV = 40.0, 1.0
 ALPHA, OMEGA = 1.0, 0.5

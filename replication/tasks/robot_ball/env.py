@@ -12,9 +12,10 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from replication.tasks import env_id
 from replication.tasks.robot_ball import physics as ph
 
-ENV_ID = "replication/RobotBall-v0"
+ENV_ID = env_id(f"{__name__}:RobotBallEnv")
 
 
 class RobotBallEnv(gymnasium.Env):

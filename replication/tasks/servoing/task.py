@@ -40,6 +40,7 @@ import numpy as np
 from gymnasium import spaces
 
 from replication.protocols import BatchController
+from replication.tasks import env_id
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 from replication.tasks.servoing.data import (
     FOCAL_MM,
@@ -259,7 +260,7 @@ class ServoingEnv(gymnasium.Env):
         return obs, float(-(rms[0] + badness[0])), True, False, info
 
 
-ENV_ID = "replication/Servoing-v0"
+ENV_ID = env_id(f"{__name__}:ServoingEnv")
 
 PARAMS_SCHEMA = {
     "type": "object",
