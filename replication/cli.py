@@ -220,19 +220,15 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", required=True)
     c.set_defaults(func=_chunk)
 
-    a = sub.add_parser("analyse", help="tables, figures and claim verdicts of one study")
-    a.add_argument("study")
-    a.add_argument("--scale", choices=SCALES, required=True)
-    a.add_argument("--results", required=True)
-    a.add_argument("--paper", required=True)
-    a.set_defaults(func=_analyse)
-
-    r = sub.add_parser("report", help="assemble replication.md and PROVENANCE.json")
-    r.add_argument("studies", nargs="+")
-    r.add_argument("--scale", choices=SCALES, required=True)
-    r.add_argument("--paper", required=True)
-    r.add_argument("--results", required=True)
-    r.set_defaults(func=_report)
+    for name, what, nargs, func, help_ in (
+            ("analyse", "study", None, _analyse, "tables, figures and claim verdicts of one study"),
+            ("report", "studies", "+", _report, "assemble replication.md and PROVENANCE.json")):
+        a = sub.add_parser(name, help=help_)
+        a.add_argument(what, nargs=nargs)
+        a.add_argument("--scale", choices=SCALES, required=True)
+        a.add_argument("--results", required=True)
+        a.add_argument("--paper", required=True)
+        a.set_defaults(func=func)
 
     b = sub.add_parser("bench", help="print speed figures of a study's batched pipeline")
     b.add_argument("study", nargs="?")

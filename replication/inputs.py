@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import copy
 import numbers
-from typing import Any, Protocol
+from typing import Any, Protocol, Self
 
 import numpy as np
 
@@ -96,31 +96,9 @@ class RandomInputs(InputScheme):
         return np.concatenate([obs, extra], axis=-1)
 
 
-class EsnInputs(InputScheme):
-    """ESN signals driven by the observations, optionally after the observations themselves."""
-
-    def __init__(self, n_obs: int, n_inputs: int, esn: EchoStateNetwork, keep_obs: bool) -> None:
-        super().__init__(n_obs, n_inputs)
-        self.esn = esn
-        self.keep_obs = keep_obs
-
-    def reset(self, batch_shape: tuple[int, ...], rng: np.random.Generator) -> None:
-        super().reset(batch_shape, rng)
-        self.esn.reset(tuple(batch_shape))  # x(0) = 0 at every episode start
-
-    def take(self, rows: np.ndarray) -> EsnInputs:
-        new = copy.copy(self)
-        new.esn = self.esn.take(rows)
-        return new
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        obs = self._check(obs)
-        y = self.esn.step(obs)  # Eq. x(t) = tanh(W_in u(t) + W_res x(t-1)), y(t) = W_out x(t)
-        return np.concatenate([obs, y], axis=-1) if self.keep_obs else y
-
-
-class EsnReductionInputs(InputScheme):
-    """``random`` inputs (raw_inputs in total) compressed by an ESN to n_inputs signals."""
+class _EsnScheme(InputScheme):
+    """A scheme driving an echo state network: its state restarts with each batch of episodes
+    and follows the rows kept."""
 
     def __init__(self, n_obs: int, n_inputs: int, esn: EchoStateNetwork) -> None:
         super().__init__(n_obs, n_inputs)
@@ -128,12 +106,29 @@ class EsnReductionInputs(InputScheme):
 
     def reset(self, batch_shape: tuple[int, ...], rng: np.random.Generator) -> None:
         super().reset(batch_shape, rng)
-        self.esn.reset(tuple(batch_shape))
+        self.esn.reset(tuple(batch_shape))  # x(0) = 0 at every episode start
 
-    def take(self, rows: np.ndarray) -> EsnReductionInputs:
+    def take(self, rows: np.ndarray) -> Self:
         new = copy.copy(self)
         new.esn = self.esn.take(rows)
         return new
+
+
+class EsnInputs(_EsnScheme):
+    """ESN signals driven by the observations, optionally after the observations themselves."""
+
+    def __init__(self, n_obs: int, n_inputs: int, esn: EchoStateNetwork, keep_obs: bool) -> None:
+        super().__init__(n_obs, n_inputs, esn)
+        self.keep_obs = keep_obs
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        obs = self._check(obs)
+        y = self.esn.step(obs)  # Eq. x(t) = tanh(W_in u(t) + W_res x(t-1)), y(t) = W_out x(t)
+        return np.concatenate([obs, y], axis=-1) if self.keep_obs else y
+
+
+class EsnReductionInputs(_EsnScheme):
+    """``random`` inputs (raw_inputs in total) compressed by an ESN to n_inputs signals."""
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = self._check(obs)

@@ -1,5 +1,5 @@
-"""Every registered study meets the study contract (``replication/studies/__init__.py``), no
-module calls another module's private helper, and the source's values live in the study's data
+"""Every registered study meets the study contract (``replication/study.py``; the parts are
+listed in ``replication/studies/__init__.py``), no module calls another module's private helper, and the source's values live in the study's data
 files (``experiments/<study>/original*.csv``), never in its analysis code."""
 
 from __future__ import annotations

@@ -19,16 +19,13 @@ from __future__ import annotations
 
 import math
 import pickle
-from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any
 
 import cma
 import numpy as np
 
-from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.params import param, resolve, schema
+from replication.algorithms.base import GenerationStats, Setup, check_fitness
+from replication.algorithms.params import DeclaredParams, param
 from replication.nets.fixed import OUTPUT_ACTIVATIONS, FixedNetworks, n_connections, n_params
 
 FLAT_STOPS_OFF = {"tolfun": 0, "tolfunhist": 0, "tolx": 0, "tolflatfitness": math.inf,
@@ -58,21 +55,16 @@ class GeneratorSampler:
         return self.rng.standard_normal(shape)
 
 
-class CmaEs(Algorithm):
+class CmaEs(DeclaredParams):
     """pycma's CMA-ES on a fixed network's weights (see the module docstring)."""
 
     name = "cmaes"
-    params_schema = schema(CmaEsParams)
-
-    @classmethod
-    def check(cls, params: Mapping[str, Any], base_dir: Path | None = None) -> None:
-        """The declared bounds."""
-        resolve(CmaEsParams, params)
+    Params = CmaEsParams
 
     def __init__(self, setup: Setup, es: cma.CMAEvolutionStrategy, generation: int = 0,
                  best: tuple[float, np.ndarray] | None = None) -> None:
         self.setup = setup
-        self.p = resolve(CmaEsParams, setup.params)
+        self.p = self.resolved(setup.params)
         self.es, self.generation, self.best = es, generation, best
         self._asked: list[np.ndarray] | None = None
 
@@ -83,7 +75,7 @@ class CmaEs(Algorithm):
     @classmethod
     def individuals(cls, setup: Setup) -> int:
         """``popsize``, else pycma's default ``4 + int(3 ln N)`` for N weights."""
-        p = resolve(CmaEsParams, setup.params)
+        p = cls.resolved(setup.params)
         if p.popsize is not None:
             return int(p.popsize)
         return 4 + int(3 * math.log(n_params(setup.n_inputs, p.hidden, setup.n_outputs)))
@@ -91,7 +83,7 @@ class CmaEs(Algorithm):
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> CmaEs:
         """x0 = zeros (or N(0, 1) weights from ``rng``), step size ``sigma0``."""
-        p = resolve(CmaEsParams, setup.params)
+        p = cls.resolved(setup.params)
         dim = n_params(setup.n_inputs, p.hidden, setup.n_outputs)
         x0 = np.zeros(dim) if p.init == "zeros" else rng.standard_normal(dim)
         opts = {**FLAT_STOPS_OFF, **QUIET, "seed": math.nan, "randn": GeneratorSampler(rng),

@@ -21,12 +21,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.params import NetParams, param, resolve, schema
+from replication.algorithms.base import GenerationStats, Setup, check_fitness
+from replication.algorithms.params import DeclaredParams, NetParams, param
 from replication.nets import ctrnn
 
 
@@ -40,23 +41,24 @@ class GaParams(NetParams):
     mutation_sigma: float = param(0.1, 0.0, 10.0, open_lo=True)  # x the gene's range
 
 
-class Ga(Algorithm):
+class Ga(DeclaredParams):
     """The thesis's GA over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "ga"
-    params_schema = schema(GaParams)
+    population_param = "pop_size"  # individuals a generation evaluates
+    Params = GaParams
     extra_columns = ("pm",)
 
     @classmethod
-    def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
+    def check(cls, params: Mapping[str, Any], base_dir: Path | None = None) -> None:
         """The declared bounds, and no more elites than the population."""
-        p = resolve(GaParams, params)
+        p = cls.resolved(params)
         if p.elitism > p.pop_size:
             raise ValueError(f"elitism: need an integer in [0, {p.pop_size}] (pop_size), got {p.elitism!r}")
 
     def _configure(self, setup: Setup) -> None:
         self.check(setup.params)
-        p = resolve(GaParams, setup.params)
+        p = self.resolved(setup.params)
         self.layout = ctrnn.layout(p.network, p.hidden, setup.n_inputs, setup.n_outputs)
         self.pop_size = p.pop_size
         self.pc = p.pc
@@ -65,11 +67,6 @@ class Ga(Algorithm):
         self.sigma = p.mutation_sigma * (self.layout.upper - self.layout.lower)
         self.target = p.target_fitness
         self.lower, self.upper = self.layout.lower, self.layout.upper
-
-    @classmethod
-    def individuals(cls, setup: Setup) -> int:
-        """``pop_size``."""
-        return resolve(GaParams, setup.params).pop_size
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Ga:

@@ -16,10 +16,12 @@ import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
-from typing import Any, TypeVar
+from pathlib import Path
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
+from replication.algorithms.base import Algorithm, Setup
 from replication.nets.ctrnn import NETWORKS
 
 P = TypeVar("P")
@@ -140,3 +142,33 @@ class NetParams:
     hidden: int = param(5, 1, 200)
     pop_size: int = param(20, 2, 100000)
     target_fitness: float | None = param(None, -1e300, 1e300)  # stop (solved) once reached
+
+
+class DeclaredParams(Algorithm):
+    """A method whose parameters are one frozen dataclass, ``Params``: its ``params_schema`` and
+    its :meth:`check` are derived from it (a method adds only the checks that tie parameters
+    together, calling ``super().check`` first)."""
+
+    Params: ClassVar[type]
+    #: the field of ``Params`` that is the number of individuals a generation evaluates
+    population_param: ClassVar[str]
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "Params" in cls.__dict__:
+            cls.params_schema = schema(cls.Params)
+
+    @classmethod
+    def check(cls, params: Mapping[str, Any], base_dir: Path | None = None) -> None:
+        """The declared types and bounds (``ValueError`` naming the key)."""
+        resolve(cls.Params, params)
+
+    @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """The ``population_param`` field of the resolved parameters."""
+        return int(getattr(cls.resolved(setup.params), cls.population_param))
+
+    @classmethod
+    def resolved(cls, params: Mapping[str, Any]) -> Any:
+        """The parameters as ``Params``: checked, defaults filled in."""
+        return resolve(cls.Params, params)

@@ -19,14 +19,12 @@ runs. Initial positions uniform in the bounds, velocities zero.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.params import NetParams, param, resolve, schema
+from replication.algorithms.base import GenerationStats, Setup, check_fitness
+from replication.algorithms.params import DeclaredParams, NetParams, param
 from replication.nets import ctrnn
 
 
@@ -43,20 +41,16 @@ class PsoParams(NetParams):
     v_max: float = param(1.0, 0.0, 100.0, open_lo=True)  # x the gene's range
 
 
-class Pso(Algorithm):
+class Pso(DeclaredParams):
     """gbest PSO over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "pso"
-    params_schema = schema(PsoParams)
+    population_param = "pop_size"  # individuals a generation evaluates
+    Params = PsoParams
     extra_columns = ("inertia",)
 
-    @classmethod
-    def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
-        """The declared bounds."""
-        resolve(PsoParams, params)
-
     def _configure(self, setup: Setup) -> None:
-        p = resolve(PsoParams, setup.params)
+        p = self.resolved(setup.params)
         self.layout = ctrnn.layout(p.network, p.hidden, setup.n_inputs, setup.n_outputs)
         self.pop_size = p.pop_size
         self.c1, self.c2 = p.c1, p.c2
@@ -73,11 +67,6 @@ class Pso(Algorithm):
             return float(self.inertia)
         frac = min(generation / max(self.w_generations - 1, 1), 1.0)
         return self.w_start - (self.w_start - self.w_end) * frac
-
-    @classmethod
-    def individuals(cls, setup: Setup) -> int:
-        """``pop_size``."""
-        return resolve(PsoParams, setup.params).pop_size
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Pso:

@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.params import defaults, param, resolve, schema
+from replication.algorithms.base import GenerationStats, Setup, check_fitness
+from replication.algorithms.params import DeclaredParams, defaults, param
 from replication.nets.layered import LayeredPopulation, decode
 
 
@@ -65,11 +65,12 @@ def _sizes(n: int, p: SaneParams, what: str) -> tuple[int, int, int]:
     return n_elite, n_breed, (n - n_elite) // 2
 
 
-class Sane(Algorithm):
+class Sane(DeclaredParams):
     """Hierarchical SANE with its own numpy Generator (see the module docstring)."""
 
     name = "sane"
-    params_schema = schema(SaneParams)
+    population_param = "n_blueprints"  # individuals a generation evaluates
+    Params = SaneParams
     extra_columns = ("neuron_best", "distinct_neurons")
 
     def __init__(self, setup: Setup, state: dict) -> None:
@@ -87,7 +88,7 @@ class Sane(Algorithm):
     def params(cls, params: Mapping[str, Any], n_io: int | None = None) -> SaneParams:
         """Parameters with defaults; ``ValueError`` naming a bad or unknown key (the declared
         bounds, then the combinations)."""
-        p = resolve(SaneParams, params)
+        p = cls.resolved(params)
         if p.breed > p.elite:
             raise ValueError(f"breed: {p.breed} exceeds the elite fraction {p.elite} (parents must survive)")
         if n_io is not None and p.genes >= n_io:
@@ -101,11 +102,6 @@ class Sane(Algorithm):
     @classmethod
     def check(cls, params: Mapping[str, Any], base_dir: Path) -> None:
         cls.params(params)
-
-    @classmethod
-    def individuals(cls, setup: Setup) -> int:
-        """One network per blueprint: ``n_blueprints``."""
-        return resolve(SaneParams, setup.params).n_blueprints
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Sane:

@@ -67,7 +67,7 @@ def take_compiled(pop: CompiledPopulation, rows: np.ndarray) -> CompiledPopulati
 @dataclass(frozen=True)
 class StackedPopulation:
     """Stacked populations as one controller that can drop rows (``take``), so a task may
-    stop simulating individuals whose episodes are over (``tasks/cartpole.py``)."""
+    stop simulating individuals whose episodes are over (``tasks/classic_control/cartpole.py``)."""
 
     net: CompiledPopulation
 

@@ -131,6 +131,20 @@ class CompiledPopulation:
         return plan
 
 
+def _edges(genome_rows: np.ndarray, first: np.ndarray, sel: list, slot: list,
+           src: list) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One kind of edge (input or node edges) of every genome's plan, flat: the genome row, the
+    target slot, the source, and the edge's index in the population's weight vector (``first``:
+    each genome's first weight)."""
+    lens = [len(s) for s in sel]
+
+    def flat(lists: list) -> np.ndarray:
+        return np.fromiter(chain.from_iterable(lists), np.int64)
+
+    return (np.repeat(genome_rows, lens), flat(slot), flat(src),
+            flat(sel) + np.repeat(first, lens))
+
+
 def compile_population(genomes: Sequence, genome_config,
                        cache: CompileCache | None = None) -> CompiledPopulation:
     """Compile neat-python feed-forward genomes (``DefaultGenome``) into one CompiledPopulation.
@@ -192,18 +206,13 @@ def compile_population(genomes: Sequence, genome_config,
                         if cg.enabled], dtype=np.float64)
     n_conn = np.array([pl.n_connections for pl in plans], dtype=np.int64)
     first = np.cumsum(n_conn) - n_conn
-    lens = [len(pl.shape.in_sel) for pl in plans]
-    p = np.repeat(genome_rows, lens)
-    m = flat([pl.shape.in_slot for pl in plans], np.int64)
-    i = flat([pl.shape.in_pin for pl in plans], np.int64)
-    sel = flat([pl.shape.in_sel for pl in plans], np.int64) + np.repeat(first, lens)
+    plan_shapes = [pl.shape for pl in plans]
+    p, m, i, sel = _edges(genome_rows, first, [s.in_sel for s in plan_shapes], [s.in_slot for s in plan_shapes],
+                          [s.in_pin for s in plan_shapes])
     w_in.reshape(-1)[(p * n_slots + m) * n_in + i] = weights[sel] + 0.0
     input_used.reshape(-1)[p * n_in + i] = True
-    lens = [len(pl.shape.node_sel) for pl in plans]
-    p = np.repeat(genome_rows, lens)
-    m = flat([pl.shape.node_slot for pl in plans], np.int64)
-    k = flat([pl.shape.node_src for pl in plans], np.int64)
-    sel = flat([pl.shape.node_sel for pl in plans], np.int64) + np.repeat(first, lens)
+    p, m, k, sel = _edges(genome_rows, first, [s.node_sel for s in plan_shapes],
+                          [s.node_slot for s in plan_shapes], [s.node_src for s in plan_shapes])
     # keys are unique, so (p, m, k) are: 0.0 + w, as np.add.at onto zeros did (-0.0 -> 0.0)
     w_node.reshape(-1)[(p * n_slots + m) * n_slots + k] = weights[sel] + 0.0
     out_slot = flat([pl.shape.out_slot for pl in plans], np.int64).reshape(n_pop, n_out)

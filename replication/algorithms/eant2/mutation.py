@@ -78,23 +78,24 @@ def add_input(g: Genome, rng: np.random.Generator, n_inputs: int) -> bool:
     return _place(g, rng, INPUT, opts)
 
 
-def add_forward_jumper(g: Genome, rng: np.random.Generator, n_inputs: int) -> bool:
+def _jumper_options(g: Genome, linked: tuple[int, ...], forward: bool) -> list[tuple[int, int]]:
+    """(neuron position, target neuron id) pairs a new jumper could join: targets the neuron
+    has no child of a kind in ``linked`` to yet, and with ``forward`` only those after it."""
     par = parents(g)
     neurons = [i for i, k in enumerate(g.kind) if k == NEURON]
     opts = []
     for p in neurons:
-        have = {g.ref[c] for c in _children(g, par, p) if g.kind[c] in (JF, NEURON)}
-        opts += [(p, g.ref[q]) for q in neurons if q > p and g.ref[q] not in have]
-    return _place(g, rng, JF, opts)
+        have = {g.ref[c] for c in _children(g, par, p) if g.kind[c] in linked}
+        opts += [(p, g.ref[q]) for q in neurons if (q > p or not forward) and g.ref[q] not in have]
+    return opts
+
+
+def add_forward_jumper(g: Genome, rng: np.random.Generator, n_inputs: int) -> bool:
+    return _place(g, rng, JF, _jumper_options(g, (JF, NEURON), forward=True))
 
 
 def add_recurrent_jumper(g: Genome, rng: np.random.Generator, n_inputs: int) -> bool:
-    par = parents(g)
-    neurons = [i for i, k in enumerate(g.kind) if k == NEURON]
-    opts = []
-    for p in neurons:
-        have = {g.ref[c] for c in _children(g, par, p) if g.kind[c] == JR}
-        opts += [(p, g.ref[q]) for q in neurons if g.ref[q] not in have]
+    opts = _jumper_options(g, (JR,), forward=False)
     return _place(g, rng, JR, opts)
 
 

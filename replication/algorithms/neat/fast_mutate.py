@@ -100,6 +100,21 @@ def gene_mutator(config: Any) -> Callable[[Any], None]:
     state = rnd.__self__  # the instance behind the module functions neat-python calls
     sqrt, log, cos, sin = math.sqrt, math.log, math.cos, math.sin
 
+    def creep(v: float, r: float, mr: float, rm: float, mp: float, lo: float, hi: float,
+              init: Any) -> float:
+        """A node's float attribute after ``FloatAttribute.mutate_value`` with draw ``r``:
+        Gaussian creep clamped to [lo, hi], a fresh value, or unchanged."""
+        if r < mr:
+            v = v + gauss(0.0, mp)
+            if hi < v:  # max(min(v, hi), lo), as FloatAttribute.clamp
+                v = hi
+            if lo > v:
+                v = lo
+            return v
+        if r < rm:
+            return init(config)
+        return v
+
     def mutate(child: Any) -> None:
         gnext = state.gauss_next
         for cg in child.connections.values():
@@ -129,41 +144,14 @@ def gene_mutator(config: Any) -> Callable[[Any], None]:
                     cg.enabled = rnd() < 0.5
         state.gauss_next = gnext
         for ng in child.nodes.values():
-            r = rnd()
-            if r < b_mr:
-                v = ng.bias + gauss(0.0, b_mp)
-                if b_hi < v:
-                    v = b_hi
-                if b_lo > v:
-                    v = b_lo
-                ng.bias = v
-            elif r < b_rm:
-                ng.bias = b_init(config)
-            r = rnd()
-            if r < r_mr:
-                v = ng.response + gauss(0.0, r_mp)
-                if r_hi < v:
-                    v = r_hi
-                if r_lo > v:
-                    v = r_lo
-                ng.response = v
-            elif r < r_rm:
-                ng.response = r_init(config)
+            ng.bias = creep(ng.bias, rnd(), b_mr, b_rm, b_mp, b_lo, b_hi, b_init)
+            ng.response = creep(ng.response, rnd(), r_mr, r_rm, r_mp, r_lo, r_hi, r_init)
             if a_mr > 0:
                 if rnd() < a_mr:
                     ng.activation = choice(a_opts)
             if g_mr > 0:
                 if rnd() < g_mr:
                     ng.aggregation = choice(g_opts)
-            r = rnd()
-            if r < t_mr:
-                v = ng.time_constant + gauss(0.0, t_mp)
-                if t_hi < v:
-                    v = t_hi
-                if t_lo > v:
-                    v = t_lo
-                ng.time_constant = v
-            elif r < t_rm:
-                ng.time_constant = t_init(config)
+            ng.time_constant = creep(ng.time_constant, rnd(), t_mr, t_rm, t_mp, t_lo, t_hi, t_init)
 
     return mutate

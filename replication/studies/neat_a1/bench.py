@@ -82,7 +82,7 @@ def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: flo
     pop = neat.Population(config, seed=int(stream(root, STREAM_METHOD).integers(2**63)))
     try:
         winner = pop.run(eval_genomes, max_generations)
-    except RuntimeError as exc:  # neat-python's spawn-count bug (see algorithms/neat.py)
+    except RuntimeError as exc:  # neat-python's spawn-count bug (see algorithms/neat/spawn_fix.py)
         return {"seed": seed, "error": str(exc)}
     solved = winner.fitness >= config.fitness_threshold
     nodes, conns = winner.size()

@@ -45,7 +45,7 @@ COMPACT_EVERY = 10  # steps between checks for rows to drop (controllers with ``
 COMPACT_BELOW = 0.85  # ... dropped once at most this fraction of the rows has an episode left
 # (0.5 until dropping rows became cheap, FlatPlan.take; 0.75-0.92 measured alike; rows are
 # independent, so neither constant changes the result of a controller without random draws;
-# an input scheme with random extras draws them for the rows kept, ``tasks/inputs.py``)
+# an input scheme with random extras draws them for the rows kept, ``replication/inputs.py``)
 N_OBS = 4
 
 
@@ -134,7 +134,7 @@ def _simulate(controller: BatchController, initial_states: np.ndarray,
     Every operation is elementwise per (individual, episode), so a row's terms do not depend
     on the other rows of the batch (what :func:`evaluate_many` relies on). A controller with
     ``take(rows)`` (a stack of populations, ``replication.nets.concat``; a NEAT population
-    behind an input scheme, ``tasks/inputs.py``) is compacted: every ``COMPACT_EVERY`` steps,
+    behind an input scheme, ``replication/inputs.py``) is compacted: every ``COMPACT_EVERY`` steps,
     once at most ``COMPACT_BELOW`` of its rows have an episode left, only those go on (most
     rows die long before the last).
     The network sees the observation as a (P, E, 4) view of a pins-first array, which

@@ -14,7 +14,7 @@ module with closed forms (circle-circle and circle-segment as Chipmunk; circle-s
 closest point; square-square and square-wall by the axis of least penetration, then Chipmunk's
 own edge clipping), and solves them in a fixed pair order where Chipmunk's depends on its tree.
 Contact-rich trajectories therefore agree only to a tolerance, and, as any contact-rich rigid
-body run, diverge over long horizons (``tests/test_gathering_engine.py``).
+body run, diverge over long horizons (``tests/test_gathering_fast.py``).
 
 Bodies of world w: robots 0..R-1, then boxes R..R+B-1; the static body is -1.
 """

@@ -7,7 +7,7 @@ thesis's App. A (motor, IR) and ARSim v1.1.9's sample robot (body); what neither
 documented choice (``experiments/ga_pso_robot_ball/README.md``, assumptions table).
 
 Every function works on arrays of ``W`` independent worlds (robot arrays ``(W,)``, balls
-``(W, B)``); ``robot_ball_ref.py`` is the one-world pymunk reference they are tested against.
+``(W, B)``); ``replication/references/robot_ball_pymunk.py`` is the one-world pymunk reference they are tested against.
 """
 
 from __future__ import annotations

@@ -26,7 +26,7 @@ scale a = f/Z times the marker pattern, so ``mean_j d_j^2 = dc_u^2 + dc_v^2 + da
 population in one compiled pass over individuals and tasks (:func:`_score`: the formula of
 :func:`task_errors` fused, the task sums vectorised);
 :func:`score_reference` is the same scoring in numpy, checked against it in
-``tests/test_servoing_kernel.py``.
+``tests/test_eant2_fast_paths.py``.
 """
 
 from __future__ import annotations
