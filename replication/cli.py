@@ -152,7 +152,7 @@ def _costs(args: argparse.Namespace) -> None:
     old = readme_cost_block(readme)
     if old is None:
         raise ValueError(f"{readme}: no '{COST_BEGIN}' block to update")
-    atomic_write(readme, readme.read_text().replace(old, cost_block(rows, studies)))
+    atomic_write(readme, readme.read_text().replace(old, cost_block(rows)))
     for path in write_scales(rows):
         print(path)
 

@@ -117,7 +117,7 @@ GOOD = "world_steps,5000,world_steps_per_s,m,d\nxor_generations,20,xor_per_s,m,d
 def test_job_seconds_are_a_jobs_share_of_its_conditions_cost(tmp_path):
     """units / rate / chunks per condition; the long EANT2 run is the study's longest job (the
     trial rule's priority), and a study without rates raises instead of guessing."""
-    rates = costs.read_rates("eant2_servoing", get_study("eant2_servoing").part("costs").UNITS)
+    rates = costs.read_rates("eant2_servoing", costs.read_units("eant2_servoing"))
     seconds = costs.job_seconds(get_study("eant2_servoing"), "quick")
     work = {w.condition: w for w in costs.work(get_study("eant2_servoing"), "quick")}
     chunks = {c.name: len(c.chunks) for c in costs.conditions("eant2_servoing", "quick")}
@@ -166,10 +166,10 @@ def test_rates_text_takes_the_bench_figures_only():
 @pytest.mark.parametrize("study", STUDIES)
 def test_every_study_declares_its_units_and_rates(study):
     spec = get_study(study)
-    part = spec.part("costs")
-    assert part.UNITS and all(isinstance(u, Unit) and u.name == k for k, u in part.UNITS.items())
-    assert callable(spec.part("bench").rates)
-    assert set(costs.read_rates(study, part.UNITS)) == set(part.UNITS)  # the committed rates.csv
+    units = costs.read_units(study)  # experiments/<study>/units.csv
+    assert units and all(isinstance(u, Unit) and u.name == k for k, u in units.items())
+    assert callable(spec.part("bench").rates) and callable(spec.part("costs").unit_of)
+    assert set(costs.read_rates(study, units)) == set(units)  # the committed rates.csv
     for scale in ("smoke", "quick", "paper"):
         work = costs.work(get_study(study), scale)
         assert {w.condition for w in work} == set(read_study(study)["conditions"])
@@ -184,7 +184,7 @@ def rows():
 def test_readme_block_is_the_commands_output(rows):
     block = costs.readme_cost_block(ROOT / "README.md")
     assert block is not None, "README.md has no cost block"
-    assert block == costs.cost_block(rows, registry()), \
+    assert block == costs.cost_block(rows), \
         "README.md's cost block is stale: run `python -m replication budgets --cost --write`"
 
 

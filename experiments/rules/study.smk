@@ -25,8 +25,8 @@ if SPEC.has("settings"):
     EXTRA_INPUTS.append(f"{RESULTS}/settings")
 # the study's data tables the analysis reads (the source's values, the scales that would test a
 # claim, the figure list): an edit to one reruns the analysis, never a stale report
-# (rates.csv only feeds the cost table, not the report)
-STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv") if p.name != "rates.csv")
+# (rates.csv and units.csv only feed the cost table, not the report)
+STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv") if p.name not in ("rates.csv", "units.csv"))
 
 
 def _fingerprint(conds):

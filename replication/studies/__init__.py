@@ -22,11 +22,12 @@ assumption), and the package ``replication/studies/<name>/`` holds its code:
 ``bench.py``
     ``run(quick: bool) -> dict``: the speed figures ``python -m replication bench <name>``
     prints; never a timed test. ``rates(quick: bool) -> dict``: the figures that are the
-    rates of the study's work units (``costs.UNITS``), which ``bench --write-rates`` keeps
-    in ``experiments/<name>/rates.csv``.
+    rates of the study's work units (``experiments/<name>/units.csv``), which
+    ``bench --write-rates`` keeps in ``experiments/<name>/rates.csv``.
 ``costs.py``
-    ``UNITS`` ({name: ``replication.costs.Unit``}) and ``unit_of(condition) -> str``: the unit
-    each condition's work is counted in. ``replication.costs.work`` counts each condition's
+    ``unit_of(condition) -> str``: the unit each condition's work is counted in, one of the
+    units declared as data in ``experiments/<name>/units.csv`` (``unit, kind, bench_key,
+    basis``: ``replication.costs.Unit``). ``replication.costs.work`` counts each condition's
     trials and units from ``config.yaml``; with the rates, the cost table of
     ``python -m replication budgets --cost``.
 

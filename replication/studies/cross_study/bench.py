@@ -1,4 +1,4 @@
-"""Speed of the cross-study cells: the rate of each task's work unit (``costs.UNITS``).
+"""Speed of the cross-study cells: the rate of each task's work unit (``experiments/<study>/units.csv``).
 
 ``python -m replication bench cross_study``: the first generations of each task's quick GA
 trial, in CPU time (``replication.costs.trial_rate``)."""

@@ -159,7 +159,7 @@ def cma_evaluations_per_s(quick: bool = False, generations: int = GROWN_GENERATI
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``): the EANT2 loop, and the first
+    """The rates of the study's work units (``experiments/<study>/units.csv``): the EANT2 loop, and the first
     generations of a quick-scale ``neat_sparse_150`` trial."""
     from replication.costs import trial_rate
 

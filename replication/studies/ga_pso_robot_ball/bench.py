@@ -92,7 +92,7 @@ def lockstep_generation(quick: bool = False) -> dict[str, float]:
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real jobs: the first
+    """The rates of the study's work units (``experiments/<study>/units.csv``), from real jobs: the first
     generation of a paper-scale ``ga_pc07_pm001_n9`` job (its 10 seeds in lockstep, each a
     batch of 20 x 4 rows with the 2000-step cap; a few seconds), the first 50 of a quick-scale
     ``xor_ga`` trial."""

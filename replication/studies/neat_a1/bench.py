@@ -174,7 +174,7 @@ def _time_job(n_seeds: int) -> dict:
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real jobs: a whole
+    """The rates of the study's work units (``experiments/<study>/units.csv``), from real jobs: a whole
     paper-scale ``cartpole_plain`` job (its 25 seeds in lockstep, each stopping when solved)
     and the first generation of a paper-scale ``a1_radical`` trial (1000-step episodes; under
     a minute)."""

@@ -14,13 +14,13 @@ from replication.studies.neat_esn_scaling.analysis import IC_LABEL, STUDY
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), each the lowest over the
+    """The rates of the study's work units (``experiments/<study>/units.csv``), each the lowest over the
     conditions counted in it (their costliest), from real trials: the first generations of
     every quick-scale CartPole cell, and the first generation of every paper-scale bipedal
     one (its 1600-step cap)."""
     from replication.config import conditions
-    from replication.costs import trial_rate
-    from replication.studies.neat_esn_scaling.costs import UNITS, unit_of
+    from replication.costs import read_units, trial_rate
+    from replication.studies.neat_esn_scaling.costs import unit_of
 
     out: dict[str, float] = {}
     for cond in conditions(STUDY, "quick"):
@@ -29,7 +29,7 @@ def rates(quick: bool = False) -> dict[str, float]:
             rate = trial_rate(STUDY, cond.name, 1, scale="paper")["steps_per_s"]
         else:
             rate = trial_rate(STUDY, cond.name, 2 if quick else 3)["generations_per_s"]
-        key = UNITS[unit].bench_key
+        key = read_units(STUDY)[unit].bench_key
         out[key] = min(rate, out.get(key, rate))
     return out
 

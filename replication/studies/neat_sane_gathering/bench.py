@@ -141,7 +141,7 @@ def world_vs_reference(n_teams: int, max_steps: int, **task_params) -> dict[str,
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rate of the study's work unit (``costs.UNITS``): world-steps per core-second of the
+    """The rate of the study's work unit (``experiments/<study>/units.csv``): world-steps per core-second of the
     first generation of a paper-scale ``neat_env1`` trial (100 teams x 5 episodes of up to
     10 000 steps: 5e6 world-steps, about two minutes), so a generation's fixed costs weigh as
     they do at the paper scale."""
