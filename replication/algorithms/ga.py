@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 
 from replication.algorithms.base import GenerationStats, Setup, check_fitness
-from replication.algorithms.params import DeclaredParams, NetParams, param
+from replication.algorithms.genome_search import GenomeSearch
+from replication.algorithms.params import NetParams, param
 from replication.nets import ctrnn
 
 
@@ -41,11 +42,10 @@ class GaParams(NetParams):
     mutation_sigma: float = param(0.1, 0.0, 10.0, open_lo=True)  # x the gene's range
 
 
-class Ga(DeclaredParams):
+class Ga(GenomeSearch):
     """The thesis's GA over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "ga"
-    population_param = "pop_size"  # individuals a generation evaluates
     Params = GaParams
     extra_columns = ("pm",)
 
@@ -56,23 +56,17 @@ class Ga(DeclaredParams):
         if p.elitism > p.pop_size:
             raise ValueError(f"elitism: need an integer in [0, {p.pop_size}] (pop_size), got {p.elitism!r}")
 
-    def _configure(self, setup: Setup) -> None:
-        self.check(setup.params)
-        p = self.resolved(setup.params)
-        self.layout = ctrnn.layout(p.network, p.hidden, setup.n_inputs, setup.n_outputs)
-        self.pop_size = p.pop_size
+    def _configure(self, setup: Setup) -> GaParams:
+        p = super()._configure(setup)
         self.pc = p.pc
         self.pm = 1.0 / self.layout.hidden**2 if p.pm == "1/N^2" else p.pm
         self.elitism = p.elitism
         self.sigma = p.mutation_sigma * (self.layout.upper - self.layout.lower)
-        self.target = p.target_fitness
-        self.lower, self.upper = self.layout.lower, self.layout.upper
+        return p
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Ga:
-        self = cls.__new__(cls)
-        self._configure(setup)
-        self.rng = rng
+        self = cls._start(setup, rng)
         self.population = ctrnn.random_genomes(self.layout, self.pop_size, rng)
         self.generation = 0
         self.best_genome, self.best_fitness = self.population[0].copy(), -np.inf
@@ -80,9 +74,7 @@ class Ga(DeclaredParams):
 
     @classmethod
     def from_state(cls, setup: Setup, state: dict) -> Ga:
-        self = cls.__new__(cls)
-        self._configure(setup)
-        self.rng = ctrnn.generator_from(state["rng"])
+        self = cls._start(setup, ctrnn.generator_from(state["rng"]))
         self.population = np.array(state["population"], dtype=np.float64)
         self.generation = int(state["generation"])
         self.best_genome = np.array(state["best_genome"], dtype=np.float64)

@@ -24,7 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from replication.algorithms.base import GenerationStats, Setup, check_fitness
-from replication.algorithms.params import DeclaredParams, NetParams, param
+from replication.algorithms.genome_search import GenomeSearch
+from replication.algorithms.params import NetParams, param
 from replication.nets import ctrnn
 
 
@@ -41,25 +42,21 @@ class PsoParams(NetParams):
     v_max: float = param(1.0, 0.0, 100.0, open_lo=True)  # x the gene's range
 
 
-class Pso(DeclaredParams):
+class Pso(GenomeSearch):
     """gbest PSO over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "pso"
-    population_param = "pop_size"  # individuals a generation evaluates
     Params = PsoParams
     extra_columns = ("inertia",)
 
-    def _configure(self, setup: Setup) -> None:
-        p = self.resolved(setup.params)
-        self.layout = ctrnn.layout(p.network, p.hidden, setup.n_inputs, setup.n_outputs)
-        self.pop_size = p.pop_size
+    def _configure(self, setup: Setup) -> PsoParams:
+        p = super()._configure(setup)
         self.c1, self.c2 = p.c1, p.c2
         self.inertia = p.inertia
         self.w_start, self.w_end = p.w_start, p.w_end
         self.w_generations = int(p.w_generations or setup.max_generations or 300)
-        self.lower, self.upper = self.layout.lower, self.layout.upper
         self.v_max = p.v_max * (self.upper - self.lower)
-        self.target = p.target_fitness
+        return p
 
     def w(self, generation: int) -> float:
         """The inertia weight of ``generation`` (0-based)."""
@@ -70,9 +67,7 @@ class Pso(DeclaredParams):
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Pso:
-        self = cls.__new__(cls)
-        self._configure(setup)
-        self.rng = rng
+        self = cls._start(setup, rng)
         self.x = ctrnn.random_genomes(self.layout, self.pop_size, rng)
         self.v = np.zeros_like(self.x)
         self.p_best, self.p_fit = self.x.copy(), np.full(self.pop_size, -np.inf)
@@ -81,9 +76,7 @@ class Pso(DeclaredParams):
 
     @classmethod
     def from_state(cls, setup: Setup, state: dict) -> Pso:
-        self = cls.__new__(cls)
-        self._configure(setup)
-        self.rng = ctrnn.generator_from(state["rng"])
+        self = cls._start(setup, ctrnn.generator_from(state["rng"]))
         for key in ("x", "v", "p_best", "p_fit"):
             setattr(self, key, np.array(state[key], dtype=np.float64))
         self.generation = int(state["generation"])

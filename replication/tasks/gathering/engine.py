@@ -54,33 +54,31 @@ def _get(bod, w, i, f):
     return bod[w, i, f] if i >= 0 else 0.0
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _impulse_pair(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy, fx, fy, fw):
+    """-j on body a at r1, +j on body b at r2, into the velocity fields ``fx, fy, fw``."""
+    if a >= 0:
+        m, i = bod[w, a, MINV], bod[w, a, IINV]
+        bod[w, a, fx] += -jx * m
+        bod[w, a, fy] += -jy * m
+        bod[w, a, fw] += i * (r1x * -jy - r1y * -jx)
+    if b >= 0:
+        m, i = bod[w, b, MINV], bod[w, b, IINV]
+        bod[w, b, fx] += jx * m
+        bod[w, b, fy] += jy * m
+        bod[w, b, fw] += i * (r2x * jy - r2y * jx)
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _apply_impulses(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy):
     """Chipmunk's ``apply_impulses``: -j on body a at r1, +j on body b at r2."""
-    if a >= 0:
-        m, i = bod[w, a, MINV], bod[w, a, IINV]
-        bod[w, a, VX] += -jx * m
-        bod[w, a, VY] += -jy * m
-        bod[w, a, OM] += i * (r1x * -jy - r1y * -jx)
-    if b >= 0:
-        m, i = bod[w, b, MINV], bod[w, b, IINV]
-        bod[w, b, VX] += jx * m
-        bod[w, b, VY] += jy * m
-        bod[w, b, OM] += i * (r2x * jy - r2y * jx)
+    _impulse_pair(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy, VX, VY, OM)
 
 
 @numba.njit(cache=True, error_model="numpy")
 def _apply_bias_impulses(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy):
-    if a >= 0:
-        m, i = bod[w, a, MINV], bod[w, a, IINV]
-        bod[w, a, VBX] += -jx * m
-        bod[w, a, VBY] += -jy * m
-        bod[w, a, WB] += i * (r1x * -jy - r1y * -jx)
-    if b >= 0:
-        m, i = bod[w, b, MINV], bod[w, b, IINV]
-        bod[w, b, VBX] += jx * m
-        bod[w, b, VBY] += jy * m
-        bod[w, b, WB] += i * (r2x * jy - r2y * jx)
+    """Chipmunk's ``apply_bias_impulses``: the same on the bias velocities."""
+    _impulse_pair(bod, w, a, b, r1x, r1y, r2x, r2y, jx, jy, VBX, VBY, WB)
 
 
 @numba.njit(cache=True, error_model="numpy")
