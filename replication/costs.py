@@ -26,7 +26,6 @@ import csv
 import io
 import math
 import os
-import platform
 import time
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, replace
@@ -35,6 +34,7 @@ from pathlib import Path
 from replication.config import SCALES, Condition, conditions
 from replication.paths import EXPERIMENTS
 from replication.study import Study
+from replication.versions import cpu_model
 
 RATES_COLUMNS = ["unit", "per_core_second", "bench_key", "machine", "date"]
 UNITS_COLUMNS = ["unit", "kind", "bench_key", "basis"]
@@ -206,15 +206,7 @@ def rates_text(units: Iterable[Unit], figures: Mapping[str, float], machine: str
 
 def machine() -> str:
     """This machine in a few words (processor, cores), for the rates file."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{cpu}, {os.cpu_count()} cores (shared)"
+    return f"{cpu_model()}, {os.cpu_count()} cores (shared)"
 
 
 def write_rates(spec: Study, quick: bool = True, experiments: Path | None = None) -> Path:

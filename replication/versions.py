@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ast
 import json
+import platform
 from functools import cache
 from importlib import metadata
 from pathlib import Path
@@ -22,6 +23,17 @@ from replication.study import Study
 #: the distributions that shape results, as PROVENANCE.json records them
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "neat-python", "gymnasium", "mujoco",
             "cma", "pymunk", "pybullet", "snakemake", "box2d")
+
+
+def cpu_model() -> str:
+    """The processor's model name (the first of ``/proc/cpuinfo``), else ``platform``'s word
+    for it: the machine a rates file or a provenance record was made on."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        text = ""
+    names = [line.split(":", 1)[1].strip() for line in text.splitlines() if line.startswith("model name")]
+    return names[0] if names else (platform.processor() or platform.machine())
 
 
 def installed(packages: tuple[str, ...] = PACKAGES) -> dict[str, str | None]:
