@@ -84,13 +84,13 @@ def _report(args: argparse.Namespace) -> None:
 
 
 def _bench(args: argparse.Namespace) -> None:
-    from replication.studies import run_benchmark, with_bench
+    from replication.studies import get_study, run_benchmark, with_bench
 
     if args.write_rates:
         from replication.costs import write_rates
 
         for study in ([args.study] if args.study else with_bench()):
-            print(write_rates(study, quick=args.quick))
+            print(write_rates(get_study(study), quick=args.quick))
         return
     if not args.study:
         raise ValueError("bench needs a study (or --write-rates for every study)")
@@ -118,14 +118,16 @@ def _test_scores(args: argparse.Namespace) -> None:
 
 def _compare(args: argparse.Namespace) -> None:
     from replication.analysis.compare import write_comparison
+    from replication.studies import registry
 
-    write_comparison(Path(args.new), Path(args.committed))
+    write_comparison(Path(args.new), Path(args.committed), registry())
 
 
 def _publish(args: argparse.Namespace) -> None:
     from replication.analysis.compare import publish
+    from replication.studies import registry
 
-    files = publish(Path(args.new), Path(args.committed), force=args.force)
+    files = publish(Path(args.new), Path(args.committed), registry(), force=args.force)
     print(f"published {len(files)} files from {args.new} to {args.committed}")
 
 
@@ -139,8 +141,10 @@ def _costs(args: argparse.Namespace) -> None:
         readme_cost_block,
         write_scales,
     )
+    from replication.studies import get_study, registry
 
-    rows = cost_rows([args.study] if args.study else None)
+    studies = [get_study(args.study)] if args.study else list(registry())
+    rows = cost_rows(studies)
     if not args.write:
         print(cost_table(rows))
         return
@@ -151,7 +155,7 @@ def _costs(args: argparse.Namespace) -> None:
     if old is None:
         raise ValueError(f"{readme}: no '{COST_BEGIN}' block to update")
     atomic_write(readme, readme.read_text().replace(old, cost_block(rows)))
-    for path in write_scales(rows):
+    for path in write_scales(rows, studies):
         print(path)
 
 
@@ -218,19 +222,15 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", required=True)
     c.set_defaults(func=_chunk)
 
-    a = sub.add_parser("analyse", help="tables, figures and claim verdicts of one study")
-    a.add_argument("study")
-    a.add_argument("--scale", choices=SCALES, required=True)
-    a.add_argument("--results", required=True)
-    a.add_argument("--paper", required=True)
-    a.set_defaults(func=_analyse)
-
-    r = sub.add_parser("report", help="assemble replication.md and PROVENANCE.json")
-    r.add_argument("studies", nargs="+")
-    r.add_argument("--scale", choices=SCALES, required=True)
-    r.add_argument("--paper", required=True)
-    r.add_argument("--results", required=True)
-    r.set_defaults(func=_report)
+    for name, what, nargs, func, help_ in (
+            ("analyse", "study", None, _analyse, "tables, figures and claim verdicts of one study"),
+            ("report", "studies", "+", _report, "assemble replication.md and PROVENANCE.json")):
+        a = sub.add_parser(name, help=help_)
+        a.add_argument(what, nargs=nargs)
+        a.add_argument("--scale", choices=SCALES, required=True)
+        a.add_argument("--results", required=True)
+        a.add_argument("--paper", required=True)
+        a.set_defaults(func=func)
 
     b = sub.add_parser("bench", help="print speed figures of a study's batched pipeline")
     b.add_argument("study", nargs="?")

@@ -12,15 +12,28 @@ from __future__ import annotations
 
 import ast
 import json
+import platform
 from functools import cache
 from importlib import metadata
 from pathlib import Path
 
 from replication.codehash import PACKAGE_ROOT, module_closure, module_file
+from replication.study import Study
 
 #: the distributions that shape results, as PROVENANCE.json records them
 PACKAGES = ("numpy", "scipy", "pandas", "matplotlib", "neat-python", "gymnasium", "mujoco",
             "cma", "pymunk", "pybullet", "snakemake", "box2d")
+
+
+def cpu_model() -> str:
+    """The processor's model name (the first of ``/proc/cpuinfo``), else ``platform``'s word
+    for it: the machine a rates file or a provenance record was made on."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        text = ""
+    names = [line.split(":", 1)[1].strip() for line in text.splitlines() if line.startswith("model name")]
+    return names[0] if names else (platform.processor() or platform.machine())
 
 
 def installed(packages: tuple[str, ...] = PACKAGES) -> dict[str, str | None]:
@@ -88,12 +101,10 @@ def imported_packages(modules: list[str], root: Path = PACKAGE_ROOT) -> set[str]
     return {p for p in PACKAGES if p in found}
 
 
-def study_packages(study: str) -> set[str]:
+def study_packages(spec: Study) -> set[str]:
     """The distributions that a study's trials and analysis import."""
     from replication.config import conditions
-    from replication.studies import get_study
 
-    spec = get_study(study)
-    modules = {m for c in conditions(study, "smoke") for m in c.code_modules}
+    modules = {m for c in conditions(spec.name, "smoke") for m in c.code_modules}
     modules |= {spec.module_name(p) for p in ("analysis", "settings") if spec.has(p)}
     return imported_packages(sorted(modules))

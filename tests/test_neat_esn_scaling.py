@@ -20,7 +20,7 @@ from conftest import trial_digest
 
 from replication.analysis import stats as st
 from replication.config import condition
-from replication.studies.neat_esn_scaling.analysis import at_common_cap
+from replication.studies.neat_esn_scaling.cells import at_common_cap
 from replication.studies.neat_esn_scaling.claims import _margin
 from replication.trial import TrialPaths, run_trial
 

@@ -25,8 +25,8 @@ if SPEC.has("settings"):
     EXTRA_INPUTS.append(f"{RESULTS}/settings")
 # the study's data tables the analysis reads (the source's values, the scales that would test a
 # claim, the figure list): an edit to one reruns the analysis, never a stale report
-# (rates.csv too: the claims' testable_at gives core-hours at the measured rates)
-STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv"))
+# (rates.csv and units.csv only feed the cost table; the claims' testable_at reads run_costs.csv)
+STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv") if p.name not in ("rates.csv", "units.csv"))
 
 
 def _fingerprint(conds):
@@ -43,7 +43,7 @@ def _priority(study, scale):
     seconds = {}
     if study in _REGISTERED:
         try:
-            seconds = _job_seconds(study, scale)
+            seconds = _job_seconds(_get_study(study), scale)
         except ValueError:  # no rates file yet (`bench --write-rates`): no order
             seconds = {}
     return lambda w: int(seconds.get(w.condition, 0))

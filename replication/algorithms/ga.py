@@ -20,58 +20,53 @@ One generation = one ask/tell round: ``ask`` returns the population as a batched
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
+from replication.algorithms.base import GenerationStats, Setup, check_fitness
+from replication.algorithms.genome_search import GenomeSearch
+from replication.algorithms.params import NetParams, param
 from replication.nets import ctrnn
 
 
-class Ga(Algorithm):
+@dataclass(frozen=True)
+class GaParams(NetParams):
+    """The GA's parameters: type, default (Table 7.3) and bounds, declared once."""
+
+    pc: float = param(0.2, 0.0, 1.0)
+    pm: float | str = param(0.05, 0.0, 1.0, also=("1/N^2",))
+    elitism: int = param(2, 0)
+    mutation_sigma: float = param(0.1, 0.0, 10.0, open_lo=True)  # x the gene's range
+
+
+class Ga(GenomeSearch):
     """The thesis's GA over a CTRNN (or feed-forward) genome; see the module docstring."""
 
     name = "ga"
-    params_schema = {
-        "type": "object",
-        "additionalProperties": False,
-        "properties": {
-            **ctrnn.NET_PARAMS_SCHEMA,
-            "pc": {"type": "number", "minimum": 0, "maximum": 1},
-            "pm": {"anyOf": [{"type": "number", "minimum": 0, "maximum": 1}, {"const": "1/N^2"}]},
-            "elitism": {"type": "integer", "minimum": 0},
-            "mutation_sigma": {"type": "number", "exclusiveMinimum": 0},
-        },
-    }
+    Params = GaParams
     extra_columns = ("pm",)
 
     @classmethod
-    def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
-        p = dict(params)
-        ctrnn.check_net_params(p, set(cls.params_schema["properties"]))
-        ctrnn.check_range(p, "pc", 0.0, 1.0)
-        if p.get("pm") != "1/N^2":
-            ctrnn.check_range(p, "pm", 0.0, 1.0)
-        ctrnn.check_range(p, "elitism", 0, p.get("pop_size", 20), integer=True)
-        ctrnn.check_range(p, "mutation_sigma", 1e-12, 10.0)
+    def check(cls, params: Mapping[str, Any], base_dir: Path | None = None) -> None:
+        """The declared bounds, and no more elites than the population."""
+        p = cls.resolved(params)
+        if p.elitism > p.pop_size:
+            raise ValueError(f"elitism: need an integer in [0, {p.pop_size}] (pop_size), got {p.elitism!r}")
 
-    def _configure(self, setup: Setup) -> None:
-        p = dict(setup.params)
-        self.check(p)
-        self.layout = ctrnn.layout_from_params(p, setup.n_inputs, setup.n_outputs)
-        self.pop_size = int(p.get("pop_size", 20))
-        self.pc = float(p.get("pc", 0.2))
-        self.pm = 1.0 / self.layout.hidden**2 if p.get("pm") == "1/N^2" else float(p.get("pm", 0.05))
-        self.elitism = int(p.get("elitism", 2))
-        self.sigma = float(p.get("mutation_sigma", 0.1)) * (self.layout.upper - self.layout.lower)
-        self.target = p.get("target_fitness")
-        self.lower, self.upper = self.layout.lower, self.layout.upper
+    def _configure(self, setup: Setup) -> GaParams:
+        p = super()._configure(setup)
+        self.pc = p.pc
+        self.pm = 1.0 / self.layout.hidden**2 if p.pm == "1/N^2" else p.pm
+        self.elitism = p.elitism
+        self.sigma = p.mutation_sigma * (self.layout.upper - self.layout.lower)
+        return p
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Ga:
-        self = cls.__new__(cls)
-        self._configure(setup)
-        self.rng = rng
+        self = cls._start(setup, rng)
         self.population = ctrnn.random_genomes(self.layout, self.pop_size, rng)
         self.generation = 0
         self.best_genome, self.best_fitness = self.population[0].copy(), -np.inf
@@ -79,9 +74,7 @@ class Ga(Algorithm):
 
     @classmethod
     def from_state(cls, setup: Setup, state: dict) -> Ga:
-        self = cls.__new__(cls)
-        self._configure(setup)
-        self.rng = ctrnn.generator_from(state["rng"])
+        self = cls._start(setup, ctrnn.generator_from(state["rng"]))
         self.population = np.array(state["population"], dtype=np.float64)
         self.generation = int(state["generation"])
         self.best_genome = np.array(state["best_genome"], dtype=np.float64)

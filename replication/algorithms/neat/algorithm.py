@@ -40,7 +40,8 @@ import neat
 import numpy as np
 
 from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.neat.config import ConfigError, SpawnFixReproduction, load_config, validate_ini
+from replication.algorithms.neat.config import ConfigError, load_config, validate_ini
+from replication.algorithms.neat.spawn_fix import SpawnFixReproduction
 from replication.algorithms.neat.threshold import AdjustingThreshold, ThresholdRule, check_fits
 from replication.nets.neat_compile import CompileCache, CompiledPopulation, compile_population
 
@@ -308,6 +309,11 @@ class Neat(Algorithm):
                 f"{setup.params['ini']}: num_inputs/num_outputs = {gc.num_inputs}/{gc.num_outputs}, "
                 f"but the task gives {setup.n_inputs} inputs and takes {setup.n_outputs} outputs")
         return config
+
+    @classmethod
+    def individuals(cls, setup: Setup) -> int:
+        """The INI's ``pop_size``."""
+        return int(cls._config(setup.params, setup.base_dir).pop_size)
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Neat:

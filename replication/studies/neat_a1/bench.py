@@ -82,7 +82,7 @@ def serial_cartpole_trial(ini: Path, seed: int, max_generations: int, alpha: flo
     pop = neat.Population(config, seed=int(stream(root, STREAM_METHOD).integers(2**63)))
     try:
         winner = pop.run(eval_genomes, max_generations)
-    except RuntimeError as exc:  # neat-python's spawn-count bug (see algorithms/neat.py)
+    except RuntimeError as exc:  # neat-python's spawn-count bug (see algorithms/neat/spawn_fix.py)
         return {"seed": seed, "error": str(exc)}
     solved = winner.fitness >= config.fitness_threshold
     nodes, conns = winner.size()
@@ -174,7 +174,7 @@ def _time_job(n_seeds: int) -> dict:
 
 
 def rates(quick: bool = False) -> dict[str, float]:
-    """The rates of the study's work units (``costs.UNITS``), from real jobs: a whole
+    """The rates of the study's work units (``experiments/<study>/units.csv``), from real jobs: a whole
     paper-scale ``cartpole_plain`` job (its 25 seeds in lockstep, each stopping when solved)
     and the first generation of a paper-scale ``a1_radical`` trial (1000-step episodes; under
     a minute)."""

@@ -17,17 +17,21 @@ import pandas as pd
 from replication.analysis import figures
 from replication.analysis import stats as st
 from replication.analysis.basis import diagnostics, diagnostics_table
-from replication.analysis.report import claims_table, original_number, write_table
+from replication.analysis.report import claims_table, write_table
 from replication.config import read_study
-
-STUDY = "neat_esn_scaling"
-N_OBS = {"cartpole": 4, "bipedal": 24}
-#: outputs holding wall-clock seconds: shown beside a rerun, never compared (replication.analysis.compare)
-IC_LABEL = {"unconnected": "unconnected", "full_direct": "full", "partial_direct 0.5": "partial 0.5"}
-IC_ORDER = ["unconnected", "partial 0.5", "full"]
-SCHEME_LABEL = {"plain": "plain", "random": "random", "esn_combined": "ESN-combined",
-                "esn_only": "ESN-only", "esn_reduction": "ESN-reduction"}
-INPUT_COUNTS = [4, 50, 100, 500]
+from replication.studies.neat_esn_scaling import claims
+from replication.studies.neat_esn_scaling.cells import (
+    IC_LABEL,
+    IC_ORDER,
+    INPUT_COUNTS,
+    N_OBS,
+    SCHEME_LABEL,
+    STUDY,
+    cell,
+    reservoir_counts,
+    text_seconds,
+    timing_cell,
+)
 
 
 def condition_table(scale: str) -> pd.DataFrame:
@@ -69,42 +73,6 @@ def run_table(results: dict, meta: pd.DataFrame, results_dir: Path | None) -> pd
     return df
 
 
-def at_common_cap(*samples: pd.DataFrame) -> list[np.ndarray]:
-    """Generations of several cells, each truncated at the lowest cap among them.
-
-    A censored run counts as reaching its cap; truncating every sample of one test at the same
-    (lowest) cap keeps rank tests valid when caps differ between cells, and is conservative:
-    censored runs tie at the top, and ties only remove evidence (``replication.analysis.stats``).
-    """
-    caps = [float(s.cap.min()) for s in samples if len(s)]
-    cap = min(caps) if caps else np.inf
-    return [np.minimum(s.generations.to_numpy(float), cap) for s in samples]
-
-
-def cell(runs: pd.DataFrame, scheme: str, n: int | None = None, ic: str | None = None,
-         reservoir: float | None = None, task: str = "cartpole") -> pd.DataFrame:
-    """The runs of one cell (or of several, where a key is None)."""
-    sel = (runs.task == task) & (runs.scheme == scheme)
-    if n is not None:
-        sel &= runs.n_inputs == n
-    if ic is not None:
-        sel &= runs.initial_connection == ic
-    if reservoir is not None:
-        sel &= runs.reservoir == reservoir
-    return runs[sel]
-
-
-def reservoir_counts(runs: pd.DataFrame, ic: str) -> list[int]:
-    """Input counts at which reservoirs 2, 10 and 20 ran the same number of runs (a budget
-    property, fixed before the data: at quick scale 4 inputs, at paper scale all four)."""
-    keep = []
-    for n in INPUT_COUNTS:
-        sizes = {len(cell(runs, "esn_only", n, ic, r)) for r in (2.0, 10.0, 20.0)}
-        if len(sizes) == 1 and sizes != {0}:
-            keep.append(n)
-    return keep
-
-
 def generations_table(runs: pd.DataFrame) -> pd.DataFrame:
     """Generations to solve per condition, censored runs counted at the cap (and counted)."""
     rows = []
@@ -131,15 +99,6 @@ def winners_table(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 #: the schemes and input counts of the text's seconds per generation (original_numbers.csv)
-TIMED_SCHEMES, TIMED_INPUTS = ("random", "esn_combined", "esn_only"), (4, 100, 500)
-
-
-def text_seconds() -> dict[tuple[str, int], float]:
-    """The text's seconds per generation by (scheme, inputs): ``generation_times`` of original.csv."""
-    return {(scheme, n): original_number(STUDY, "generation_times", f"{scheme}_{n}")
-            for scheme in TIMED_SCHEMES for n in TIMED_INPUTS}
-
-
 def timing_table(runs: pd.DataFrame) -> pd.DataFrame:
     """Median over runs of the mean wall seconds per generation, beside the text's values."""
     text = text_seconds()
@@ -153,13 +112,6 @@ def timing_table(runs: pd.DataFrame) -> pd.DataFrame:
                              "s_per_generation_median": g.s_per_generation.median(),
                              "text_s_per_generation": text.get((scheme, n), np.nan)})
     return pd.DataFrame(rows)
-
-
-def timing_cell(runs: pd.DataFrame, scheme: str, n: int, ic: str) -> pd.DataFrame:
-    """Runs whose timing stands for (scheme, n): 4 random / combined inputs = plain CartPole."""
-    if n == 4 and scheme in ("random", "esn_combined"):
-        return cell(runs, "plain", 4, ic)
-    return cell(runs, scheme, n, ic, reservoir=10.0 if scheme != "random" else None)
 
 
 def _scheme_frame(runs: pd.DataFrame, scheme: str) -> pd.DataFrame:
@@ -258,7 +210,6 @@ def _figures(runs: pd.DataFrame, logs: pd.DataFrame, out: Path) -> None:
 def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, paper: Path,
             results_dir: Path | None = None) -> None:
     """Tables, figures, claims and notes of the study into ``paper/neat_esn_scaling``."""
-    from replication.studies.neat_esn_scaling import claims
 
     out = Path(paper) / STUDY
     meta = condition_table(scale)

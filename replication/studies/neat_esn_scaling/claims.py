@@ -19,7 +19,7 @@ from scipy import stats as sps
 
 from replication.analysis import stats as st
 from replication.analysis.report import claim_row, figures_claim, original_number, original_text
-from replication.studies.neat_esn_scaling.analysis import (
+from replication.studies.neat_esn_scaling.cells import (
     IC_ORDER,
     INPUT_COUNTS,
     STUDY,

@@ -26,7 +26,7 @@ scale a = f/Z times the marker pattern, so ``mean_j d_j^2 = dc_u^2 + dc_v^2 + da
 population in one compiled pass over individuals and tasks (:func:`_score`: the formula of
 :func:`task_errors` fused, the task sums vectorised);
 :func:`score_reference` is the same scoring in numpy, checked against it in
-``tests/test_servoing_kernel.py``.
+``tests/test_eant2_fast_paths.py``.
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ import numpy as np
 from gymnasium import spaces
 
 from replication.protocols import BatchController
+from replication.tasks import env_id
 from replication.tasks.base import NONFINITE, Evaluation, TaskSpec
 from replication.tasks.servoing.data import (
     FOCAL_MM,
@@ -259,7 +260,7 @@ class ServoingEnv(gymnasium.Env):
         return obs, float(-(rms[0] + badness[0])), True, False, info
 
 
-ENV_ID = "replication/Servoing-v0"
+ENV_ID = env_id(f"{__name__}:ServoingEnv")
 
 PARAMS_SCHEMA = {
     "type": "object",
