@@ -18,6 +18,13 @@ from replication.versions import startup_line
 validate(config, "workflow.schema.yaml")
 SCALE = config["scale"]
 PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
+# parse-time checks, each one line `error: ...` and exit 2 (replication.snakecheck): a repeated
+# key in a --configfile, a report folder in the committed paper/ or the source tree
+from replication.analysis.compare import default_scale  # noqa: E402
+from replication.snakecheck import check_configfiles, check_paper_dir, publish_guard  # noqa: E402
+
+check_configfiles(workflow.configfiles)
+check_paper_dir(PAPER)
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
@@ -94,6 +101,8 @@ rule compare:
 
 rule publish:
     input:
+        # refused when the DAG is built, before any job runs, unless at the default scale
+        publish_guard(SCALE, default_scale()),
         f"{PAPER}/replication.md",
         f"{PAPER}/PROVENANCE.json",
     log:

@@ -19,10 +19,14 @@ from pathlib import Path
 from replication.config import SCALES
 
 
-def check_writable(folder: Path) -> None:
+def check_writable(folder: Path, what: str = "output folder") -> None:
     """Write and remove a probe file in ``folder`` (made and removed again if it is missing),
-    so that an unwritable output place fails before any work; ``OSError`` naming it if not."""
+    so that an unwritable output place fails before any work; ``OSError`` naming it if not.
+    A place of the repository (``replication.guard``) is refused first: ``ValueError``."""
+    from replication.guard import check_output
+
     folder = Path(folder)
+    check_output(folder, what)
     missing, parent = [], folder
     while not parent.exists() and parent != parent.parent:
         missing.append(parent)
@@ -44,6 +48,24 @@ def check_writable(folder: Path) -> None:
                 d.rmdir()
 
 
+def existing_dir(folder: str | Path, what: str) -> Path:
+    """``folder`` as a Path if it is a folder; ``FileNotFoundError`` naming the option otherwise
+    (a missing input is an error, never taken as empty)."""
+    path = Path(folder)
+    if not path.is_dir():
+        reason = "not a folder" if path.exists() else "no such folder"
+        raise FileNotFoundError(f"{what} = {str(folder)!r}: {reason}")
+    return path
+
+
+def _registered(study: str) -> str:
+    """``study`` if it is a registered study (``replication.studies.STUDIES``)."""
+    from replication.guard import check_name
+    from replication.studies import STUDIES
+
+    return check_name("study", study, STUDIES)
+
+
 def _trial(args: argparse.Namespace) -> None:
     from replication.config import condition
     from replication.trial import SEED_LIMIT, run_trial
@@ -52,7 +74,7 @@ def _trial(args: argparse.Namespace) -> None:
         raise ValueError(f"--seed must be a non-negative integer below 2**63, got {args.seed}")
     cond = condition(args.study, args.condition, args.scale)
     out = Path(args.out or f"results/{args.study}/{args.scale}/{args.condition}")
-    check_writable(out)
+    check_writable(out, "--out")
     summary = run_trial(cond, args.seed, out)
     keep = {k: v for k, v in summary.items() if k not in ("genome", "test_returns")}
     print(json.dumps(keep, indent=1, sort_keys=True))
@@ -63,21 +85,26 @@ def _chunk(args: argparse.Namespace) -> None:
     from replication.jobs import run_chunk
 
     condition(args.study, args.condition, args.scale)  # a bad config fails before the probe
-    check_writable(Path(args.out))
+    check_writable(Path(args.out), "--out")
     run_chunk(args.study, args.condition, args.scale, args.chunk, Path(args.out))
 
 
 def _analyse(args: argparse.Namespace) -> None:
     from replication.workflow import analyse
 
-    check_writable(Path(args.paper))
+    _registered(args.study)
+    existing_dir(args.results, "--results")
+    check_writable(Path(args.paper), "--paper")
     analyse(args.study, args.scale, Path(args.results), Path(args.paper))
 
 
 def _report(args: argparse.Namespace) -> None:
     from replication.analysis.report import write_report
 
-    check_writable(Path(args.paper))
+    for study in args.studies:
+        _registered(study)
+    existing_dir(args.results, "--results")
+    check_writable(Path(args.paper), "--paper")
     write_report(args.studies, args.scale, Path(args.paper), Path(args.results))
 
 
@@ -101,28 +128,37 @@ def _pipeline(args: argparse.Namespace) -> None:
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
-    check_writable(Path(args.out).parent)
+    check_writable(Path(args.out).parent, "--out")
     df = batched_vs_serial(list(range(args.seeds)))
     atomic_write(Path(args.out), df.to_csv(index=False, lineterminator="\n"))
 
 
 def _test_scores(args: argparse.Namespace) -> None:
     from replication.analysis.files import manifest
+    from replication.guard import check_output
     from replication.studies.eant2_servoing.baselines import write_test_scores
 
-    folder = Path(args.folder)
+    folder = existing_dir(args.folder, "folder")
+    check_output(folder, "folder")
     print(manifest(write_test_scores(folder), folder), end="")
 
 
 def _compare(args: argparse.Namespace) -> None:
     from replication.analysis.compare import write_comparison
+    from replication.guard import check_output
 
+    existing_dir(args.new, "--new")
+    existing_dir(args.committed, "--committed")
+    check_output(args.new, "--new")  # COMPARISON.md is written into it
     write_comparison(Path(args.new), Path(args.committed))
 
 
 def _publish(args: argparse.Namespace) -> None:
     from replication.analysis.compare import publish
+    from replication.guard import check_publish_target
 
+    existing_dir(args.new, "--new")
+    check_publish_target(args.new, args.committed)
     files = publish(Path(args.new), Path(args.committed), force=args.force)
     print(f"published {len(files)} files from {args.new} to {args.committed}")
 
@@ -138,7 +174,7 @@ def _costs(args: argparse.Namespace) -> None:
         write_scales,
     )
 
-    rows = cost_rows([args.study] if args.study else None)
+    rows = cost_rows([_registered(args.study)] if args.study else None)
     if not args.write:
         print(cost_table(rows))
         return
@@ -177,7 +213,7 @@ def _summary(args: argparse.Namespace) -> None:
     from replication.analysis.report import SUMMARY_BEGIN, readme_summary_block, summary_block
     from replication.atomic import atomic_write
 
-    block = summary_block(Path(args.paper))
+    block = summary_block(existing_dir(args.paper, "--paper"))
     if not args.write:
         print(block)
         return
@@ -191,7 +227,8 @@ def _summary(args: argparse.Namespace) -> None:
 def _settings(args: argparse.Namespace) -> None:
     from replication.studies import write_settings
 
-    check_writable(Path(args.out))
+    _registered(args.study)
+    check_writable(Path(args.out), "--out")
     write_settings(args.study, Path(args.out))
 
 

@@ -28,6 +28,7 @@ import yaml
 
 from replication.algorithms import METHODS, get_method, method_module
 from replication.codehash import code_digest, files_digest
+from replication.guard import check_name_form
 from replication.paths import EXPERIMENTS, ROOT  # noqa: F401  (ROOT: re-exported)
 from replication.tasks import TASKS, get_task, task_module
 
@@ -257,9 +258,15 @@ def _experiments(experiments: Path | None) -> Path:
 
 
 def _path(study: str, experiments: Path) -> Path:
+    """The config of ``study``: a name of a study folder (never a path: ``./neat_a1`` would
+    seed another stream, ``../x/neat_a1`` read and write elsewhere)."""
+    known = sorted(p.parent.name for p in experiments.glob("*/config.yaml"))
+    try:
+        check_name_form("study", study, known)
+    except ValueError as exc:
+        raise StudyConfigError(str(exc)) from None
     path = experiments / study / "config.yaml"
     if not path.is_file():
-        known = sorted(p.parent.name for p in experiments.glob("*/config.yaml"))
         raise StudyConfigError(f"unknown study {study!r} (no {path}); known: {', '.join(known)}")
     return path
 

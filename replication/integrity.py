@@ -68,3 +68,32 @@ def read_json(path: Path) -> object:
         return json.loads(path.read_text())
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise IntegrityError(f"{path}: not valid JSON ({exc})") from None
+
+
+#: the keys of a trial summary that say which trial it is (besides its seed)
+IDENTITY_KEYS = ("study", "condition", "scale")
+
+
+def chunk_problem(path: Path, identity: dict, seeds: list[int]) -> str | None:
+    """Why the chunk file ``path`` of a job cannot be trusted, or ``None``: it must be a list of
+    the summaries of exactly ``seeds``, each intact (:func:`summary_problem`) and of the trial
+    ``identity`` (``study``, ``condition``, ``scale``, ...: a chunk copied from another
+    condition or scale is found by its content, whatever its mtime says)."""
+    try:
+        summaries = read_json(path)
+    except (IntegrityError, OSError) as exc:
+        return str(exc)
+    if not isinstance(summaries, list):
+        return f"{path}: not a list of trial summaries"
+    for i, summary in enumerate(summaries):
+        seed = summary.get("seed", f"#{i}") if isinstance(summary, dict) else f"#{i}"
+        problem = summary_problem(summary, Path(path).parent)
+        if problem is None:
+            problem = next((f"{key} is {summary.get(key)!r}, not {value!r}"
+                            for key, value in identity.items() if summary.get(key) != value), None)
+        if problem is not None:
+            return f"{path}: seed {seed}: {problem}"
+    found = [s.get("seed") for s in summaries]
+    if found != list(seeds):
+        return f"{path}: holds seeds {found}, the job has seeds {list(seeds)}"
+    return None

@@ -70,7 +70,10 @@ if TYPE_CHECKING:
 
 LOG_COLUMNS = ("generation", "evaluations", "steps", "best", "mean", "std", "best_nodes",
                "best_connections", "n_species")
-CHECKPOINT_VERSION = 2
+CHECKPOINT_VERSION = 3
+#: a checkpoint file: this line, the sha256 of the pickle that follows (hex) and a newline, then
+#: the pickle: a truncated, edited or re-pickled checkpoint is recognised before it is unpickled
+CHECKPOINT_MAGIC = b"replication checkpoint v3\n"
 CHECKPOINT_KEYS = frozenset({"version", "trial", "algo", "rows", "timing", "totals", "solved"})
 STREAM_METHOD, STREAM_INPUTS, STREAM_EVAL, STREAM_TEST = 0, 1, 2, 3
 INPUTS_MODULE = "replication.inputs"
@@ -227,8 +230,9 @@ class Trial:
         self._checkpointed = time.perf_counter()
         self._every = checkpoint_seconds()
         ck = self._checkpoint()
-        if ck is not None:
-            self.algo = self.method.from_state(make_setup(cond), ck["algo"])
+        algo = None if ck is None else self._resumed(ck)
+        if algo is not None:
+            self.algo = algo
             self.rows, self.timing, self.totals = ck["rows"], ck["timing"], ck["totals"]
             self.solved = ck["solved"]
             self.log(f"{self.tag} resuming at generation {self.algo.generation}")
@@ -253,14 +257,31 @@ class Trial:
             return None
         return done
 
+    def _resumed(self, ck: dict) -> Algorithm | None:
+        """The method rebuilt from a checkpoint whose parts agree (its log rows, timings and
+        totals are those of the generations its method state has done); else ``None`` and a
+        warning naming the file: the trial starts afresh."""
+        path = self.paths.checkpoint
+        try:
+            algo = self.method.from_state(make_setup(self.cond), ck["algo"])
+            problem = checkpoint_problem(ck, algo.generation)
+        except Exception as exc:  # noqa: BLE001 - a field missing or of another type: any error
+            problem = f"its method state does not load ({type(exc).__name__}: {exc})"
+        if problem is not None:
+            self.log(f"{self.tag} warning: {path} is not a consistent checkpoint ({problem}): "
+                     "starting afresh".replace("\n", " "))
+            return None
+        return algo
+
     def _checkpoint(self) -> dict | None:
-        """The trial's checkpoint, or ``None`` (no file; unreadable, of something else, or of
-        another config or code: a warning naming the file, and the trial starts afresh)."""
+        """The trial's checkpoint, or ``None`` (no file; unsealed or not matching its seal,
+        unreadable, of something else, or of another config or code: a warning naming the
+        file, and the trial starts afresh)."""
         path = self.paths.checkpoint
         if not path.is_file():
             return None
         try:
-            ck = pickle.loads(path.read_bytes())
+            ck = pickle.loads(unseal_checkpoint(path.read_bytes()))
         except Exception as exc:  # noqa: BLE001 - random bytes, truncated, a class gone: any error
             self.log(f"{self.tag} warning: {path} is not a readable checkpoint "
                      f"({type(exc).__name__}: {exc}): starting afresh")
@@ -313,7 +334,7 @@ class Trial:
             ck = {"version": CHECKPOINT_VERSION, "trial": self._key,
                   "algo": self.algo.state_dict(), "rows": self.rows, "timing": self.timing,
                   "totals": totals, "solved": self.solved}
-            atomic_write(self.paths.checkpoint, pickle.dumps(ck, protocol=5))
+            atomic_write(self.paths.checkpoint, seal_checkpoint(pickle.dumps(ck, protocol=5)))
             self._checkpointed = time.perf_counter()
         species = "" if stats.n_species is None else f" species {stats.n_species}"
         self.log(f"{self.tag} gen {gen} evals {totals[0]} best {stats.best:.3f} "
@@ -327,6 +348,39 @@ class Trial:
             self.summary = _finish(self.cond, self.seed, self.paths, self.algo, self.rows,
                                    self.timing, self.solved, self.evaluate, self.root)
         return self.summary
+
+
+def seal_checkpoint(payload: bytes) -> bytes:
+    """The bytes of a checkpoint file: :data:`CHECKPOINT_MAGIC`, the payload's sha256, the payload."""
+    return CHECKPOINT_MAGIC + sha256_bytes(payload).encode() + b"\n" + payload
+
+
+def unseal_checkpoint(data: bytes) -> bytes:
+    """The pickle of a checkpoint file if it matches its seal; ``IntegrityError`` otherwise."""
+    if not data.startswith(CHECKPOINT_MAGIC):
+        raise IntegrityError("no checkpoint seal (another runner's file, or not a checkpoint)")
+    head, payload = data[len(CHECKPOINT_MAGIC):][:65], data[len(CHECKPOINT_MAGIC) + 65:]
+    if head[64:] != b"\n" or head[:64].decode(errors="replace") != sha256_bytes(payload):
+        raise IntegrityError("does not match its sha256 seal (truncated or edited)")
+    return payload
+
+
+def checkpoint_problem(ck: dict, generation: int) -> str | None:
+    """Why a checkpoint's parts disagree, or ``None``: one log row and one timing row per
+    generation done (numbered 0 ..), totals equal to the last row's, ``solved`` a bool."""
+    rows, timing, totals = ck["rows"], ck["timing"], ck["totals"]
+    if not isinstance(rows, list) or not isinstance(timing, list) or not isinstance(totals, list):
+        return "rows, timing and totals must be lists"
+    if len(rows) != generation or len(timing) != generation:
+        return (f"{len(rows)} log rows and {len(timing)} timing rows, but its method state has "
+                f"done {generation} generations")
+    if [r[0] for r in rows] != list(range(generation)) or [t[0] for t in timing] != list(range(generation)):
+        return "its rows are not generations 0 .. n-1 in order"
+    if rows and list(totals) != [rows[-1][1], rows[-1][2]]:
+        return f"totals {totals} differ from its last row's evaluations and steps"
+    if not isinstance(ck["solved"], bool):
+        return f"solved is {ck['solved']!r}, not a bool"
+    return None
 
 
 def run_trial(cond: Condition, seed: int, out_dir: Path, log: Callable[[str], None] | None = None

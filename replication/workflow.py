@@ -20,7 +20,7 @@ import pandas as pd
 from replication.analysis.files import read_csv, verify_manifest
 from replication.atomic import replace_dir
 from replication.config import Condition, conditions
-from replication.integrity import IntegrityError, read_json, summary_problem
+from replication.integrity import IntegrityError, chunk_problem, read_json, summary_problem
 from replication.jobs import chunk_path
 from replication.studies import get_study
 from replication.trial import TrialPaths
@@ -34,6 +34,11 @@ def rerun_hint(study: str, scale: str, path: Path) -> str:
     is not enough: Snakemake recreates a missing intermediate file only when a later output
     is out of date.)"""
     return f"snakemake {study} --forcerun {path} --config scale={scale}"
+
+
+def chunk_identity(cond: Condition) -> dict:
+    """What every trial summary of a chunk of ``cond`` says it is (its seed aside)."""
+    return {"study": cond.study, "condition": cond.name, "scale": cond.scale}
 
 
 def load_chunk(path: Path) -> list[dict]:
@@ -65,6 +70,10 @@ def load_condition(results: Path, cond: Condition) -> tuple[pd.DataFrame, pd.Dat
             if seeds != list(cond.chunks[k]):
                 raise IntegrityError(f"{path}: holds seeds {seeds}, job {k} of {cond.name} has "
                                      f"seeds {list(cond.chunks[k])}")
+            problem = chunk_problem(path, {**chunk_identity(cond), "fingerprint": cond.fingerprint},
+                                    cond.chunks[k])
+            if problem is not None:  # another condition's, scale's or code's chunk
+                raise IntegrityError(problem)
             trials.extend(chunk)
         except IntegrityError as exc:
             raise IntegrityError(f"{exc}; to rerun the job (damaged trials rerun, intact ones "

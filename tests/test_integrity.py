@@ -115,14 +115,26 @@ def test_the_analysis_refuses_a_damaged_trial_file_by_name(clean, tmp_path, case
 
 
 def test_load_condition_names_the_command_that_reruns_a_damaged_job(clean, tmp_path):
-    out = _copy(clean, tmp_path)
+    out = tmp_path / COND[1]
+    shutil.copytree(clean, out)
     chunk = _chunk(out)
-    cond = SimpleNamespace(name="trial", chunks=[[SEED]], study="neat_a1", scale="smoke")
+    fingerprint = condition(*COND).fingerprint
+    cond = SimpleNamespace(name=COND[1], chunks=[[SEED]], study="neat_a1", scale="smoke",
+                           fingerprint=fingerprint)
     trials, logs = workflow.load_condition(tmp_path, cond)
     assert list(trials.seed) == [SEED] and len(logs) == trials.generations[0]
-    other = SimpleNamespace(name="trial", chunks=[[0, 1]], study="neat_a1", scale="smoke")
-    with pytest.raises(IntegrityError, match=r"holds seeds \[1\], job 0 of trial has seeds \[0, 1\]"):
+    other = SimpleNamespace(name=COND[1], chunks=[[0, 1]], study="neat_a1", scale="smoke",
+                            fingerprint=fingerprint)
+    with pytest.raises(IntegrityError, match=rf"holds seeds \[1\], job 0 of {COND[1]} has seeds \[0, 1\]"):
         workflow.load_condition(tmp_path, other)
+    # the chunk of another condition (copied over): found by its content, the file named
+    (tmp_path / "cartpole_plain").mkdir()
+    shutil.copytree(out, tmp_path / "cartpole_plain", dirs_exist_ok=True)
+    copied = SimpleNamespace(name="cartpole_plain", chunks=[[SEED]], study="neat_a1", scale="smoke",
+                             fingerprint=fingerprint)
+    with pytest.raises(IntegrityError, match=r"cartpole_plain/chunk_0.json: seed 1: condition is "
+                                             r"'cartpole_discount', not 'cartpole_plain'"):
+        workflow.load_condition(tmp_path, copied)
     _truncate(out / "seed_1.csv")
     hint = f"snakemake neat_a1 --forcerun {chunk} --config scale=smoke"
     with pytest.raises(IntegrityError, match=f"seed_1.csv does not match.*{hint}$"):

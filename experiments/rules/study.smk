@@ -10,15 +10,20 @@ from replication.analysis.report import figure_labels as _figure_labels
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
 from replication.costs import job_seconds as _job_seconds
+from replication.datafiles import check_study_data as _check_study_data, study_reads as _study_reads
 from replication.paths import EXPERIMENTS as _EXPERIMENTS
+from replication.snakecheck import check_paper_dir as _check_paper_dir, checked as _checked
+from replication.snakecheck import mark_damaged_chunks as _mark_damaged_chunks
 from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
 
 SCALE = config.get("scale", "quick")
 PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
+_check_paper_dir(PAPER)  # never the committed paper/ or the source tree: one line, exit 2
 RESULTS = f"results/{STUDY}/{SCALE}"
 PY = sys.executable
 SPEC = _get_study(STUDY) if STUDY in _REGISTERED else _Study(STUDY)  # tests' ad-hoc studies
-CONDITIONS = {c.name: c for c in _conditions(STUDY, SCALE)}
+# a config error ends the run in one line `error: ...` (exit 2), as on the command line
+CONDITIONS = {c.name: c for c in _checked(_conditions, STUDY, SCALE)}
 CHUNKS = [f"{RESULTS}/{c.name}/chunk_{k}.json" for c in CONDITIONS.values() for k in range(len(c.chunks))]
 EXTRA_INPUTS = [f"{RESULTS}/{name}" for name in SPEC.analysis_inputs]
 if SPEC.has("settings"):
@@ -27,6 +32,16 @@ if SPEC.has("settings"):
 # claim, the figure list): an edit to one reruns the analysis, never a stale report
 # (rates.csv only feeds the cost table, not the report)
 STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv") if p.name != "rates.csv")
+# every file the settings, analysis and test-score rules may read (the study schema, the study
+# folder's data files, its tasks' data files): each such rule lists them all as inputs, so an
+# edited task set or INI reruns the tables computed from it (tests/test_rule_inputs.py traces it)
+STUDY_READS = _study_reads(_EXPERIMENTS / STUDY,
+                           sorted({str(f) for c in CONDITIONS.values() for f in c.task_spec.data_files}))
+if STUDY in _REGISTERED:  # the data tables' values mean what they must (datafiles.py)
+    _checked(_check_study_data, _EXPERIMENTS / STUDY)
+# damage is found by content on every run, not by mtime: a damaged chunk is touched, so the
+# analysis reruns and names it (replication.snakecheck)
+_mark_damaged_chunks(CONDITIONS.values(), RESULTS)
 
 
 def _fingerprint(conds):
@@ -98,6 +113,8 @@ if SPEC.has("settings"):
         name:
             f"{STUDY}_settings"
         localrule: True
+        input:
+            STUDY_READS,
         output:
             directory(f"{RESULTS}/settings"),
         log:
@@ -124,6 +141,7 @@ rule:
         CHUNKS,
         EXTRA_INPUTS,
         STUDY_DATA,
+        STUDY_READS,
     # report(): the items of `snakemake --report report.html`, a section (category) per study;
     # a figure's labels (source figure, claim, verdict) are read when the report is built
     output:
@@ -132,7 +150,7 @@ rule:
         notes=update(f"{PAPER}/{STUDY}/notes.md"),
         figures=update(report(directory(f"{PAPER}/{STUDY}/figures"), patterns=["{name}.png"],
                               caption="report/figure.rst", category=STUDY, subcategory="figures",
-                              labels=_figure_labels(STUDY))),
+                              labels=_checked(_figure_labels, STUDY))),
         tables=update(report(directory(f"{PAPER}/{STUDY}/tables"), patterns=["{name}.csv"],
                              caption="report/table.rst", category=STUDY, subcategory="tables",
                              labels={"table": "{name}"})),

@@ -110,8 +110,13 @@ def write_settings(name: str, out: Path) -> list[Path]:
     """Write the study's settings tables as CSV files into ``out``."""
     from replication.atomic import atomic_write
 
+    spec = get_study(name)
+    if not spec.has("settings"):
+        having = [s for s in STUDIES if get_study(s).has("settings")]
+        raise ValueError(f"study {name!r} has no settings tables "
+                         f"(replication/studies/{name}/settings.py); studies with: {', '.join(having)}")
     paths = []
-    for stem, df in get_study(name).part("settings").tables().items():
+    for stem, df in spec.part("settings").tables().items():
         path = Path(out) / f"{stem}.csv"
         atomic_write(path, df.to_csv(index=False, lineterminator="\n"))
         paths.append(path)

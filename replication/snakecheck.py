@@ -1,0 +1,103 @@
+"""Checks the workflow runs when it is parsed: one line ``error: ...`` and exit status 2, as the
+command line does, before any job starts.
+
+- :func:`checked` turns a config error (a bad study config, INI or data table) into that line
+  instead of Snakemake's report with stack frames;
+- :func:`check_configfiles`: a ``--configfile`` with a repeated key (YAML keeps the last value
+  silently) is refused;
+- :func:`check_paper_dir`: the workflow never writes into the committed ``paper/`` or the source
+  tree (``replication.guard``);
+- :func:`publish_guard`: ``snakemake publish`` of a scale the committed ``paper/`` is not kept at
+  is refused before its jobs are built, not after they have run;
+- :func:`mark_damaged_chunks`: every existing chunk file is checked by content on every run; a
+  damaged one (edited, copied from another condition, its trials' files changed) is touched,
+  so the analysis that reads it reruns and fails naming it, however old Snakemake thinks it is.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any, NoReturn
+
+import yaml
+
+from replication.config import Condition, StudyConfigError, _UniqueKeyLoader, _yaml_error
+from replication.guard import check_output
+from replication.integrity import chunk_problem
+
+ERRORS = (StudyConfigError, ValueError, OSError, KeyError)
+
+
+def one_line(exc: BaseException) -> str:
+    """The message of ``exc`` as the command line prints it (``error: ...``, one line)."""
+    msg: object = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+    if isinstance(exc, OSError) and exc.strerror:
+        msg = f"{exc.filename}: {exc.strerror}" if exc.filename else exc.strerror
+    return f"error: {msg}".replace("\n", " ")
+
+
+def fail(message: str) -> NoReturn:
+    """Print ``message`` (one line, ``error: `` prefixed) and exit with status 2."""
+    text = message if message.startswith("error: ") else f"error: {message}"
+    print(text.replace("\n", " "), file=sys.stderr, flush=True)
+    sys.exit(2)
+
+
+def checked(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """``fn(*args, **kwargs)``; a user error (:data:`ERRORS`) ends the workflow in one line."""
+    try:
+        return fn(*args, **kwargs)
+    except ERRORS as exc:
+        fail(one_line(exc))
+
+
+def check_configfiles(paths: Iterable[str | Path]) -> None:
+    """Each ``--configfile`` read again with repeated keys refused (Snakemake keeps the last)."""
+    for path in paths:
+        path = Path(path)
+        try:
+            yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader)
+        except yaml.YAMLError as exc:
+            fail(str(_yaml_error(path, exc)))
+        except (OSError, UnicodeDecodeError) as exc:
+            fail(f"{path}: {exc}")
+
+
+def check_paper_dir(paper: str) -> None:
+    """The report folder (``paper_dir``) is no place of the repository (``replication.guard``)."""
+    checked(check_output, paper, "paper_dir")
+
+
+def publish_guard(scale: str, default: str) -> Callable[[object], list[str]]:
+    """An input function of the publish rule: ``[]``, or the refusal (one line) when ``scale``
+    is not the committed ``paper/``'s scale ``default``, before any job of the run is built."""
+    def guard(wildcards: object) -> list[str]:
+        if scale != default:
+            fail(f"publish: scale = {scale!r}, but the committed paper/ holds the default scale "
+                 f"{default!r} (not published; `snakemake publish` at the default scale, or "
+                 "`python -m replication publish --force`)")
+        return []
+    return guard
+
+
+def mark_damaged_chunks(conditions: Iterable[Condition], results: str | Path) -> list[str]:
+    """Check every existing chunk file of ``conditions`` under ``results`` by its content; touch
+    each damaged one (its analysis reruns and names it) and warn in one line; the problems."""
+    from replication.workflow import chunk_identity, rerun_hint
+
+    problems = []
+    for cond in conditions:
+        for k, seeds in enumerate(cond.chunks):
+            path = Path(results) / cond.name / f"chunk_{k}.json"
+            if not path.is_file():
+                continue
+            problem = chunk_problem(path, chunk_identity(cond), seeds)
+            if problem is not None:
+                os.utime(path)
+                print(f"warning: {problem} (found by content; to rerun its job: "
+                      f"{rerun_hint(cond.study, cond.scale, path)})", file=sys.stderr, flush=True)
+                problems.append(problem)
+    return problems
