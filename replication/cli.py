@@ -58,12 +58,18 @@ def existing_dir(folder: str | Path, what: str) -> Path:
     return path
 
 
-def _registered(study: str) -> str:
-    """``study`` if it is a registered study (``replication.studies.STUDIES``)."""
+def _registered(study: str, data: bool = False) -> str:
+    """``study`` if it is a registered study (``replication.studies.STUDIES``); with ``data``,
+    its data tables' values are checked too (``replication.datafiles``)."""
+    from replication.config import _experiments
+    from replication.datafiles import check_study_data
     from replication.guard import check_name
     from replication.studies import STUDIES
 
-    return check_name("study", study, STUDIES)
+    check_name("study", study, STUDIES)
+    if data:
+        check_study_data(_experiments(None) / study)
+    return study
 
 
 def _trial(args: argparse.Namespace) -> None:
@@ -92,7 +98,7 @@ def _chunk(args: argparse.Namespace) -> None:
 def _analyse(args: argparse.Namespace) -> None:
     from replication.workflow import analyse
 
-    _registered(args.study)
+    _registered(args.study, data=True)
     existing_dir(args.results, "--results")
     check_writable(Path(args.paper), "--paper")
     analyse(args.study, args.scale, Path(args.results), Path(args.paper))
@@ -102,7 +108,7 @@ def _report(args: argparse.Namespace) -> None:
     from replication.analysis.report import write_report
 
     for study in args.studies:
-        _registered(study)
+        _registered(study, data=True)
     existing_dir(args.results, "--results")
     check_writable(Path(args.paper), "--paper")
     write_report(args.studies, args.scale, Path(args.paper), Path(args.results))
@@ -174,7 +180,11 @@ def _costs(args: argparse.Namespace) -> None:
         write_scales,
     )
 
-    rows = cost_rows([_registered(args.study)] if args.study else None)
+    from replication.studies import STUDIES
+
+    for study in [args.study] if args.study else STUDIES:
+        _registered(study, data=True)
+    rows = cost_rows([args.study] if args.study else None)
     if not args.write:
         print(cost_table(rows))
         return

@@ -265,6 +265,10 @@ class Trial:
         try:
             algo = self.method.from_state(make_setup(self.cond), ck["algo"])
             problem = checkpoint_problem(ck, algo.generation)
+            if problem is None and isinstance(ck["algo"], dict):
+                # a method that defaults a missing field would resume another run
+                missing = sorted(set(algo.state_dict()) - set(ck["algo"]))
+                problem = f"its method state lacks {missing}" if missing else None
         except Exception as exc:  # noqa: BLE001 - a field missing or of another type: any error
             problem = f"its method state does not load ({type(exc).__name__}: {exc})"
         if problem is not None:
@@ -291,7 +295,8 @@ class Trial:
                      "of this runner: starting afresh")
             return None
         if ck["version"] != CHECKPOINT_VERSION or ck["trial"] != self._key:
-            self.log(f"{self.tag} checkpoint of another config or code: starting afresh")
+            self.log(f"{self.tag} warning: {path} is a checkpoint of another config or code: "
+                     "starting afresh")
             return None
         return ck
 

@@ -48,9 +48,9 @@ class CmaEs(Algorithm):
     params_schema = {
         "type": "object", "additionalProperties": False,
         "properties": {
-            "hidden": {"type": "integer", "minimum": 0},
+            "hidden": {"type": "integer", "minimum": 0, "maximum": 10000},
             "sigma0": {"type": "number", "exclusiveMinimum": 0},
-            "popsize": {"type": ["integer", "null"], "minimum": 2},
+            "popsize": {"type": ["integer", "null"], "minimum": 2, "maximum": 100000},
             "init": {"enum": ["zeros", "normal"]},
             "output_activation": {"enum": list(OUTPUT_ACTIVATIONS)},
             "fitness_threshold": {"type": ["number", "null"]},

@@ -55,10 +55,10 @@ class Sane(Algorithm):
     params_schema = {
         "type": "object", "additionalProperties": False,
         "properties": {
-            "n_neurons": {"type": "integer", "minimum": 2},
-            "n_blueprints": {"type": "integer", "minimum": 2},
-            "hidden": {"type": "integer", "minimum": 1},
-            "genes": {"type": "integer", "minimum": 1},
+            "n_neurons": {"type": "integer", "minimum": 2, "maximum": 100000},
+            "n_blueprints": {"type": "integer", "minimum": 2, "maximum": 100000},
+            "hidden": {"type": "integer", "minimum": 1, "maximum": 10000},
+            "genes": {"type": "integer", "minimum": 1, "maximum": 10000},
             "breed": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
             "elite": {"type": "number", "minimum": 0, "exclusiveMaximum": 1},
             "neuron_mutation": {"type": "number", "minimum": 0, "maximum": 1},

@@ -234,7 +234,7 @@ def controller(genomes: np.ndarray, lay: Layout) -> CTRNN | Feedforward:
 NET_PARAMS_SCHEMA = {
     "network": {"enum": list(NETWORKS)},
     "hidden": {"type": "integer", "minimum": 1, "maximum": 200},
-    "pop_size": {"type": "integer", "minimum": 2},
+    "pop_size": {"type": "integer", "minimum": 2, "maximum": 100000},
     "target_fitness": {"type": "number"},  # stop (solved) once the best fitness reaches it
 }
 

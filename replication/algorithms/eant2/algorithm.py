@@ -72,13 +72,13 @@ class Eant2(Algorithm):
     params_schema: ClassVar[dict] = {
         "type": "object", "additionalProperties": False,
         "properties": {
-            "population": {"type": "integer", "minimum": 1},
-            "children": {"type": "integer", "minimum": 1},
+            "population": {"type": "integer", "minimum": 1, "maximum": 100000},
+            "children": {"type": "integer", "minimum": 1, "maximum": 100000},
             "cma_runs": {"type": "integer", "minimum": 1},
             "sigma0": {"type": "number", "exclusiveMinimum": 0},
             "cma_max_iterations": {"type": "integer", "minimum": 1},
             "cma_min_std": {"type": "number", "exclusiveMinimum": 0},
-            "popsize": {"type": ["integer", "null"], "minimum": 2},
+            "popsize": {"type": ["integer", "null"], "minimum": 2, "maximum": 100000},
             "fitness_tolerance": {"type": "number", "minimum": 0},
             "max_eant_generations": {"type": ["integer", "null"], "minimum": 0},
             "cma_engine": {"enum": list(CMA_ENGINES)},

@@ -45,6 +45,11 @@ _TYPES: dict[str, dict[str, type]] = {
 #: integer keys and their least value (sizes and counts >= 1, the rest >= 0)
 _INT_MINIMUM = {"pop_size": 1, "num_inputs": 1, "num_outputs": 1, "num_hidden": 0,
                 "max_stagnation": 1, "species_elitism": 0, "elitism": 0, "min_species_size": 1}
+#: integer keys and their greatest value: a population or network beyond these would exhaust
+#: memory (a MemoryError mid-run) long before it evolved anything
+_INT_MAXIMUM = {"pop_size": 100_000, "num_inputs": 10_000, "num_outputs": 1_000,
+                "num_hidden": 10_000, "max_stagnation": 1_000_000, "species_elitism": 100_000,
+                "elitism": 100_000, "min_species_size": 100_000}
 #: float keys that are probabilities (besides ``*_prob`` and ``*_rate``): in [0, 1]
 _PROBABILITIES = ("enabled_rate_to_true_add", "enabled_rate_to_false_add", "survival_threshold")
 #: float keys (by ending) that are spreads, powers or distances: >= 0
@@ -169,8 +174,10 @@ def _value_problem(key: str, kind: type, value: str) -> str | None:
             number = int(value)
         except ValueError:
             return "not an int"
-        low = _INT_MINIMUM.get(key, 0)
-        return None if number >= low else f"must be an integer >= {low}"
+        low, high = _INT_MINIMUM.get(key, 0), _INT_MAXIMUM.get(key)
+        if number < low:
+            return f"must be an integer >= {low}"
+        return None if high is None or number <= high else f"must be an integer <= {high}"
     if kind is str:
         ending = next((k for k in _CHOICES if key.endswith(k)), None)
         if ending is None:
