@@ -179,7 +179,6 @@ def _costs(args: argparse.Namespace) -> None:
         readme_cost_block,
         write_scales,
     )
-
     from replication.studies import STUDIES
 
     for study in [args.study] if args.study else STUDIES:
