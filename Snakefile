@@ -20,6 +20,8 @@ SCALE = config["scale"]
 PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 # parse-time checks, each one line `error: ...` and exit 2 (replication.snakecheck): a repeated
 # key in a --configfile, a report folder in the committed paper/ or the source tree
+from pathlib import Path  # noqa: E402
+
 from replication.analysis.compare import default_scale  # noqa: E402
 from replication.snakecheck import check_configfiles, check_paper_dir, publish_guard  # noqa: E402
 
@@ -83,6 +85,8 @@ rule compare:
     input:
         f"{PAPER}/replication.md",
         f"{PAPER}/PROVENANCE.json",
+        # it reads every file of the committed paper/: a publish reruns the comparison
+        sorted(str(p) for p in Path(COMMITTED).rglob("*") if p.is_file() and not p.name.startswith(".")),
     output:
         f"{PAPER}/COMPARISON.md",
     log:

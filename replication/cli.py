@@ -61,14 +61,14 @@ def existing_dir(folder: str | Path, what: str) -> Path:
 def _registered(study: str, data: bool = False) -> str:
     """``study`` if it is a registered study (``replication.studies.STUDIES``); with ``data``,
     its data tables' values are checked too (``replication.datafiles``)."""
-    from replication.config import _experiments
+    from replication.config import experiments_folder
     from replication.datafiles import check_study_data
     from replication.guard import check_name
     from replication.studies import STUDIES
 
     check_name("study", study, STUDIES)
     if data:
-        check_study_data(_experiments(None) / study)
+        check_study_data(experiments_folder() / study)
     return study
 
 
@@ -99,8 +99,8 @@ def _analyse(args: argparse.Namespace) -> None:
     from replication.workflow import analyse
 
     _registered(args.study, data=True)
-    existing_dir(args.results, "--results")
     check_writable(Path(args.paper), "--paper")
+    existing_dir(args.results, "--results")
     analyse(args.study, args.scale, Path(args.results), Path(args.paper))
 
 

@@ -252,6 +252,20 @@ def _checked_data_file(path: str, mtime_ns: int, size: int,
         check(Path(path))
 
 
+def experiments_folder() -> Path:
+    """The study folders now (:data:`EXPERIMENTS`, read at call time: the tests point it elsewhere)."""
+    return EXPERIMENTS
+
+
+def read_yaml_unique(path: Path) -> Any:
+    """A YAML file's value, a repeated key refused; ``StudyConfigError`` naming the file, the
+    line and the key (PyYAML, and Snakemake's ``--configfile``, keep the last value silently)."""
+    try:
+        return yaml.load(_read_text(Path(path)), Loader=_UniqueKeyLoader)
+    except yaml.YAMLError as exc:
+        raise _yaml_error(Path(path), exc) from None
+
+
 def _experiments(experiments: Path | None) -> Path:
     """The study folders: ``experiments``, else :data:`EXPERIMENTS` (read at call time)."""
     return EXPERIMENTS if experiments is None else Path(experiments)

@@ -22,9 +22,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any, NoReturn
 
-import yaml
-
-from replication.config import Condition, StudyConfigError, _UniqueKeyLoader, _yaml_error
+from replication.config import Condition, StudyConfigError, read_yaml_unique
 from replication.guard import check_output
 from replication.integrity import chunk_problem
 
@@ -57,13 +55,7 @@ def checked(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
 def check_configfiles(paths: Iterable[str | Path]) -> None:
     """Each ``--configfile`` read again with repeated keys refused (Snakemake keeps the last)."""
     for path in paths:
-        path = Path(path)
-        try:
-            yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader)
-        except yaml.YAMLError as exc:
-            fail(str(_yaml_error(path, exc)))
-        except (OSError, UnicodeDecodeError) as exc:
-            fail(f"{path}: {exc}")
+        checked(read_yaml_unique, Path(path))
 
 
 def check_paper_dir(paper: str) -> None:

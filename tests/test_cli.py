@@ -71,6 +71,11 @@ def test_missing_results_file_names_it_and_writes_no_report(tmp_path, capsys):
     assert main(["analyse", "neat_a1", "--scale", "smoke", "--results", str(tmp_path / "nothing"),
                  "--paper", str(paper)]) == 2
     err = capsys.readouterr().err
+    assert f"--results = '{tmp_path / 'nothing'}': no such folder" in err  # not taken as empty
+    (tmp_path / "nothing").mkdir()
+    assert main(["analyse", "neat_a1", "--scale", "smoke", "--results", str(tmp_path / "nothing"),
+                 "--paper", str(paper)]) == 2
+    err = capsys.readouterr().err
     assert "missing results file" in err and "chunk_0.json" in err
     assert not paper.exists()
 

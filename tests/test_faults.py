@@ -320,6 +320,13 @@ def _ini_set(path: Path, key: str, value: str) -> None:
     path.write_text(text)
 
 
+for _ini in ["../neat_a1/neat-cartpole.ini", "/etc/neat-cartpole.ini", "sub/neat-cartpole.ini",
+             "./neat-cartpole.ini"]:
+    NAME_CASES.append(Case(f"INI path {_ini!r}", _trial("neat_a1", "cartpole_plain"),
+                           ("config.yaml", "conditions/cartpole_plain/method_params/ini", repr(_ini)),
+                           _text_edit("neat_a1/config.yaml", "method_params: {ini: neat-cartpole.ini}",
+                                      f"method_params: {{ini: '{_ini}'}}")))
+
 CASES = NAME_CASES + WRITE_CASES + MISSING_CASES + DATA_CASES + SIZE_CASES
 
 

@@ -239,7 +239,8 @@ class Neat(Algorithm):
     params_schema = {
         "type": "object", "additionalProperties": False, "required": ["ini"],
         "properties": {
-            "ini": {"type": "string", "pattern": r"\.ini$"},
+            # a file of the study folder, never a path out of it
+            "ini": {"type": "string", "pattern": r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.ini$"},
             "overrides": {"type": "object", "additionalProperties": False,
                           "properties": {s: {"type": "object", "additionalProperties": _SCALAR}
                                          for s in _SECTIONS}},
