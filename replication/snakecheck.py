@@ -10,14 +10,17 @@ command line does, before any job starts.
 - :func:`publish_guard`: ``snakemake publish`` of a scale the committed ``paper/`` is not kept at
   is refused before its jobs are built, not after they have run;
 - :func:`mark_damaged_chunks`: every existing chunk file is checked by content on every run; a
-  damaged one (edited, copied from another condition, its trials' files changed) is touched,
-  so the analysis that reads it reruns and fails naming it, however old Snakemake thinks it is.
+  damaged one (edited, copied from another condition, its trials' files changed) is named in a
+  warning, and :func:`damage_param` gives the analysis rule a parameter that differs from any
+  recorded one, so the analysis reruns and fails naming it on every run. (Neither mtime nor
+  Snakemake's input checksums can: a failed ``update()`` job records the damaged input's
+  checksum, and the next run says "Nothing to be done".)
 """
 
 from __future__ import annotations
 
-import os
 import sys
+import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any, NoReturn
@@ -76,8 +79,8 @@ def publish_guard(scale: str, default: str) -> Callable[[object], list[str]]:
 
 
 def mark_damaged_chunks(conditions: Iterable[Condition], results: str | Path) -> list[str]:
-    """Check every existing chunk file of ``conditions`` under ``results`` by its content; touch
-    each damaged one (its analysis reruns and names it) and warn in one line; the problems."""
+    """Check every existing chunk file of ``conditions`` under ``results`` by its content; warn
+    in one line about each damaged one; the problems (for :func:`damage_param`)."""
     from replication.workflow import chunk_identity, rerun_hint
 
     problems = []
@@ -88,8 +91,15 @@ def mark_damaged_chunks(conditions: Iterable[Condition], results: str | Path) ->
                 continue
             problem = chunk_problem(path, chunk_identity(cond), seeds)
             if problem is not None:
-                os.utime(path)
                 print(f"warning: {problem} (found by content; to rerun its job: "
                       f"{rerun_hint(cond.study, cond.scale, path)})", file=sys.stderr, flush=True)
                 problems.append(problem)
     return problems
+
+
+def damage_param(problems: list[str]) -> str:
+    """A parameter of the analysis rule: empty while every chunk is intact, else the problems
+    and this run's time, so that it never equals the value a failed run recorded (Snakemake's
+    ``params`` trigger reruns the analysis, which fails naming the file, on every run). After
+    the damaged job is rerun, the analysis runs once more (its recorded value was not empty)."""
+    return "; ".join(problems) + f" (seen at {time.time_ns()})" if problems else ""

@@ -389,10 +389,11 @@ CHUNK_FAULTS = ["copied from another condition", "a seed dropped", "seeds reorde
 
 @pytest.mark.parametrize("kind", CHUNK_FAULTS)
 def test_a_damaged_chunk_is_found_by_content_on_every_run(finished, tmp_path, capsys, kind):
-    """The parse-time check names it and touches it (so the analysis reruns and fails naming
-    it, whatever the mtimes), every time; the analysis refuses it; nothing else changes."""
+    """The parse-time check names it every time, and the analysis's parameter differs from any
+    value a run recorded (so it reruns and fails naming it); the analysis refuses it; nothing is
+    written."""
     from replication.config import condition
-    from replication.snakecheck import mark_damaged_chunks
+    from replication.snakecheck import damage_param, mark_damaged_chunks
     from replication.workflow import load_condition
 
     results = tmp_path / "results"
@@ -401,13 +402,14 @@ def test_a_damaged_chunk_is_found_by_content_on_every_run(finished, tmp_path, ca
     path = results / "cartpole_plain" / "chunk_0.json"
     cond = condition(*CHUNK_COND)
     before = tree_digest(results)
+    params = set()
     for _ in range(2):  # every run, not once
-        os.utime(path, (1, 1))
         problems = mark_damaged_chunks([cond, condition("neat_a1", "cartpole_discount", "smoke")], results)
         err = capsys.readouterr().err.strip().splitlines()
         assert len(problems) == 1 and len(err) == 1 and str(path) in err[0], err
         assert err[0].startswith("warning: ") and "snakemake neat_a1 --forcerun" in err[0]
-        assert path.stat().st_mtime > 1
+        params.add(damage_param(problems))
+    assert len(params) == 2 and "" not in params
     with pytest.raises(IntegrityError, match=str(path)):
         load_condition(results, cond)
     assert tree_digest(results) == before
@@ -415,7 +417,7 @@ def test_a_damaged_chunk_is_found_by_content_on_every_run(finished, tmp_path, ca
 
 def test_intact_chunks_are_not_touched(finished, tmp_path, capsys):
     from replication.config import condition
-    from replication.snakecheck import mark_damaged_chunks
+    from replication.snakecheck import damage_param, mark_damaged_chunks
 
     results = tmp_path / "results"
     shutil.copytree(finished, results)
@@ -423,6 +425,7 @@ def test_intact_chunks_are_not_touched(finished, tmp_path, capsys):
     os.utime(path, (1, 1))
     assert mark_damaged_chunks([condition(*CHUNK_COND)], results) == []
     assert path.stat().st_mtime == 1 and capsys.readouterr().err == ""
+    assert damage_param([]) == ""
 
 
 # -- 7. checkpoints: verified as trial outputs are -------------------------------------------

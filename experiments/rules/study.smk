@@ -13,7 +13,7 @@ from replication.costs import job_seconds as _job_seconds
 from replication.datafiles import check_study_data as _check_study_data, study_reads as _study_reads
 from replication.paths import EXPERIMENTS as _EXPERIMENTS
 from replication.snakecheck import check_paper_dir as _check_paper_dir, checked as _checked
-from replication.snakecheck import mark_damaged_chunks as _mark_damaged_chunks
+from replication.snakecheck import damage_param as _damage_param, mark_damaged_chunks as _mark_damaged_chunks
 from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
 
 SCALE = config.get("scale", "quick")
@@ -39,9 +39,10 @@ STUDY_READS = _study_reads(_EXPERIMENTS / STUDY,
                            sorted({str(f) for c in CONDITIONS.values() for f in c.task_spec.data_files}))
 if STUDY in _REGISTERED:  # the data tables' values mean what they must (datafiles.py)
     _checked(_check_study_data, _EXPERIMENTS / STUDY)
-# damage is found by content on every run, not by mtime: a damaged chunk is touched, so the
-# analysis reruns and names it (replication.snakecheck)
-_mark_damaged_chunks(CONDITIONS.values(), RESULTS)
+# damage is found by content on every run, not by mtime or Snakemake's checksums: a damaged
+# chunk is named, and the analysis's `params.damaged` reruns it to fail naming the file
+# (replication.snakecheck)
+DAMAGED = _mark_damaged_chunks(CONDITIONS.values(), RESULTS)
 
 
 def _fingerprint(conds):
@@ -164,6 +165,8 @@ rule:
         paper=lambda w, output: os.path.dirname(os.path.dirname(output.claims)),
         # reruns the analysis (never a trial) when the study's analysis code changes
         code=code_digest([SPEC.module_name("analysis")]) if SPEC.has("analysis") else "",
+        # a damaged chunk found by content: a value no run recorded, so the analysis reruns
+        damaged=_damage_param(DAMAGED),
     conda:
         "../environment.yaml"
     shell:
