@@ -42,7 +42,8 @@ if STUDY in _REGISTERED:  # the data tables' values mean what they must (datafil
 # damage is found by content on every run, not by mtime or Snakemake's checksums: a damaged
 # chunk is named, and the analysis's `params.damaged` reruns it to fail naming the file
 # (replication.snakecheck)
-DAMAGED = _mark_damaged_chunks(CONDITIONS.values(), RESULTS)
+# (in the main process only: a cluster job parses the workflow again and needs no check)
+DAMAGED = _mark_damaged_chunks(CONDITIONS.values(), RESULTS) if workflow.is_main_process else []
 
 
 def _fingerprint(conds):
