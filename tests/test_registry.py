@@ -239,7 +239,12 @@ def test_fresh_clone_snakemake_plans_the_trials(tmp_path):
     for job in ("neat_a1_trials", "neat_esn_scaling_trials", "report", "compare"):
         assert job in out
     assert "results/quick/paper/replication.md" in out
-    assert " paper/replication.md" not in out and "output: paper/" not in out  # never over paper/
+    # never over paper/ (the comparison reads the committed paper/: its files are inputs)
+    outputs = [line.strip().removeprefix("output:").strip() for line in out.splitlines()
+               if line.strip().startswith("output:")]
+    assert outputs and not [o for o in outputs if o.startswith("paper/") or ", paper/" in o]
+    assert "paper/replication.md" in next(line for line in out.splitlines() if "input:" in line
+                                          and "paper/replication.md" in line)
 
 
 # -- documentation kept with the configs ----------------------------------------------------
