@@ -28,6 +28,7 @@ import yaml
 
 from replication.algorithms import METHODS, get_method, method_module
 from replication.codehash import code_digest, files_digest
+from replication.guard import check_name_form
 from replication.paths import EXPERIMENTS, ROOT  # noqa: F401  (ROOT: re-exported)
 from replication.tasks import TASKS, get_task, task_module
 
@@ -251,15 +252,35 @@ def _checked_data_file(path: str, mtime_ns: int, size: int,
         check(Path(path))
 
 
+def experiments_folder() -> Path:
+    """The study folders now (:data:`EXPERIMENTS`, read at call time: the tests point it elsewhere)."""
+    return EXPERIMENTS
+
+
+def read_yaml_unique(path: Path) -> Any:
+    """A YAML file's value, a repeated key refused; ``StudyConfigError`` naming the file, the
+    line and the key (PyYAML, and Snakemake's ``--configfile``, keep the last value silently)."""
+    try:
+        return yaml.load(_read_text(Path(path)), Loader=_UniqueKeyLoader)
+    except yaml.YAMLError as exc:
+        raise _yaml_error(Path(path), exc) from None
+
+
 def _experiments(experiments: Path | None) -> Path:
     """The study folders: ``experiments``, else :data:`EXPERIMENTS` (read at call time)."""
     return EXPERIMENTS if experiments is None else Path(experiments)
 
 
 def _path(study: str, experiments: Path) -> Path:
+    """The config of ``study``: a name of a study folder (never a path: ``./neat_a1`` would
+    seed another stream, ``../x/neat_a1`` read and write elsewhere)."""
+    known = sorted(p.parent.name for p in experiments.glob("*/config.yaml"))
+    try:
+        check_name_form("study", study, known)
+    except ValueError as exc:
+        raise StudyConfigError(str(exc)) from None
     path = experiments / study / "config.yaml"
     if not path.is_file():
-        known = sorted(p.parent.name for p in experiments.glob("*/config.yaml"))
         raise StudyConfigError(f"unknown study {study!r} (no {path}); known: {', '.join(known)}")
     return path
 

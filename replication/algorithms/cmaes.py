@@ -37,9 +37,9 @@ QUIET = {"verbose": -9, "verb_log": 0, "verb_disp": 0}
 class CmaEsParams:
     """CMA-ES's parameters: type, default and bounds, declared once."""
 
-    hidden: int = param(0, 0)
+    hidden: int = param(0, 0, 10000)
     sigma0: float = param(0.5, 0.0, open_lo=True)
-    popsize: int | None = param(None, 2)  # None: pycma's 4 + int(3 ln N)
+    popsize: int | None = param(None, 2, 100000)  # None: pycma's 4 + int(3 ln N)
     init: str = param("zeros", choices=("zeros", "normal"))
     output_activation: str = param("identity", choices=tuple(OUTPUT_ACTIVATIONS))
     fitness_threshold: float | None = param(None)  # solved once the best reaches it

@@ -40,10 +40,10 @@ from replication.nets.layered import LayeredPopulation, decode
 class SaneParams:
     """SANE's parameters (Jang 2015, Table 4): type, default and bounds, declared once."""
 
-    n_neurons: int = param(800, 2)
-    n_blueprints: int = param(100, 2)
-    hidden: int = param(8, 1)
-    genes: int = param(9, 1)
+    n_neurons: int = param(800, 2, 100000)
+    n_blueprints: int = param(100, 2, 100000)
+    hidden: int = param(8, 1, 10000)
+    genes: int = param(9, 1, 10000)
     breed: float = param(0.25, 0.0, 1.0, open_lo=True)
     elite: float = param(0.5, 0.0, 1.0, open_hi=True)
     neuron_mutation: float = param(0.1, 0.0, 1.0)

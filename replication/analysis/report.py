@@ -34,6 +34,7 @@ from replication.analysis import stats as st
 from replication.analysis.files import read_csv
 from replication.atomic import atomic_write
 from replication.config import SCALES
+from replication.datafiles import check_scales
 from replication.paths import EXPERIMENTS, ROOT
 from replication.versions import installed
 
@@ -239,6 +240,7 @@ def _study_csv(study: str, name: str, columns: list[str]) -> pd.DataFrame:
 def scale_needs(study: str) -> dict[str, dict]:
     """Per claim (``*``: every other), the smallest scale that tests it and its cost in core-hours."""
     path = EXPERIMENTS / study / "scales.csv"
+    check_scales(path)
     needs = {}
     for row in _study_csv(study, "scales.csv", SCALES_COLUMNS).to_dict("records"):
         if row["scale"] not in (*SCALES, "none"):
