@@ -9,6 +9,10 @@ import sys
 
 from snakemake.utils import validate
 
+# first: the numeric pin in os.environ, before anything loads numpy; every job inherits it
+from replication import numeric
+
+numeric.apply()
 from replication.codehash import code_digest
 from replication.paths import EXPERIMENTS
 from replication.studies import STUDIES
@@ -23,6 +27,8 @@ _prov = os.path.join(COMMITTED, "PROVENANCE.json")
 COMMITTED_SCALE = json.load(open(_prov))["scale"] if os.path.isfile(_prov) else None
 if (_versions := startup_line(_prov)) is not None:
     print(f"Note: {_versions}", file=sys.stderr)
+if (_numeric := numeric.startup_line()) is not None:
+    print(_numeric, file=sys.stderr)
 PY = sys.executable
 
 

@@ -3,6 +3,11 @@
 import os
 from pathlib import Path
 
+# first, before numpy loads: the numeric pin (replication.numeric) in this process and, through
+# os.environ, in the xdist workers and every subprocess a test starts
+import replication  # noqa: F401
+
+# isort: split
 import numpy as np
 import pytest
 

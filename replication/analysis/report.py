@@ -156,7 +156,10 @@ def _git(*args: str) -> str:
 
 
 def _cpu() -> str:
-    """CPU model and numpy's SIMD level: last bits of floating point can differ between CPUs."""
+    """CPU model and numpy's SIMD dispatch in this process: last bits of floating point can
+    differ between CPUs (``replication.numeric`` fixes the dispatch at its pin)."""
+    from replication import numeric
+
     model = platform.processor() or platform.machine()
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -165,15 +168,14 @@ def _cpu() -> str:
                 break
     except OSError:
         pass
-    try:
-        simd = np.show_config(mode="dicts")["SIMD Extensions"]["found"]
-    except Exception:  # noqa: BLE001 - provenance is best effort; older numpy has no dicts mode
-        simd = []
-    return f"{model}; numpy SIMD {' '.join(simd) or 'unknown'}"
+    return f"{model}; numpy SIMD {' '.join(numeric.numpy_dispatch()) or 'baseline'}"
 
 
 def provenance(scale: str, results: Path, studies: list[str]) -> dict:
-    """Commit, scale, versions and the summed wall time of the trials behind the report."""
+    """Commit, scale, versions, the numeric level (``replication.numeric``: every job inherits
+    the report process's) and the summed wall time of the trials behind the report."""
+    from replication import numeric
+
     wall = 0.0
     for study in studies:
         for f in (Path(results) / study / scale).glob("*/seed_*.timing.csv"):
@@ -186,6 +188,8 @@ def provenance(scale: str, results: Path, studies: list[str]) -> dict:
         "scale": scale, "studies": studies, "python": platform.python_version(),
         "machine": f"{platform.machine()}, {__import__('os').cpu_count()} cores",
         "cpu": _cpu(),
+        # the numeric level (pinned or native) and what numpy, OpenBLAS and numba chose
+        "numeric": numeric.state(),
         "versions": versions, "trial_wall_seconds": round(wall, 1),
     }
 
