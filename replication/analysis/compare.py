@@ -47,9 +47,16 @@ def is_wall_clock(rel: str) -> bool:
     return any(fnmatch.fnmatch(parts[1], g) for g in _study_attr(parts[0], "wall_clock"))
 
 
+#: a difference of at most this relative size is rounding (another CPU's or library's last bits)
+ROUNDING = 1e-12
+#: how a difference is told: the start of each entry of ``compare()``'s ``differ``
+ROUNDED, LARGER = "within rounding", "larger than rounding"
+
+
 def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...],
                     skip_columns: tuple[str, ...] = ()) -> str:
-    """How two tables differ: shape, differing cells, largest numeric difference."""
+    """How two tables differ: shape, differing cells, largest numeric difference, and whether
+    every difference is within rounding (``ROUNDING`` relative: another CPU's last bits) or larger."""
     x, y = read_csv(a, keep_default_na=False), read_csv(b, keep_default_na=False)
     skipped = bool(skip_columns and set(skip_columns) & set(x.columns))
     x, y = (d.drop(columns=[c for c in skip_columns if c in d.columns]) for d in (x, y))
@@ -57,14 +64,16 @@ def _csv_difference(a: Path, b: Path, skip_claims: tuple[str, ...],
         skipped = skipped or bool(x.claim_id.isin(skip_claims).any())
         x, y = (d[~d.claim_id.isin(skip_claims)].reset_index(drop=True) for d in (x, y))
     if list(x.columns) != list(y.columns) or x.shape != y.shape:
-        return f"shape or columns differ: {x.shape} vs {y.shape}"
+        return f"{LARGER}: shape or columns differ: {x.shape} vs {y.shape}"
     diff = x.astype(str).to_numpy() != y.astype(str).to_numpy()
     if not diff.any():
         return "same values apart from timings" if skipped else "same values (formatting differs)"
     xs = pd.DataFrame(x).apply(pd.to_numeric, errors="coerce").to_numpy(float)
     ys = pd.DataFrame(y).apply(pd.to_numeric, errors="coerce").to_numpy(float)
     num = diff & np.isfinite(xs) & np.isfinite(ys)
-    text = f"{int(diff.sum())} of {diff.size} cells differ"
+    close = num & (np.abs(xs - ys) <= ROUNDING * np.maximum(np.abs(xs), np.abs(ys)))
+    kind = ROUNDED if (close == diff).all() else LARGER
+    text = f"{kind}: {int(diff.sum())} of {diff.size} cells differ"
     if num.any():
         text += f"; largest numeric difference {np.max(np.abs(xs[num] - ys[num])):.4g}"
     cols = sorted({str(x.columns[j]) for j in np.nonzero(diff)[1]})
@@ -99,7 +108,7 @@ def compare(new: Path, committed: Path) -> dict:
     timing_claims = tuple(c for s in studies for c in _study_attr(s, "wall_clock_claims"))
     prefixes = tuple(f"| {c} |" for c in timing_claims) + tuple(f"{c}," for c in timing_claims)
     timing_columns = tuple(c for s in studies for c in _study_attr(s, "wall_clock_columns"))
-    out: dict = {"versions": {}, "identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
+    out: dict = {"versions": {}, "numeric": {}, "identical": [], "differ": {}, "wall_clock": [], "only_new": sorted(a - b),
                  "only_committed": sorted(b - a), "timing_claims": list(timing_claims)}
     for rel in sorted(a & b):
         x, y = new / rel, committed / rel
@@ -107,6 +116,8 @@ def compare(new: Path, committed: Path) -> dict:
             p, q = (read_json(f) for f in (x, y))
             out["versions"] = {k: list(v) for k, v in
                                changes(q.get("versions", {}), p.get("versions", {})).items()}
+            # the numeric level is said at the head (markdown), not a difference of its own
+            out["numeric"] = {"new": p.pop("numeric", None), "committed": q.pop("numeric", None)}
             for k in PROVENANCE_VOLATILE:
                 p.pop(k, None), q.pop(k, None)
             out["wall_clock"].append(rel)
@@ -136,8 +147,39 @@ def compare(new: Path, committed: Path) -> dict:
             out["wall_clock"].append(rel)
         else:
             out["differ"][rel] = how
+    _mark_rounded_figures(out["differ"])
     out["explained"] = _explained(out)
     return out
+
+
+def _mark_rounded_figures(differ: dict[str, str]) -> None:
+    """A differing figure of a study whose differing tables all differ by rounding only (and at
+    least one does) is said to differ by rounding: its pixels moved with last bits of its data."""
+    studies = {f.split("/", 1)[0] for f in differ if "/" in f}
+    for study in studies:
+        tables = [h for f, h in differ.items() if f.startswith(study + "/") and f.endswith(".csv")]
+        if not tables or not all(h.startswith(ROUNDED) for h in tables):
+            continue
+        for f, how in differ.items():
+            if f.startswith(study + "/") and f.endswith(".png") and not how.startswith(ROUNDED):
+                differ[f] = f"{ROUNDED}: {how}; every differing table of {study} is within rounding"
+
+
+def _numeric_lines(numeric: dict) -> list[str]:
+    """Head lines of COMPARISON.md on the numeric level of the two runs, where it matters."""
+    new, old = numeric.get("new"), numeric.get("committed")
+    if not new:
+        return []
+    level = lambda p: p.get("level") or f"none ({p.get('not_pinned')})"
+    lines = []
+    if new.get("mode") == "native" or new.get("level") is None:
+        lines.append(f"This run did not compute at the numeric pin: {level(new)}; numpy dispatch "
+                     f"{' '.join(new.get('numpy_dispatch') or []) or 'baseline'}, OpenBLAS "
+                     f"{new.get('openblas')}, numba {new.get('numba_cpu')}. Its bytes may differ "
+                     "from the committed run's in the last bits and, through evolution, beyond.")
+    if old and level(old) != level(new):
+        lines.append(f"Numeric level: this run {level(new)}, the committed run {level(old)}.")
+    return lines + [""] if lines else []
 
 
 def _explained(result: dict) -> dict[str, str]:
@@ -162,8 +204,12 @@ def markdown(result: dict, new: Path, committed: Path) -> str:
         lines += ["Library versions differ from the committed run's (PROVENANCE.json): "
                   + describe({p: tuple(v) for p, v in result["versions"].items()}) + ".", ""]
         lines += [f"- {line}" for line in result["explained"].values()] + [""]
+    lines += _numeric_lines(result.get("numeric", {}))
+    rounded = sum(1 for how in result["differ"].values() if how.startswith(ROUNDED))
     lines += [f"- byte-identical: {len(result['identical'])} files",
-              f"- differ: {len(result['differ'])} files",
+              f"- differ: {len(result['differ'])} files: {rounded} within rounding (relative "
+              f"{ROUNDING:g}; tables, and figures whose study's tables are), "
+              f"{len(result['differ']) - rounded} larger or not told",
               f"- wall-clock (shown beside, not compared): {len(result['wall_clock'])} files"
               + (f"; timing claims: {', '.join(result['timing_claims'])}" if result["timing_claims"] else ""),
               f"- only in the regenerated folder: {len(result['only_new'])}; only in the committed: "
