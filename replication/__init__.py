@@ -5,13 +5,12 @@ console script), first sets single-threaded numerics: BLAS thread pools can chan
 of floating-point sums, and so the bytes of a result, with the number of cores (parallelism
 comes from Snakemake running trials as separate jobs). A value the user set is kept. Then it
 fixes numpy's SIMD dispatch, OpenBLAS's kernel and numba's target CPU at one level
-(``replication.numeric``), before anything loads them, and says in one line if numpy was loaded
-first with another choice. Then it registers the tasks' gymnasium envs (``replication.tasks.ENVS``) by string entry point, which
-imports no task code.
+(``replication.numeric``), before anything loads them (the command line says in one line if
+numpy was loaded first with another choice: ``numeric.check``). Then it registers the tasks'
+gymnasium envs (``replication.tasks.ENVS``) by string entry point, which imports no task code.
 """
 
 import os
-import sys
 
 THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 for _var in THREAD_VARIABLES:
@@ -26,5 +25,3 @@ from replication.tasks import register_envs  # noqa: E402  (after the thread and
 __version__ = "0.1.0"
 
 register_envs()
-if (_line := numeric.check()) is not None:
-    print(_line, file=sys.stderr)

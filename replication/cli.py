@@ -281,7 +281,11 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     args = build_parser().parse_args(argv)
+    from replication import numeric
     from replication.config import StudyConfigError
+
+    if (line := numeric.check()) is not None:  # numpy loaded before the pin (replication.numeric)
+        print(line, file=sys.stderr)
 
     try:
         args.func(args)

@@ -17,11 +17,12 @@ needs_pin = pytest.mark.skipif(not PINNED, reason="the CPU cannot run the pin, o
 
 #: the machine's features taken away from outside, as another CPU or a user's setting would
 OUTSIDE = {
-    "older OpenBLAS kernel": {"OPENBLAS_CORETYPE": "Sandybridge"},
-    "OpenBLAS Nehalem, numpy at its baseline": {
-        "OPENBLAS_CORETYPE": "Nehalem", "NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR"},
-    "numpy enabled at its baseline, numba at nehalem": {
-        "NPY_ENABLE_CPU_FEATURES": "X86_V2", "NUMBA_CPU_NAME": "nehalem"},
+    "an older OpenBLAS kernel": {"OPENBLAS_CORETYPE": "Sandybridge"},
+    "this machine's own AVX2 kernels": {
+        "OPENBLAS_CORETYPE": "Haswell", "NPY_ENABLE_CPU_FEATURES": "X86_V3", "NUMBA_CPU_NAME": "haswell"},
+    "numpy without AVX-512, OpenBLAS and numba for Nehalem": {
+        "OPENBLAS_CORETYPE": "Nehalem", "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR",
+        "NUMBA_CPU_NAME": "nehalem"},
 }
 
 #: sha256 of results whose last bits depend on numpy's SIMD kernels and OpenBLAS's (FMA or not)
@@ -89,25 +90,28 @@ def test_a_bad_mode_is_one_error_line(monkeypatch: pytest.MonkeyPatch) -> None:
     assert e.value.code == 2
 
 
-V2_ONLY = set(numeric.LEVELS["X86_V2"].cpu_flags) | {"avx"}
+V2, V3 = numeric.LEVELS["X86_V2"], numeric.LEVELS["X86_V3"]
 
 
-@pytest.mark.parametrize(("flags", "machine", "why"), [
-    (set(), "aarch64", "a aarch64 CPU, not x86-64"),
-    (V2_ONLY, "x86_64", "the CPU lacks avx2 bmi1 bmi2 f16c fma abm movbe xsave"),
-    (set(numeric.PIN.cpu_flags) | {"avx512f"}, "x86_64", None),
+@pytest.mark.parametrize(("level", "flags", "machine", "why"), [
+    (V2, set(), "aarch64", "a aarch64 CPU, not x86-64"),
+    (V2, set(V2.cpu_flags) - {"sse4_2"}, "x86_64", "the CPU lacks sse4_2"),
+    (V3, set(V2.cpu_flags) | {"avx"}, "x86_64", "the CPU lacks avx2 bmi1 bmi2 f16c fma abm movbe xsave"),
+    (V2, set(V3.cpu_flags) | {"avx512f"}, "x86_64", None),
+    (V3, set(V3.cpu_flags) | {"avx512f"}, "x86_64", None),
 ])
-def test_a_cpu_below_the_pin_is_told_why(flags: set[str], machine: str, why: str | None) -> None:
-    assert numeric.missing(numeric.PIN, flags, machine) == why
+def test_a_cpu_below_a_level_is_told_why(level: numeric.Level, flags: set[str], machine: str,
+                                         why: str | None) -> None:
+    assert numeric.missing(level, flags, machine) == why
 
 
 def test_below_the_pin_nothing_is_forced_and_snakemake_says_so_in_one_line(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    """Forcing Haswell kernels on a CPU without AVX2 would crash; the run goes on unpinned."""
-    monkeypatch.setattr(numeric, "missing", lambda level=numeric.PIN: "the CPU lacks avx2")
+    """Forcing the pin's kernels on a CPU without them would crash; the run goes on unpinned."""
+    monkeypatch.setattr(numeric, "missing", lambda level=numeric.PIN: "the CPU lacks sse4_2")
     for var in numeric.PIN.environment():
         monkeypatch.delenv(var, raising=False)
-    assert numeric.apply() == "the CPU lacks avx2"
+    assert numeric.apply() == "the CPU lacks sse4_2"
     assert not set(numeric.PIN.environment()) & set(os.environ)
     line = numeric.startup_line()
     assert line is not None and "\n" not in line and "may differ" in line and "not a failure" in line
@@ -116,13 +120,13 @@ def test_below_the_pin_nothing_is_forced_and_snakemake_says_so_in_one_line(
 
 @needs_pin
 def test_numpy_loaded_before_the_pin_is_one_warning_line() -> None:
-    """A script that imports numpy with other kernels before replication is told in one line."""
+    """A command run after numpy was loaded with other kernels is told in one line."""
     env = {k: v for k, v in os.environ.items() if k not in numeric.PIN.environment()}
     env["OPENBLAS_CORETYPE"] = "Sandybridge"
-    err = subprocess.run([sys.executable, "-c", "import numpy; import replication"], env=env,
+    err = subprocess.run([sys.executable, "-c", "import numpy; from replication.cli import main; main(['budgets', 'neat_a1'])"], env=env,
                          cwd=ROOT, capture_output=True, text=True, check=True).stderr
     lines = [line for line in err.splitlines() if "numeric pin" in line]
-    assert len(lines) == 1 and "OpenBLAS Sandybridge (pin: Haswell)" in lines[0]
+    assert len(lines) == 1 and f"OpenBLAS Sandybridge (pin: {numeric.PIN.openblas})" in lines[0]
 
 
 def test_provenance_records_the_numeric_state() -> None:
