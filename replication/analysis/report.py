@@ -158,7 +158,7 @@ def _git(*args: str) -> str:
 def _cpu() -> str:
     """CPU model and numpy's SIMD dispatch in this process: last bits of floating point can
     differ between CPUs (``replication.numeric`` fixes the dispatch at its pin)."""
-    from replication import numeric
+    import replication.numeric as numeric
 
     model = platform.processor() or platform.machine()
     try:
@@ -174,7 +174,7 @@ def _cpu() -> str:
 def provenance(scale: str, results: Path, studies: list[str]) -> dict:
     """Commit, scale, versions, the numeric level (``replication.numeric``: every job inherits
     the report process's) and the summed wall time of the trials behind the report."""
-    from replication import numeric
+    import replication.numeric as numeric
 
     wall = 0.0
     for study in studies:
