@@ -11,8 +11,8 @@ so in every process it starts) and must run before numpy, OpenBLAS or numba are 
 ``REPLICATION_NUMERIC=native`` leaves every library its own choice (the machine's best speed;
 ``PROVENANCE.json`` and ``COMPARISON.md`` then say so). A CPU below the pin's level (or another
 architecture) runs without the pin and gets one line saying that its bytes may differ.
-glibc's libm picks FMA variants of exp, log, pow, sin and cos on a CPU with FMA and AVX2 (any
-X86_V3 CPU), which the pin does not fix: an X86_V2 CPU (no FMA) can round those differently.
+glibc's libm picks FMA variants of exp, log and pow on a CPU with FMA and AVX2, which no
+variable fixes; every CPU that reaches X86_V3 has them, so at the pin they agree.
 """
 
 from __future__ import annotations
@@ -53,9 +53,10 @@ LEVELS = {
                                "movbe", "xsave"),
                     ("X86_V3",), "Haswell", "x86-64-v3"),
 }
-#: the level of every result (README, Guarantees): the lowest that costs at most 10% of the
-#: quick run's trial time (X86_V3 measured no faster within the noise on an AMD EPYC)
-PIN = LEVELS["X86_V2"]
+#: the level of every result (README, Guarantees): the committed paper/'s. X86_V2 costs no more
+#: time (measured), but at it tests/test_batch_cmaes.py's optimisation bound [15] fails and the
+#: committed bytes change
+PIN = LEVELS["X86_V3"]
 #: variables that a user may have set to steer the same choices; the pin replaces them
 OVERRIDDEN = ("NPY_DISABLE_CPU_FEATURES",)
 #: the machines whose CPU flags the pin can read (elsewhere it cannot tell and does not pin)
