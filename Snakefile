@@ -7,8 +7,6 @@ import json
 import os
 import sys
 
-from snakemake.utils import validate
-
 # first: the numeric pin in os.environ, before anything loads numpy; every job inherits it
 from replication import numeric
 
@@ -17,9 +15,10 @@ from replication.codehash import code_digest
 from replication.paths import EXPERIMENTS
 from replication.studies import STUDIES
 from replication.versions import startup_line
+from replication.snakecheck import validate_config
 
-
-validate(config, "workflow.schema.yaml")
+# the root knobs, checked (and defaulted) by the schema; an error is one line naming the key
+validate_config(config, os.path.join(workflow.basedir, "workflow.schema.yaml"))
 SCALE = config["scale"]
 PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 # parse-time checks, each one line `error: ...` and exit 2 (replication.snakecheck): a repeated

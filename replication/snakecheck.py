@@ -55,6 +55,29 @@ def checked(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         fail(one_line(exc))
 
 
+def validate_config(config: dict, schema_path: str | Path) -> None:
+    """Snakemake's ``validate`` (which also fills the schema's defaults), its multi-line report
+    turned into one line naming the schema file, the key and the value."""
+    import jsonschema
+    import yaml
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    try:
+        validate(config, str(schema_path))
+    except WorkflowError:
+        schema = yaml.safe_load(Path(schema_path).read_text())
+        error = jsonschema.exceptions.best_match(
+            jsonschema.validators.validator_for(schema)(schema).iter_errors(config))
+        if error is None:
+            raise
+        key = ".".join(str(k) for k in error.absolute_path) or "(top level)"
+        value = error.instance if error.absolute_path else ""
+        name = Path(schema_path).name  # the root workflow's schema, beside the Snakefile
+        fail(f"{name}: --config {key} = {value!r}: {error.message}"
+             if error.absolute_path else f"{name}: --config: {error.message}")
+
+
 def check_configfiles(paths: Iterable[str | Path]) -> None:
     """Each ``--configfile`` read again with repeated keys refused (Snakemake keeps the last)."""
     for path in paths:

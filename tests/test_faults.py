@@ -555,6 +555,11 @@ SNAKEMAKE_CASES = {
                                        ("error: ", "c.yaml", "duplicate key 'scale'")),
     "bad study config": (lambda w: ["neat_a1", "--config", "scale=smoke"], ("error: ", "config.yaml",
                                                                            "duplicate key")),
+    "a scale the workflow schema rejects": (lambda w: ["neat_a1", "--config", "scale=huge"],
+                                            ("error: workflow.schema.yaml: --config scale = 'huge'",
+                                             "is not one of")),
+    "a key the workflow schema does not know": (lambda w: ["neat_a1", "--config", "scael=smoke"],
+                                                ("error: workflow.schema.yaml: --config", "'scael' was unexpected")),
 }
 
 
