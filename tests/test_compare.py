@@ -62,7 +62,7 @@ def test_rounding_is_told_from_change_and_counted_at_the_head(tmp_path):
     write_table(df, t.with_suffix(""))
     png = sorted((new / "neat_a1").rglob("*.png"))[0]
     png.write_bytes(png.read_bytes() + b"\0")  # other bytes, the same pixels
-    r = compare(new, old)
+    r = compare(new, old, registry())
     assert r["differ"]["neat_a1/tables/cartpole_trials.csv"].startswith(ROUNDED)
     assert r["differ"][str(png.relative_to(new))].startswith(ROUNDED)
     text = markdown(r, new, old)
@@ -70,7 +70,7 @@ def test_rounding_is_told_from_change_and_counted_at_the_head(tmp_path):
 
     df[col] = df[col] * 1.001
     write_table(df, t.with_suffix(""))
-    r = compare(new, old)
+    r = compare(new, old, registry())
     assert r["differ"]["neat_a1/tables/cartpole_trials.csv"].startswith(LARGER)
     assert not r["differ"][str(png.relative_to(new))].startswith(ROUNDED)
     assert f"{len(r['differ'])} files: 0 within rounding" in markdown(r, new, old)
@@ -87,7 +87,7 @@ def test_a_native_run_is_said_at_the_head(tmp_path):
     prov["numeric"] = {"mode": "native", "level": None, "not_pinned": "REPLICATION_NUMERIC=native",
                        "numpy_dispatch": ["X86_V3", "X86_V4"], "openblas": "SkylakeX", "numba_cpu": "znver4"}
     (new / "PROVENANCE.json").write_text(json.dumps(prov))
-    r = compare(new, old)
+    r = compare(new, old, registry())
     assert "PROVENANCE.json" not in r["differ"]
     head = markdown(r, new, old).split("- byte-identical")[0]
     assert "did not compute at the numeric pin: none (REPLICATION_NUMERIC=native)" in head

@@ -118,7 +118,9 @@ def test_the_figures_claim_combines_the_verdicts_of_the_claims_its_figures_show(
     assert mixed["verdict"] == "partly" and f"({first}): not replicated" in mixed["detail"]
     assert mixed["detail"].endswith("; a note")
     untested = row(lambda c: "not testable at this scale" if c == first else "replicated")
-    assert untested["verdict"] == "replicated" and "not testable, left out" in untested["detail"]
+    assert untested["verdict"] == "replicated" and "could not show, left out" in untested["detail"]
+    differs = row(lambda c: "differs by reconstruction" if c == first else "replicated")
+    assert differs["verdict"] == "replicated" and "could not show, left out" in differs["detail"]
     with pytest.raises(ValueError, match="figures.csv: claims .* have no claim row"):
         report.figures_claim(study, _claims_of(study, str)[1:], "o", "r")
 
