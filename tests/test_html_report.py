@@ -49,8 +49,12 @@ def report_html(tmp_path_factory) -> Path:
     work = tmp_path_factory.mktemp("report")
     scale = json.loads((ROOT / "paper" / "PROVENANCE.json").read_text())["scale"]
     html = work / "report.html"
+    # a copy of the committed paper/: no workflow run may name the committed paper/ itself
+    # (replication.guard), and the report only reads it
+    paper = work / "paper"
+    shutil.copytree(ROOT / "paper", paper)
     run = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work),
-                          "--report", str(html), "--config", f"scale={scale}", f"paper_dir={ROOT / 'paper'}"],
+                          "--report", str(html), "--config", f"scale={scale}", f"paper_dir={paper}"],
                          capture_output=True, text=True, cwd=work)
     assert run.returncode == 0 and html.is_file(), run.stderr[-3000:]
     return html
@@ -74,7 +78,8 @@ def test_report_renders_every_image_and_a_section_per_study(report_html, tmp_pat
     assert found, "the check script did not run in Chromium"
     check = json.loads(found.group(1).replace("&quot;", '"').replace("&amp;", "&"))
     assert sorted(check["categories"]) == sorted(STUDIES)
-    pngs = sorted(str(p) for s in STUDIES for p in (ROOT / "paper" / s / "figures").glob("*.png"))
+    paper = report_html.parent / "paper"  # the fixture's copy of the committed paper/
+    pngs = sorted(str(p) for s in STUDIES for p in (paper / s / "figures").glob("*.png"))
     assert sorted(p for p, _ in check["images"]) == pngs
     assert [p for p, ok in check["images"] if not ok] == []
     # the rendered menu: one entry per study
@@ -95,7 +100,7 @@ def test_every_figure_caption_names_the_source_figure_and_the_verdict(report_htm
             if label["claim"] != "-":
                 assert label["verdict"] == claims.loc[label["claim"], "verdict"]
                 assert f"<strong>{label['verdict']}</strong>" in r["caption"]
-        assert categories[study]["claims"] == [str(ROOT / "paper" / study / "claims.csv")]
+        assert categories[study]["claims"] == [str(report_html.parent / "paper" / study / "claims.csv")]
 
 # its module-scoped fixtures run once: every test of the file on one xdist worker
 pytestmark = [pytest.mark.xdist_group("html_report"), pytest.mark.exhaustive]
