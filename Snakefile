@@ -99,7 +99,7 @@ rule compare:
     params:
         py=PY,
         new=lambda w, input: os.path.dirname(input[0]),
-        committed=COMMITTED,
+        committed=lambda w: COMMITTED,  # a function: Snakemake lints a path-like string param
         code=code_digest(["replication.analysis.compare"]),
     conda:
         "experiments/environment.yaml"
