@@ -68,3 +68,24 @@ def test_servoing_neat_run_scores_the_same_bits():
         assert fast.fitness.tobytes() == ref.fitness.tobytes()
         algo.tell(fast.fitness)
 
+
+
+def test_compiled_pass_matches_the_numpy_pass_it_replaced():
+    """The compiled shared-input pass gives the bits of the numpy one (``forward_shared_reference``)
+    on grown genomes with every activation, and a changed weight changes its output."""
+    from replication.nets.neat_compile import _ACT_NAMES
+    from replication.nets.neat_forward import forward_shared, forward_shared_reference
+
+    net = _grown(EXPERIMENTS / "eant2_servoing" / "neat-servoing.ini", 40, seed=5)
+    rng = np.random.default_rng(4)
+    mixed = dataclasses.replace(net, bias=rng.normal(size=net.bias.shape),
+                                act=rng.integers(0, len(ACTIVATIONS), size=net.act.shape))
+    x = rng.normal(scale=2.0, size=(300, net.n_inputs))
+    for n in (net, mixed):
+        new = forward_shared(n, x, ACTIVATIONS, _ACT_NAMES)
+        assert new.tobytes() == forward_shared_reference(n, x, ACTIVATIONS, _ACT_NAMES).tobytes()
+    p, m, i = (int(v[0]) for v in np.nonzero(net.w_in))
+    w_in = net.w_in.copy()
+    w_in[p, m, i] *= 1.5
+    other = forward_shared(dataclasses.replace(net, w_in=w_in), x, ACTIVATIONS, _ACT_NAMES)
+    assert other.tobytes() != forward_shared(net, x, ACTIVATIONS, _ACT_NAMES).tobytes()

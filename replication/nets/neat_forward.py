@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numba
 import numpy as np
 
 ROWS_PER_BLOCK = 32  # nodes of one depth summed together by forward_shared: temporaries stay in cache
@@ -178,6 +179,87 @@ class FlatPlan:
 def forward_shared(net, x: np.ndarray, activations: dict[str, Callable],
                    act_names: list[str]) -> np.ndarray:
     """Outputs (P, E, n_outputs) when every genome sees the same inputs ``x`` (E, n_in).
+
+    The bits of :func:`forward_shared_reference` (``tests/test_neat_shared_inputs.py``), with
+    the nodes laid out depth by depth as rows of one (nodes, E) array, so each depth is a
+    contiguous block: one compiled pass (:func:`_depth_sums`) forms every node's
+    ``bias + response * s`` with each sum in the reference's order (input pins ascending from
+    0.0, source nodes in ascending slot order from 0.0, then ``node terms + from_inputs``),
+    skipping zero weights, whose terms ``0.0 * v`` add nothing to a sum that starts at +0.0;
+    the activation is then the same numpy call on the block, in place. Non-finite inputs or
+    values: the flat reference pass (:class:`FlatPlan`). The result is a (P, E, n_outputs) view
+    of a contiguous (P, n_outputs, E) array, the layout a task that scores per output reads.
+    """
+    n_pop, n_slots = net.bias.shape
+    n_ep = x.shape[0]
+    xt = np.ascontiguousarray(x.T, dtype=np.float64)  # (n_in, E): one row per input pin
+    if not np.isfinite(xt).all():
+        return _flat(net, x, activations, act_names)
+    depth = net.depth.reshape(-1)
+    order = np.argsort(depth, kind="stable")  # (genome, slot) pairs by depth, then genome, slot
+    order = order[depth[order] >= 0]
+    row_of = np.full(n_pop * n_slots, -1, dtype=np.int64)  # (genome, slot) -> row of `values`
+    row_of[order] = np.arange(len(order))
+    bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=-1)) + 2))
+    dp, dm = np.divmod(order, n_slots)
+    values = np.empty((len(order), n_ep))  # the node values, depth after depth
+    acts = net.act.reshape(-1)[order]
+    for d in range(len(bounds) - 1):
+        lo, hi = int(bounds[d]), int(bounds[d + 1])
+        if lo == hi:
+            continue
+        z = values[lo:hi]  # pre-activations bias + response * s, then the values
+        _depth_sums(xt, values, row_of.reshape(n_pop, n_slots), dp[lo:hi], dm[lo:hi],
+                    net.w_in, net.w_node, net.response, net.bias, z)
+        block = acts[lo:hi]
+        if (block == block[0]).all():
+            z[...] = activations[act_names[block[0]]](z)
+        else:
+            for a in np.unique(block):
+                sel = block == a
+                z[sel] = activations[act_names[a]](np.ascontiguousarray(z[sel]))
+    if not np.isfinite(values).all():
+        return _flat(net, x, activations, act_names)
+    out = values[row_of[np.arange(n_pop)[:, None] * n_slots + net.out_slot]]  # (P, n_out, E)
+    return out.transpose(0, 2, 1)
+
+
+@numba.njit(cache=True)
+def _depth_sums(xt: np.ndarray, values: np.ndarray, row_of: np.ndarray, dp: np.ndarray,
+                dm: np.ndarray, w_in: np.ndarray, w_node: np.ndarray, response: np.ndarray,
+                bias: np.ndarray, z: np.ndarray) -> None:
+    """``z[r] = bias + response * (Σ_k w_k v_k + Σ_i w_i x_i)`` for the nodes ``(dp[r], dm[r])``
+    of one depth, over every episode (``v_k``: row ``row_of[p, k]`` of ``values``); each sum from
+    0.0 in ascending pin / slot order, as the reference forms it (no fastmath: the compiler
+    keeps the order and fuses nothing)."""
+    n_in, n_ep = xt.shape
+    n_slots = row_of.shape[1]
+    s = np.empty(n_ep)  # Σ_i w_i x_i of one node, per episode
+    for r in range(len(dp)):
+        p, m = dp[r], dm[r]
+        s[:] = 0.0
+        for i in range(n_in):
+            w = w_in[p, m, i]
+            if w != 0.0:
+                for e in range(n_ep):
+                    s[e] += w * xt[i, e]
+        t = z[r]  # Σ_k w_k v_k, then + s
+        t[:] = 0.0
+        for k in range(n_slots):
+            w = w_node[p, m, k]
+            if w != 0.0:
+                v = values[row_of[p, k]]
+                for e in range(n_ep):
+                    t[e] += w * v[e]
+        resp, b = response[p, m], bias[p, m]
+        for e in range(n_ep):
+            t[e] = resp * (t[e] + s[e]) + b
+
+
+def forward_shared_reference(net, x: np.ndarray, activations: dict[str, Callable],
+                   act_names: list[str]) -> np.ndarray:
+    """Outputs (P, E, n_outputs) when every genome sees the same inputs ``x`` (E, n_in), in
+    numpy blocks (the reference of :func:`forward_shared`, which computes its bits compiled).
 
     What :class:`FlatPlan` computes, without laying out a row per (genome, slot, episode): the
     nodes of one depth are rows of an (R, E) array, and each node's sum is formed in the same

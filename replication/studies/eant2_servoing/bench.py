@@ -21,14 +21,18 @@ round's CPU time spent inside pycma (ask, tell, stop of every active run), and
 ``pycma_<n>d_us_per_iteration``: one run's ask + tell + stop at dimension n with pycma's default
 population; ``batch_cmaes_<n>d_us_per_run_iteration``: the same for one of 60 runs in a
 ``BatchCmaes``;
-``neat_<pop>_evaluations_per_cpu_s`` / ``..._flat_pass_evaluations_per_cpu_s``: NEAT on the
-servoing task (the same seeded generations twice, CPU seconds), scored by the shared-input
-pass and by the flat-graph pass it replaced (same bits), and their ratio
-``neat_<pop>_shared_inputs_speedup``.
+``neat_<pop>_evaluations_per_cpu_s`` / ``..._flat_pass_...`` / ``..._numpy_pass_...``: NEAT on
+the servoing task (the same seeded generations three times, CPU seconds of the whole loop),
+scored by the compiled shared-input pass, by the flat-graph pass and by the numpy shared-input
+pass (all three the same bits, checked), their ratios ``neat_<pop>_shared_inputs_speedup``
+(compiled over flat) and ``neat_<pop>_compiled_pass_speedup`` (compiled over numpy: this
+change's gain), and ``neat_<pop>_tell_share``, the share of the loop in neat-python's
+reproduction and speciation, the floor no pass can lower.
 """
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -43,7 +47,9 @@ from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
 from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS, Eant2
 from replication.algorithms.eant2.mutation import minimal_genome, mutate
 from replication.algorithms.neat.algorithm import Neat
+from replication.nets import neat_compile
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
+from replication.nets.neat_forward import forward_shared_reference
 from replication.paths import EXPERIMENTS
 from replication.protocols import BatchController
 from replication.studies.eant2_servoing.baselines import pose_after
@@ -114,11 +120,17 @@ def run(quick: bool = False) -> dict[str, float]:
             dim, 60, 20 if quick else 100)
     for pop in (30, 150):
         gens = (20 if quick else 100) * 30 // pop
-        fast = neat_evaluations_per_cpu_s(pop, gens, flat=False)
-        flat = neat_evaluations_per_cpu_s(pop, gens, flat=True)
+        fast, tell_share, bits = neat_evaluations_per_cpu_s(pop, gens)
+        flat, _, flat_bits = neat_evaluations_per_cpu_s(pop, gens, flat=True)
+        before, _, before_bits = neat_evaluations_per_cpu_s(pop, gens, numpy_pass=True)
+        if not bits == flat_bits == before_bits:
+            raise AssertionError(f"NEAT {pop}: the passes scored different bits")
         out[f"neat_{pop}_evaluations_per_cpu_s"] = fast
         out[f"neat_{pop}_flat_pass_evaluations_per_cpu_s"] = flat
+        out[f"neat_{pop}_numpy_pass_evaluations_per_cpu_s"] = before
         out[f"neat_{pop}_shared_inputs_speedup"] = fast / flat
+        out[f"neat_{pop}_compiled_pass_speedup"] = fast / before
+        out[f"neat_{pop}_tell_share"] = tell_share
     return out
 
 
@@ -258,19 +270,31 @@ def pycma_us_per_iteration(dim: int, iterations: int) -> float:
     return (time.process_time() - t) / iterations * 1e6
 
 
-def neat_evaluations_per_cpu_s(pop: int, generations: int, flat: bool) -> float:
-    """NEAT (the study's INI, population ``pop``) on servoing: evaluations per CPU second."""
+def neat_evaluations_per_cpu_s(pop: int, generations: int, flat: bool = False,
+                               numpy_pass: bool = False) -> tuple[float, float, bytes]:
+    """NEAT (the study's INI, population ``pop``) on servoing: evaluations per CPU second of the
+    whole loop (ask, evaluate, tell), the share of it in ``tell`` (neat-python's reproduction
+    and speciation) and the bytes of every generation's fitness. ``flat``: scored by the
+    flat-graph pass; ``numpy_pass``: by the numpy shared-input pass the compiled one replaced
+    (``neat_forward.forward_shared_reference``); both give the same bits."""
     params = {"ini": "neat-servoing.ini", "overrides": {"NEAT": {"pop_size": pop}}}
     folder = EXPERIMENTS / "eant2_servoing"
     algo = Neat.create(Setup(params, servoing.N_OBS, servoing.N_OUT, folder), np.random.default_rng(0))
-    n, t = 0, time.process_time()
-    for _ in range(generations):
-        net = algo.ask()
-        ev = servoing.evaluate(OtherPass(net, net.forward_flat) if flat else net, None, 1,
-                              move_scale=300.0)
-        algo.tell(ev.fitness)
-        n += net.n_individuals
-    return n / (time.process_time() - t)
+    patch = (mock.patch.object(neat_compile, "forward_shared", forward_shared_reference)
+             if numpy_pass else contextlib.nullcontext())
+    n, told, fits, t = 0, 0.0, [], time.process_time()
+    with patch:
+        for _ in range(generations):
+            net = algo.ask()
+            ev = servoing.evaluate(OtherPass(net, net.forward_flat) if flat else net, None, 1,
+                                  move_scale=300.0)
+            t_tell = time.process_time()
+            algo.tell(ev.fitness)
+            told += time.process_time() - t_tell
+            n += net.n_individuals
+            fits.append(ev.fitness.tobytes())
+    total = time.process_time() - t
+    return n / total, told / total, b"".join(fits)
 
 
 if __name__ == "__main__":
