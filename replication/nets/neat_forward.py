@@ -212,7 +212,10 @@ def forward_shared(net, x: np.ndarray, activations: dict[str, Callable],
         _depth_sums(xt, values, row_of.reshape(n_pop, n_slots), dp[lo:hi], dm[lo:hi],
                     net.w_in, net.w_node, net.response, net.bias, z)
         block = acts[lo:hi]
-        if (block == block[0]).all():
+        if (block == block[0]).all() and act_names[block[0]] == "tanh":
+            z *= 2.5  # neat-python's tanh(2.5 z), in place (the bits of ``_tanh``)
+            np.tanh(z, out=z)
+        elif (block == block[0]).all():
             z[...] = activations[act_names[block[0]]](z)
         else:
             for a in np.unique(block):

@@ -24,6 +24,7 @@ from replication.analysis import stats as st
 from replication.analysis.basis import diagnostics, diagnostics_table
 from replication.analysis.report import claims_table, original_number, original_numbers, write_table
 from replication.atomic import atomic_write
+from replication.paths import EXPERIMENTS
 from replication.studies.eant2_servoing.claims import all_claims, eigenvalue_claim
 
 STUDY = "eant2_servoing"
@@ -148,6 +149,12 @@ def reconstruction_diagnostics(results_dir: Path | None, final: pd.DataFrame) ->
     beats the best evolved networks the source reports, which would make the task easier)."""
     parts = eigenvalue_parts(eigenvalues(results_dir))
     text = "; ".join(f"{name} {x:.3g} (source {o:.3g})" for name, o, x, _ in parts)
+    cal = pd.read_csv(EXPERIMENTS / STUDY / "calibration.csv")
+    all_three = cal[cal.meets_eigenvalues & cal.meets_no_move & cal.meets_jacobian].candidate.unique()
+    text += (f"; of {cal.candidate.nunique()} geometries tried (tables/calibration), "
+             + (f"{', '.join(all_three)} meet the source's eigenvalues, no-move and Jacobian values"
+                if len(all_three) else "none meets the source's eigenvalues, no-move and Jacobian "
+                                       "values together"))
     out = {"input_eigenvalues": (text, all(v == "replicated" for *_, v in parts))}
     best = original_number(STUDY, "eant2_fitness_gen15")
     lin = final.loc[final.condition == "cmaes_linear", "fitness"].to_numpy(float)
@@ -244,6 +251,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
     rows.append(eigenvalue_claim(eigenvalue_parts(eigenvalues(results_dir))))
     computed = reconstruction_diagnostics(results_dir, final)
     write_table(diagnostics_table(diagnostics(STUDY, computed)), tdir / "diagnostics")
+    # the geometries tried against the source's diagnostics (calibration.py; committed data)
+    write_table(pd.read_csv(EXPERIMENTS / STUDY / "calibration.csv"), tdir / "calibration")
     claims = claims_table(STUDY, rows, scale, computed)
     write_table(claims, out / "claims")
     atomic_write(out / "notes.md", notes)

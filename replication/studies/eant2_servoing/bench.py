@@ -172,13 +172,16 @@ def cma_evaluations_per_s(quick: bool = False, generations: int = GROWN_GENERATI
 
 def rates(quick: bool = False) -> dict[str, float]:
     """The rates of the study's work units (``experiments/<study>/units.csv``): the EANT2 loop, and the first
-    generations of a quick-scale ``neat_sparse_150`` trial."""
+    generations of a quick-scale ``neat_sparse_30`` trial (the costlier NEAT population per
+    evaluation: neat-python reproduces once per generation) and of a ``cmaes_linear`` one."""
     from replication.costs import trial_rate
 
     return {"cma_evaluations_per_s": cma_evaluations_per_s(quick),
             "cma_evaluations_generation0_per_s": cma_evaluations_per_s(quick, generations=0),
             "neat_evaluations_per_s":
-            trial_rate("eant2_servoing", "neat_sparse_150", 2 if quick else 5)["evaluations_per_s"]}
+            trial_rate("eant2_servoing", "neat_sparse_30", 300 if quick else 3000)["evaluations_per_s"],
+            "cmaes_linear_evaluations_per_s":
+            trial_rate("eant2_servoing", "cmaes_linear", 50 if quick else 500)["evaluations_per_s"]}
 
 
 class OtherPass:

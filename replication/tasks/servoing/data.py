@@ -98,41 +98,61 @@ def interaction_matrix(features: np.ndarray, depth: np.ndarray,
     return L.reshape(*uv.shape[:-2], 8, 3)
 
 
-def _visible(pose: np.ndarray) -> np.ndarray:
-    return on_sensor(project(pose)).all(axis=-1)
+@dataclass(frozen=True)
+class Geometry:
+    """How task poses are drawn (mm, ratios of the teach depth), and the marker square's side.
+
+    The defaults are the committed task sets' (module docstring); other values are the
+    candidates of the calibration against the source's diagnostics
+    (``replication.studies.eant2_servoing.calibration``). ``start_offset`` is a systematic
+    lateral offset of every start pose from its teach pose, as a ratio of the teach depth."""
+
+    side: float = SIDE_MM
+    teach_depth: float = TEACH_DEPTH_MM
+    teach_depth_spread: float = TEACH_DEPTH_SPREAD_MM
+    teach_lateral: tuple[float, float] = (TEACH_LATERAL_MM, TEACH_LATERAL_MM)
+    start_lateral_ratio: float = START_LATERAL_RATIO
+    start_depth_ratio: tuple[float, float] = START_DEPTH_RATIO
+    start_offset: tuple[float, float] = (0.0, 0.0)
 
 
-def sample_tasks(seed: int, n_tasks: int = N_TASKS, n_teach: int = N_TEACH) -> dict[str, np.ndarray]:
+def sample_tasks(seed: int, n_tasks: int = N_TASKS, n_teach: int = N_TEACH,
+                 geometry: Geometry = Geometry()) -> dict[str, np.ndarray]:
     """Seeded task set: ``teach`` (n_teach, 3), ``start`` (n_tasks, 3), ``teach_index``.
 
     Teach poses uniform in the lateral and depth ranges, start poses around their teach pose;
     both redrawn until all 4 markers are on the sensor (a teach pose must show the object, and
     the controller needs the 4 features at the start). Task i uses teach pose i mod n_teach.
+    ``ValueError`` if a geometry leaves almost no pose with every marker on the sensor.
     """
     rng = np.random.default_rng(seed)
+    g = geometry
 
     def draw(n: int, f) -> np.ndarray:
         out = np.empty((0, 3))
-        while len(out) < n:
+        for _ in range(1000):
             cand = f(n)
-            out = np.concatenate([out, cand[_visible(cand)]])
-        return out[:n]
+            out = np.concatenate([out, cand[on_sensor(project(cand, side=g.side)).all(axis=-1)]])
+            if len(out) >= n:
+                return out[:n]
+        raise ValueError(f"geometry {g}: almost no pose shows all 4 markers")
 
     def teach_f(n: int) -> np.ndarray:
-        lat = rng.uniform(-TEACH_LATERAL_MM, TEACH_LATERAL_MM, (n, 2))
-        z = TEACH_DEPTH_MM + rng.uniform(-TEACH_DEPTH_SPREAD_MM, TEACH_DEPTH_SPREAD_MM, (n, 1))
+        lat = rng.uniform(-np.asarray(g.teach_lateral), g.teach_lateral, (n, 2))
+        z = g.teach_depth + rng.uniform(-g.teach_depth_spread, g.teach_depth_spread, (n, 1))
         return np.concatenate([lat, z], axis=1)
 
     teach = draw(n_teach, teach_f)
     index = np.arange(n_tasks) % n_teach
     start = np.empty((n_tasks, 3))
+    r = g.start_lateral_ratio
     for k in range(n_teach):
         rows = np.flatnonzero(index == k)
         zt = teach[k, 2]
 
         def start_f(n: int, k: int = k, zt: float = zt) -> np.ndarray:
-            lat = teach[k, :2] + rng.uniform(-START_LATERAL_RATIO, START_LATERAL_RATIO, (n, 2)) * zt
-            z = zt * rng.uniform(*START_DEPTH_RATIO, (n, 1))
+            lat = teach[k, :2] + (np.asarray(g.start_offset) + rng.uniform(-r, r, (n, 2))) * zt
+            z = zt * rng.uniform(*g.start_depth_ratio, (n, 1))
             return np.concatenate([lat, z], axis=1)
 
         start[rows] = draw(len(rows), start_f)
