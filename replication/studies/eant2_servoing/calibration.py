@@ -26,6 +26,7 @@ import cma
 import numpy as np
 import pandas as pd
 
+from replication.analysis.report import original_number, original_numbers
 from replication.atomic import atomic_write
 from replication.paths import EXPERIMENTS
 from replication.tasks.servoing.data import (
@@ -41,16 +42,18 @@ from replication.tasks.servoing.data import (
 )
 from replication.tasks.servoing.task import PENALTY_MM
 
-SOURCE_EIGENVALUES = (1.70, 0.71, 0.13, 0.04)  # sec. 4.1
-SOURCE_NO_MOVE = -0.85  # sec. 4.1
-SOURCE_JACOBIAN = -0.61  # sec. 5.3.1
+STUDY = "eant2_servoing"
+#: the source's values (experiments/eant2_servoing/original.csv): sec. 4.1, 4.1, 5.3.1
+SOURCE_EIGENVALUES = tuple(original_numbers(STUDY, "input_eigenvalues"))
+SOURCE_NO_MOVE = original_number(STUDY, "start_error")
+SOURCE_JACOBIAN = original_number(STUDY, "jacobian_baseline")
 EIGENVALUE_TOLERANCE = 0.25  # relative
 FITNESS_TOLERANCE_MM = 0.05
 SEEDS = (TRAIN_SEED, TEST_SEED, 1, 2)
 #: the weights of (eigenvalues, no move, Jacobian) in the search's loss, one search each
 WEIGHTINGS = {"balanced": (1.0, 10.0, 10.0), "fitness_first": (1.0, 100.0, 100.0),
               "eigenvalues_only": (1.0, 0.0, 0.0)}
-TABLE = EXPERIMENTS / "eant2_servoing" / "calibration.csv"
+TABLE = EXPERIMENTS / STUDY / "calibration.csv"
 
 
 def fitness(start: np.ndarray, goal: np.ndarray, moves: np.ndarray, side: float) -> float:
