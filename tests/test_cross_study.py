@@ -229,3 +229,86 @@ def test_ranked_text_marks_equal_medians():
 
 def test_fmt_never_prints_a_negative_zero():
     assert cx.fmt(-6.9e-10, 2) == "0.00" and cx.fmt(-0.004, 3) == "-0.004" and cx.fmt(0.2083, 2) == "0.21"
+
+
+# -- the anytime view: curves, the budget rule, P(best), CD, runs needed -------------------------
+from replication.studies.cross_study import anytime  # noqa: E402
+
+
+def test_best_so_far_is_the_running_best_of_generations_ended_within_each_budget():
+    log = pd.DataFrame({"evaluations": [20, 40, 60], "best": [1.0, 0.5, 3.0]})
+    out = anytime.best_so_far(log, np.array([10, 20, 39, 40, 59, 60, 1000]))
+    np.testing.assert_array_equal(out, [np.nan, 1.0, 1.0, 1.0, 1.0, 3.0, 3.0])
+
+
+def test_curve_band_holds_the_median_and_is_seeded():
+    rng = np.random.default_rng(3)
+    vals = rng.uniform(size=(10, 5))
+    vals[2, 0] = np.nan  # one run has no value at the first point: no median there
+    med, lo, hi = anytime.curve_band(vals, np.random.default_rng(1))
+    assert np.isnan(med[0]) and np.isnan(lo[0])
+    np.testing.assert_allclose(med[1:], np.median(vals[:, 1:], axis=0))
+    assert (lo[1:] <= med[1:]).all() and (med[1:] <= hi[1:]).all()
+    again = anytime.curve_band(vals, np.random.default_rng(1))
+    np.testing.assert_array_equal(lo, again[1])
+
+
+def test_task_grid_is_log_spaced_from_the_first_generation_to_the_budget():
+    g = anytime.task_grid(16, 2000, points=10)
+    assert g[0] == 16 and g[-1] == 2000 and (np.diff(np.log(g)) > 0).all()
+    assert anytime.candidates(600, 3) == [600, 300, 150, 75]
+
+
+def _cells(medians: dict[str, tuple[float, float, float]]) -> pd.DataFrame:
+    return pd.DataFrame([{"method": m, "median_normalised": v, "ci_low": lo, "ci_high": hi}
+                         for m, (v, lo, hi) in medians.items()])
+
+
+def test_the_rule_prefers_fewest_cells_at_a_bound_then_the_larger_budget_and_never_a_tied_column():
+    assert anytime.at_bound(1.0, 0.96, 1.0) == "ceiling"
+    assert anytime.at_bound(0.0, 0.0, 0.2) == "floor"
+    assert anytime.at_bound(0.5, 0.0, 1.0) == ""
+    by_budget = {
+        400: _cells({"ga": (1.0, 1.0, 1.0), "pso": (1.0, 0.9, 1.0)}),        # two at the ceiling
+        200: _cells({"ga": (1.0, 0.95, 1.0), "pso": (0.6, 0.4, 0.8)}),       # one
+        100: _cells({"ga": (0.7, 0.5, 0.9), "pso": (0.3, 0.1, 0.5)}),        # none
+        50: _cells({"ga": (0.2, 0.1, 0.3), "pso": (0.1, 0.0, 0.3)}),         # none, smaller
+        25: None,                                                            # a run without a value
+    }
+    rows = anytime.rule_rows("t", list(by_budget), by_budget.__getitem__, str.upper)
+    chosen = [r for r in rows if r["chosen"]]
+    assert [r["budget"] for r in chosen] == [100]
+    assert rows[0]["at_bound"] == 2 and "GA (ceiling)" in rows[0]["cells_at_bound"]
+    assert not rows[-1]["valid"]
+    # a column where every method sits at one value with its CI touching it is tied, never chosen
+    flat = _cells({"ga": (0.2083, 0.1042, 0.2083), "pso": (0.2083, 0.2083, 0.2083)})
+    assert anytime.tied(flat)
+    rows = anytime.rule_rows("t", [150, 75], {150: flat, 75: by_budget[200]}.__getitem__, str)
+    assert [r["budget"] for r in rows if r["chosen"]] == [75]
+
+
+def test_p_best_credits_a_clearly_better_method_and_sums_to_one():
+    rng = np.random.default_rng(5)
+    samples = {"a": 0.9 + 0.01 * rng.standard_normal(10), "b": 0.1 + 0.01 * rng.standard_normal(10),
+               "c": np.full(10, 0.1)}
+    p = anytime.p_best(samples, np.random.default_rng(0), n_resamples=500)
+    assert p["a"] == 1.0 and sum(p.values()) == pytest.approx(1.0)
+    tie = anytime.p_best({"x": np.ones(5), "y": np.ones(5)}, np.random.default_rng(0), 100)
+    assert tie == {"x": 0.5, "y": 0.5}
+
+
+def test_nemenyi_cd_matches_demsar_table_5_and_friedman_ranks():
+    # Demsar (2006) Table 5(a): q_0.05 = 2.728 for k = 5; CD = q sqrt(k (k + 1) / (6 N))
+    assert anytime.nemenyi_cd(5, 5) == pytest.approx(2.728 * np.sqrt(30 / 30), abs=1e-3)
+    assert anytime.nemenyi_cd(3, 10) == pytest.approx(2.343 * np.sqrt(12 / 60), abs=1e-3)
+    med = pd.DataFrame({"a": [0.9, 0.8, 0.7], "b": [0.5, 0.5, 0.9], "c": [0.1, 0.2, 0.3]})
+    avg, summary = anytime.friedman_summary(med)
+    assert avg.average_rank.tolist() == pytest.approx([4 / 3, 5 / 3, 3.0])
+    assert summary["k"] == 3 and summary["n"] == 3 and 0 < summary["p"] < 1
+
+
+def test_runs_needed_is_the_normal_theory_n_over_the_mann_whitney_efficiency():
+    # sd 0.1, delta 0.1: 2 (1.95996 + 0.84162)^2 / (3 / pi) = 16.44 -> 17
+    assert anytime.runs_needed(0.1) == 17
+    assert anytime.runs_needed(0.2) == 66
+    assert anytime.runs_needed(0.1, alpha=0.05 / 15) > anytime.runs_needed(0.1)

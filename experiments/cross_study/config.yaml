@@ -205,12 +205,16 @@ budgets:
     servoing: {runs: 2, max_generations: 1000, max_evaluations: 60, episodes: 1, seeds_per_job: 2, test_episodes: 0}
     robot_ball: {runs: 2, max_generations: 1000, max_evaluations: 60, episodes: 1, max_steps: 20, seeds_per_job: 2, test_episodes: 0}
     gathering: {runs: 2, max_generations: 1000, max_evaluations: 60, episodes: 1, max_steps: 10, seeds_per_job: 2, test_episodes: 0}
+  # quick (issue 36): runs 20 where 10 fall short of power 0.8 for a 0.1 difference and 20
+  # suffice (cartpole, robot_ball, gathering; README "Runs per cell"); xor runs 8000 evaluations
+  # to show whether a longer budget moves EANT2 and NEAT; the gathering gets 200 steps and 300
+  # evaluations, off the one-resource floor of 80 steps (README "Budgets that discriminate")
   quick:
-    cartpole: {runs: 10, max_generations: 100000, max_evaluations: 600, episodes: 1, seeds_per_job: 10, test_episodes: 0}
-    xor: {runs: 10, max_generations: 100000, max_evaluations: 2000, episodes: 1, seeds_per_job: 10, test_episodes: 0}
+    cartpole: {runs: 20, max_generations: 100000, max_evaluations: 600, episodes: 1, seeds_per_job: 10, test_episodes: 0}
+    xor: {runs: 10, max_generations: 100000, max_evaluations: 8000, episodes: 1, seeds_per_job: 10, test_episodes: 0}
     servoing: {runs: 10, max_generations: 100000, max_evaluations: 2000, episodes: 1, seeds_per_job: 10, test_episodes: 0}
-    robot_ball: {runs: 10, max_generations: 100000, max_evaluations: 400, episodes: 2, max_steps: 100, seeds_per_job: 10, test_episodes: 0}
-    gathering: {runs: 10, max_generations: 100000, max_evaluations: 150, episodes: 1, max_steps: 80, seeds_per_job: 10, test_episodes: 0}
+    robot_ball: {runs: 20, max_generations: 100000, max_evaluations: 400, episodes: 2, max_steps: 100, seeds_per_job: 10, test_episodes: 0}
+    gathering: {runs: 20, max_generations: 100000, max_evaluations: 300, episodes: 1, max_steps: 200, seeds_per_job: 10, test_episodes: 0}
   paper:
     cartpole: {runs: 30, max_generations: 1000000, max_evaluations: 20000, episodes: 1, seeds_per_job: 10, test_episodes: 0}
     xor: {runs: 30, max_generations: 1000000, max_evaluations: 20000, episodes: 1, seeds_per_job: 10, test_episodes: 0}
