@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import NullFormatter
 
 from replication.analysis import figures
 from replication.analysis import stats as st
@@ -304,7 +305,9 @@ def curves_figure(curves: pd.DataFrame, tasks: list[str], marks: dict[str, int],
     cols = min(3, len(tasks))
     rows_ = int(np.ceil(len(tasks) / cols))
     with plt.rc_context(figures.STYLE):
-        fig, axes = plt.subplots(rows_, cols, figsize=(3.4 * cols, 2.8 * rows_), squeeze=False)
+        size = (3.4 * cols, 2.8 * rows_) if len(tasks) > 1 else (6.0, 3.8)
+        fig, axes = plt.subplots(rows_, cols, figsize=size, squeeze=False)
+        handles: dict[str, object] = {}
         for ax, task in zip(axes.ravel(), tasks):
             sub = curves[curves.task == task]
             for i, m in enumerate(METHODS):
@@ -312,19 +315,23 @@ def curves_figure(curves: pd.DataFrame, tasks: list[str], marks: dict[str, int],
                 if c.empty:
                     continue
                 colour = figures.COLORS[i % len(figures.COLORS)]
-                ax.plot(c.evaluations, c.median_normalised, color=colour, label=METHOD_LABEL[m])
+                ax.plot(c.evaluations, c.median_normalised, color=colour, label=METHOD_LABEL[m],
+                        drawstyle="steps-post")
                 ax.fill_between(c.evaluations, c.band_low, c.band_high, color=colour, alpha=0.15,
-                                linewidth=0)
+                                linewidth=0, step="post")
+                handles.setdefault(METHOD_LABEL[m], ax.get_lines()[-1])
             if task in marks:
                 ax.axvline(marks[task], color="0.3", linestyle=":", linewidth=1)
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())
             ax.set_title(task)
             ax.set_xlabel("fitness evaluations")
             ax.set_ylabel("normalised best so far")
         for ax in axes.ravel()[len(tasks):]:
             ax.set_visible(False)
-        handles, labels = axes.ravel()[0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="lower center", ncol=len(METHODS), bbox_to_anchor=(0.5, -0.02))
+        names = [METHOD_LABEL[m] for m in METHODS if METHOD_LABEL[m] in handles]
+        fig.legend([handles[n] for n in names], names, loc="lower center", ncol=len(names),
+                   bbox_to_anchor=(0.5, -0.02))
         fig.suptitle(title)
         fig.tight_layout(rect=(0, 0.05, 1, 1))
         return fig
