@@ -453,7 +453,7 @@ def notes(cells: pd.DataFrame, ranks: pd.DataFrame, anchors: pd.DataFrame, scale
             f"rule's budgets, methods present on every task ({cd['k']} methods, {cd['n']} tasks; "
             f"left out: {left}): average ranks {ranks_txt}; Friedman chi2 = {fmt(cd['chi2'], 2)}, "
             f"p = {cd['p']:.3g}; Nemenyi CD (alpha 0.05) = {fmt(cd['cd'], 2)} ranks. With "
-            f"{cd['n']} tasks the CD is as wide as {fmt(cd['cd'] / (cd['k'] - 1), 2)} of the "
+            f"{cd['n']} tasks the CD is {fmt(cd['cd'] / max(cd['k'] - 1, 1), 2)} of the "
             "whole rank range, and Demsar's chi-square approximation of the Friedman test wants "
             "more tasks (he suggests N > 10, k > 5): read it as a summary, not a test that can "
             "separate methods.",
@@ -466,8 +466,8 @@ def notes(cells: pd.DataFrame, ranks: pd.DataFrame, anchors: pd.DataFrame, scale
                   "the normal-theory n over its efficiency 3/pi; `tables/power`):", ""]
         for r in pw.itertuples():
             lines.append(f"- **{r.task}**: SD {fmt(r.pooled_sd, 3)}, {r.runs} runs; needs "
-                         f"{int(r.runs_needed)} at alpha 0.05 "
-                         f"({'enough' if r.enough else 'not enough'}), {int(r.runs_needed_holm)} "
+                         f"{fmt(r.runs_needed, 0)} at alpha 0.05 "
+                         f"({'enough' if r.enough else 'not enough'}), {fmt(r.runs_needed_holm, 0)} "
                          f"at Holm's first step (alpha 0.05 / {r.pairs}; "
                          f"{'enough' if r.enough_holm else 'not enough'}).")
         lines.append("")

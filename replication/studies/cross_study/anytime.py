@@ -153,10 +153,14 @@ def friedman_summary(medians: pd.DataFrame, alpha: float = 0.05) -> tuple[pd.Dat
     Friedman test and Nemenyi's CD; the methods present on every task only."""
     ranks = medians.rank(axis=1, ascending=False, method="average")
     k, n = medians.shape[1], medians.shape[0]
-    stat, p = sst.friedmanchisquare(*[medians[c].to_numpy() for c in medians.columns])
+    if k < 3 or n < 2:  # the Friedman test needs 3 methods and 2 tasks
+        stat, p = float("nan"), float("nan")
+    else:
+        stat, p = sst.friedmanchisquare(*[medians[c].to_numpy() for c in medians.columns])
     avg = ranks.mean(axis=0)
     out = pd.DataFrame({"method": list(medians.columns), "average_rank": avg.to_numpy()})
-    return out, {"k": k, "n": n, "chi2": float(stat), "p": float(p), "cd": nemenyi_cd(k, n, alpha)}
+    cd = nemenyi_cd(k, n, alpha) if k >= 2 and n >= 1 else float("nan")
+    return out, {"k": k, "n": n, "chi2": float(stat), "p": float(p), "cd": cd}
 
 
 def runs_needed(sd: float, delta: float = POWER_DELTA, power: float = POWER,
