@@ -8,7 +8,11 @@ Normalised per task, ``(f - zero) / (best - zero)`` (:func:`normalise`; the anch
 the settings rule: 0 = the zero-output controller, 1 = the best known fitness). Tables: the
 method x task table of the median normalised best with a bootstrap 95% CI (BCa, seeded), the
 heat map of it, and per task a ranking with pairwise two-sided Mann-Whitney U tests,
-Holm-corrected within the task (``replication.analysis.stats``). It reads tables only.
+Holm-corrected within the task (``replication.analysis.stats``). The anytime view
+(``anytime``): every run's best-so-far curve from its per-generation log, the matrix read at two
+slices of those curves (the budget rule's and the configured budget), P(best) per task, the
+Friedman / Nemenyi summary over the tasks, the runs the pairwise tests would need, and EANT2's
+structural generations per slice. It reads tables only.
 """
 
 from __future__ import annotations
