@@ -215,17 +215,25 @@ def _original_texts(tree: ast.AST) -> list[tuple[int, str]]:
     return out
 
 
+def _number(node: ast.AST) -> bool:
+    """A float or integer constant (``True``/``False`` are ints to Python, not numbers here)."""
+    return isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) \
+        and not isinstance(node.value, bool)
+
+
 def _literals(tree: ast.AST) -> list[tuple[int, float, str]]:
-    """(line, value, how) of the float literals of a module (a unary minus applied) and of the
-    numbers in the texts it writes as the source's values (``_original_texts``)."""
-    out, negated = [], set()
+    """(line, value, how) of the float and integer literals of a module (a unary minus applied)
+    and of the numbers in the texts it writes as the source's values (``_original_texts``). An
+    integer given as a keyword argument (``s=12``, ``fontsize=6``) is a style, not a value."""
+    out = []
+    negated = {id(k.value) for node in ast.walk(tree) if isinstance(node, ast.Call)
+               for k in node.keywords if _number(k.value) and isinstance(k.value.value, int)}
     for node in ast.walk(tree):
-        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub) and isinstance(node.operand, ast.Constant) \
-                and isinstance(node.operand.value, float):
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub) and _number(node.operand):
             out.append((node.lineno, -node.operand.value, "number"))
             negated.add(id(node.operand))
     for node in ast.walk(tree):
-        if isinstance(node, ast.Constant) and isinstance(node.value, float) and id(node) not in negated:
+        if _number(node) and id(node) not in negated:
             out.append((node.lineno, node.value, "number"))
     out += [(line, v, "original text") for line, text in _original_texts(tree) for v in _numbers(text)]
     return out
@@ -238,8 +246,9 @@ def _claim_code(study: str) -> list[Path]:
 
 @pytest.mark.parametrize("study", STUDIES)
 def test_no_source_value_is_a_literal_of_the_analysis(study):
-    """A float literal, or a number in a text written as the source's value, of 2+ significant
-    digits that equals one of the source's values must be read from the data files."""
+    """A float or integer literal, or a number in a text written as the source's value, of 2+
+    significant digits that equals one of the source's values must be read from the data files
+    (a generation, a network size or a run count of the source as much as a fitness)."""
     data = _data_values(study) - STAT_CONSTANTS
     found = []
     for path in _claim_code(study):
@@ -251,8 +260,9 @@ def test_no_source_value_is_a_literal_of_the_analysis(study):
 
 def test_literal_scan_finds_a_typed_source_value():
     tree = ast.parse('"""-0.85 in a docstring is fine"""\nx = -0.85\ny = f"ratio {3.5}"\n'
-                     'claim_row(v, "F > -0.61 (Fig. 7.3)", "4.11")\nr = {"original": f"{x} or 2.738"}\n')
-    assert sorted(v for _, v, _ in _literals(tree)) == [-0.85, -0.61, 2.738, 3.5]
+                     'claim_row(v, "F > -0.61 (Fig. 7.3)", "4.11")\nr = {"original": f"{x} or 2.738"}\n'
+                     'g = at(gens, -106, 17) if True else None\nax.scatter(x, y, s=12)\n')
+    assert sorted(v for _, v, _ in _literals(tree)) == [-106, -0.85, -0.61, 2.738, 3.5, 17]
 
 
 @pytest.mark.parametrize("study", STUDIES)

@@ -178,6 +178,10 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
     def orig(cid: str, name: str | None = None) -> float:
         return original_number(STUDY, cid, name)
 
+    def gen(cid: str, name: str = "generation") -> int:
+        """A generation (or another whole count) of the source, from original_numbers.csv."""
+        return int(orig(cid, name))
+
     rows = [number("start_error", orig("start_error"), [still], "", note=calib),
             number("jacobian_baseline", orig("jacobian_baseline"), [jac], "", note=calib + (
                 f" Without the badness term {tr.loc['jacobian', 'F_no_badness']:.3f}, per-task median "
@@ -192,8 +196,8 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
                     "fewer than 2 NEAT runs", note=gens_note + source_gens),
              number("neat_fitness_worse_runs", orig("neat_fitness_worse_runs"), neat[:half] if half else [],
                     "fewer than 2 NEAT runs", note=gens_note + source_gens)]
-    for cid, g in (("eant2_fitness_gen5", 5), ("eant2_fitness_gen15", 15)):
-        fit, _, note = _eant2_at(gens, nets, g)
+    for cid in ("eant2_fitness_gen5", "eant2_fitness_gen15"):
+        fit, _, note = _eant2_at(gens, nets, gen(cid))
         rows.append(number(cid, orig(cid), fit, note, note=note if len(fit) else ""))
     done = gens[(gens.condition == EANT2) & gens.complete] if len(gens) else gens
     completed = int(done.eant_generation.max()) if len(done) else -1
@@ -208,25 +212,30 @@ def all_claims(final: pd.DataFrame, logs: pd.DataFrame, gens: pd.DataFrame, nets
         bounds = original_numbers(STUDY, cid)  # "80-140", "-0.66 to -0.68"
         rows.append(in_range(cid, min(bounds), max(bounds), sample, "no dense NEAT run",
                              original_text(STUDY, cid)))
-    for cid, g in (("eant2_size_gen5", 5), ("eant2_size_gen15", 15)):
-        _, sizes, note = _eant2_at(gens, nets, g)
+    for cid in ("eant2_size_gen5", "eant2_size_gen15"):
+        _, sizes, note = _eant2_at(gens, nets, gen(cid))
         rows.append(number(cid, orig(cid), sizes, note, note=note if len(sizes) else ""))
-    n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == 17)]
+    size = gen("size17_fitness_neat", "connections")
+    n17 = logs[logs.condition.isin(NEAT) & (logs.best_connections == size)]
     rows.append(number("size17_fitness_neat", orig("size17_fitness_neat"),
                        n17.groupby("seed")["best"].max(),
-                       "no NEAT round whose best network has 17 connections"))
-    fit0, _, note0 = _eant2_at(gens, nets, 0)  # the source's size-17 networks are generation 0's
+                       f"no NEAT round whose best network has {size} connections"))
+    # the source's size-17 networks are those of an EANT2 generation (0, original_numbers.csv)
+    fit0, _, note0 = _eant2_at(gens, nets, gen("size17_fitness_eant2"))
     rows.append(number("size17_fitness_eant2", orig("size17_fitness_eant2"), fit0, note0,
                        note=note0 if len(fit0) else ""))
     ln = nets.get(LONG)
-    rows.append(number("long_run_size_gen7", orig("long_run_size_gen7"), _best_sizes(ln, 7),
-                       _why_gen(gens, LONG, 7)))
-    at15, at106 = original_numbers(STUDY, "long_run_fitness")  # "-0.2288 / -0.2256"
+    g7 = gen("long_run_size_gen7")
+    rows.append(number("long_run_size_gen7", orig("long_run_size_gen7"), _best_sizes(ln, g7),
+                       _why_gen(gens, LONG, g7)))
+    at_first, at_last = original_numbers(STUDY, "long_run_fitness")  # "-0.2288 / -0.2256"
+    first, last = gen("long_run_fitness", "first_generation"), gen("long_run_fitness", "last_generation")
     parts = [st.verdict_number("long_run_fitness", o, x, _rng("long_run_fitness", f"gen{g}"))
-             for o, g, x in ((at15, 15, _gen_best(gens, LONG, 15)), (at106, 106, _gen_best(gens, LONG, 106)))
+             for o, g, x in ((at_first, first, _gen_best(gens, LONG, first)),
+                             (at_last, last, _gen_best(gens, LONG, last)))
              if len(x)]
     if len(parts) < 2:
-        v = st.not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, 106))
+        v = st.not_testable("long_run_fitness", "bootstrap 95% CI of the mean", _why_gen(gens, LONG, last))
     else:
         v = st.Verdict("long_run_fitness", st.combine_verdicts([p.verdict for p in parts]),
                        parts[0].test, math.nan, math.nan, None, parts[0].n,
