@@ -10,52 +10,17 @@ and removed) before any work starts, and the config before that: a failure write
 from __future__ import annotations
 
 import argparse
+import functools
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from replication.config import SCALES
+from replication.places import check_writable, existing_dir
 
-
-def check_writable(folder: Path, what: str = "output folder") -> None:
-    """Write and remove a probe file in ``folder`` (made and removed again if it is missing),
-    so that an unwritable output place fails before any work; ``OSError`` naming it if not.
-    A place of the repository (``replication.guard``) is refused first: ``ValueError``."""
-    from replication.guard import check_output
-
-    folder = Path(folder)
-    check_output(folder, what)
-    missing, parent = [], folder
-    while not parent.exists() and parent != parent.parent:
-        missing.append(parent)
-        parent = parent.parent
-    try:
-        for d in reversed(missing):
-            d.mkdir()
-        fd, probe = tempfile.mkstemp(dir=folder, prefix=".write-probe-")
-        try:
-            os.write(fd, b"0")
-        finally:
-            os.close(fd)
-            os.unlink(probe)
-    except OSError as exc:
-        raise OSError(exc.errno, f"output folder {folder} is not writable: {exc.strerror}") from None
-    finally:
-        for d in missing:
-            if d.is_dir():
-                d.rmdir()
-
-
-def existing_dir(folder: str | Path, what: str) -> Path:
-    """``folder`` as a Path if it is a folder; ``FileNotFoundError`` naming the option otherwise
-    (a missing input is an error, never taken as empty)."""
-    path = Path(folder)
-    if not path.is_dir():
-        reason = "not a folder" if path.exists() else "no such folder"
-        raise FileNotFoundError(f"{what} = {str(folder)!r}: {reason}")
-    return path
+if TYPE_CHECKING:
+    from replication.study import Command, Study
 
 
 def _registered(study: str, data: bool = False) -> str:
@@ -128,27 +93,6 @@ def _bench(args: argparse.Namespace) -> None:
     if not args.study:
         raise ValueError("bench needs a study (or --write-rates for every study)")
     run_benchmark(args.study, quick=args.quick)
-
-
-def _pipeline(args: argparse.Namespace) -> None:
-    from replication.atomic import atomic_write
-    from replication.studies.neat_a1.bench import batched_vs_serial
-
-    if args.seeds < 1:
-        raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
-    check_writable(Path(args.out).parent, "--out")
-    df = batched_vs_serial(list(range(args.seeds)))
-    atomic_write(Path(args.out), df.to_csv(index=False, lineterminator="\n"))
-
-
-def _test_scores(args: argparse.Namespace) -> None:
-    from replication.analysis.files import manifest
-    from replication.guard import check_output
-    from replication.studies.eant2_servoing.baselines import write_test_scores
-
-    folder = existing_dir(args.folder, "folder")
-    check_output(folder, "folder")
-    print(manifest(write_test_scores(folder), folder), end="")
 
 
 def _compare(args: argparse.Namespace) -> None:
@@ -284,11 +228,6 @@ def build_parser() -> argparse.ArgumentParser:
                    help="measure only the work units' rates and write experiments/<study>/rates.csv "
                         "(every study if none is given)")
     b.set_defaults(func=_bench)
-    q = sub.add_parser("pipeline-check",
-                       help="neat_a1 CartPole: batched trials vs neat-python + gymnasium serial loop")
-    q.add_argument("--seeds", type=int, required=True)
-    q.add_argument("--out", required=True)
-    q.set_defaults(func=_pipeline)
     e = sub.add_parser("settings", help="a study's settings-as-run tables (used by Snakemake)")
     e.add_argument("study")
     e.add_argument("--out", required=True)
@@ -308,10 +247,6 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--readme", default="README.md", help="README whose summary block --write updates")
     m.add_argument("--write", action="store_true", help="update the summary block in the README")
     m.set_defaults(func=_summary)
-    s = sub.add_parser("test-scores",
-                       help="eant2_servoing: score every network of a condition's EANT2 runs on the test tasks")
-    s.add_argument("folder", help="results/eant2_servoing/<scale>/<condition>")
-    s.set_defaults(func=_test_scores)
     k = sub.add_parser("compare", help="regenerated report folder vs the committed paper/")
     k.add_argument("--new", required=True)
     k.add_argument("--committed", default="paper")
@@ -322,7 +257,26 @@ def build_parser() -> argparse.ArgumentParser:
     u.add_argument("--force", action="store_true",
                    help="publish even a report that is not complete at the default scale")
     u.set_defaults(func=_publish)
+    _study_commands(sub)
     return p
+
+
+def _study_commands(sub: argparse._SubParsersAction) -> None:
+    """The subcommands the studies declare (``Study.commands``), each dispatched to its study's
+    function with the arguments by name: no study's command is written here."""
+    from replication.studies import registry
+
+    for study in registry():
+        for cmd in study.commands:
+            c = sub.add_parser(cmd.name, help=f"{study.name}: {cmd.help}")
+            for arg in cmd.arguments:
+                c.add_argument(arg.name, type=arg.type, help=arg.help,
+                               **({"required": True} if arg.name.startswith("-") else {}))
+            c.set_defaults(func=functools.partial(_study_command, study, cmd))
+
+
+def _study_command(study: Study, cmd: Command, args: argparse.Namespace) -> None:
+    study.command(cmd)(**{a.dest: getattr(args, a.dest) for a in cmd.arguments})
 
 
 def main(argv: list[str] | None = None) -> int:

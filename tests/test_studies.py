@@ -51,6 +51,25 @@ def test_parts_have_the_contract_signatures(study):
 
 
 @pytest.mark.parametrize("study", STUDIES)
+def test_commands_run_functions_that_take_their_arguments(study):
+    """A study's own subcommand names a function of its package whose parameters are the
+    command's arguments, and ``python -m replication`` offers it (built from the declaration)."""
+    from replication.cli import build_parser
+
+    spec = get_study(study)
+    choices = build_parser()._subparsers._group_actions[0].choices
+    for cmd in spec.commands:
+        assert _params(spec.command(cmd)) == [a.dest for a in cmd.arguments], (study, cmd.name)
+        assert cmd.name in choices, f"{study}: {cmd.name} is not a subcommand"
+
+
+def test_cli_writes_no_study_command():
+    """``cli.py`` imports no study's module: the studies' commands come from their declarations."""
+    text = (PACKAGE / "cli.py").read_text()
+    assert not re.findall(r"replication\.studies\.[a-z]\w+", text)
+
+
+@pytest.mark.parametrize("study", STUDIES)
 def test_study_folder_has_its_files(study):
     for name in ("config.yaml", "original.csv", "README.md", "Snakefile"):
         assert (EXPERIMENTS / study / name).is_file(), f"experiments/{study}/{name} is missing"

@@ -125,3 +125,15 @@ def write_test_scores(condition_dir: Path) -> list[Path]:
         out.append(target)
     return out
 
+
+
+def test_scores(folder: str) -> None:
+    """``python -m replication test-scores``: :func:`write_test_scores` in a condition's results
+    folder, and the manifest of the files written on standard output (the rule keeps it)."""
+    from replication.analysis.files import manifest
+    from replication.guard import check_output
+    from replication.places import existing_dir
+
+    path = existing_dir(folder, "folder")
+    check_output(path, "folder")
+    print(manifest(write_test_scores(path), path), end="")

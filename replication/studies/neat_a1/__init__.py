@@ -2,8 +2,11 @@
 
 Data and assumptions: ``experiments/neat_a1/``."""
 
-from replication.study import Study
+from replication.study import Argument, Command, Study
 
 SPEC = Study("neat_a1",
              wall_clock=("tables/a1_cost.*",),
-             analysis_inputs=("batched_vs_serial.csv",))
+             analysis_inputs=("batched_vs_serial.csv",),
+             commands=(Command("pipeline-check", "CartPole: batched trials vs neat-python + "
+                               "gymnasium serial loop", "bench", "pipeline_check",
+                               (Argument("--seeds", int), Argument("--out"))),))

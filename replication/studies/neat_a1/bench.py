@@ -232,3 +232,16 @@ def batched_vs_serial(seeds: list[int], max_generations: int = 1000) -> pd.DataF
                          "solved": s.get("solved"), "nodes": s.get("nodes"),
                          "connections": s.get("connections"), "error": s.get("error", "")})
     return pd.DataFrame(rows)
+
+
+def pipeline_check(seeds: int, out: str) -> None:
+    """``python -m replication pipeline-check``: :func:`batched_vs_serial` over seeds 0 to
+    ``seeds - 1``, written as CSV to ``out`` (the analysis draws it)."""
+    from replication.atomic import atomic_write
+    from replication.places import check_writable
+
+    if seeds < 1:
+        raise ValueError(f"--seeds must be a positive integer, got {seeds}")
+    check_writable(Path(out).parent, "--out")
+    df = batched_vs_serial(list(range(seeds)))
+    atomic_write(Path(out), df.to_csv(index=False, lineterminator="\n"))
