@@ -1,4 +1,4 @@
-"""Where the package finds its data: the repository root and the study folders.
+"""Where the package finds its data: the repository root, the study folders, the tasks' data.
 
 A module of its own, importing nothing of the package, so that both the study configs
 (``replication.config``) and a task that reads committed data files (the servoing task sets)
@@ -15,3 +15,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 #: the study folders ``experiments/<study>/``
 EXPERIMENTS = Path(os.environ.get("REPLICATION_EXPERIMENTS", ROOT / "experiments"))
+#: the tasks' own data files, ``experiments/tasks/<family>/``: a task's data belong to no study
+#: (the servoing task sets are read by ``eant2_servoing`` and ``cross_study`` alike)
+TASK_DATA = EXPERIMENTS / "tasks"

@@ -266,7 +266,7 @@ def _env(exp: Path) -> dict:
 ], ids=["missing", "truncated", "garbage"])
 def test_missing_or_corrupt_task_data_file(tmp_path, damage, fragment):
     exp = _experiments(tmp_path)
-    damage(exp / "eant2_servoing" / "tasks_train.npz")
+    damage(exp / "tasks" / "servoing" / "tasks_train.npz")
     res = subprocess.run([sys.executable, "-m", "replication", "trial", "eant2_servoing", "eant2",
                           "--seed", "0", "--scale", "smoke"], capture_output=True, text=True,
                          env=_env(exp), cwd=tmp_path)
@@ -315,7 +315,7 @@ def test_snakemake_dry_run_fails_at_parse_time(tmp_path, case):
 @pytest.mark.exhaustive
 def test_snakemake_dry_run_fails_on_a_missing_data_file(tmp_path):
     exp = _experiments(tmp_path)
-    (exp / "eant2_servoing" / "tasks_train.npz").unlink()
+    (exp / "tasks" / "servoing" / "tasks_train.npz").unlink()
     (tmp_path / "work").mkdir()
     res = _snakemake(tmp_path, exp)
     assert res.returncode != 0 and "tasks_train.npz is missing" in res.stdout + res.stderr

@@ -35,7 +35,7 @@ def _fingerprints(experiments: Path) -> dict[str, list[str]]:
 
 
 def _scale_teach(experiments: Path, factor: float = 1.05) -> None:
-    path = experiments / "eant2_servoing" / "tasks_train.npz"
+    path = experiments / "tasks" / "servoing" / "tasks_train.npz"
     with np.load(path) as d:
         data = {k: d[k] for k in d.files}
     data["teach"] = data["teach"] * factor

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from replication.paths import EXPERIMENTS
+from replication.paths import TASK_DATA
 
 FOCAL_MM = 4.0
 SIDE_MM = 15.3
@@ -39,8 +39,8 @@ START_DEPTH_RATIO = (0.80, 1.55)
 MIN_DEPTH_MM = 50.0  # closer than this the hand touches the object (badness, Sec. 4.1)
 TRAIN_SEED = 20070001
 TEST_SEED = 20070002
-#: the study folder holding the committed task sets (``REPLICATION_EXPERIMENTS`` moves it)
-DATA_DIR = EXPERIMENTS / "eant2_servoing"
+#: the task's folder of committed task sets, no study's (``REPLICATION_EXPERIMENTS`` moves it)
+DATA_DIR = TASK_DATA / "servoing"
 
 
 def markers(side: float = SIDE_MM) -> np.ndarray:
@@ -162,14 +162,14 @@ SPLITS = ("train", "test")
 
 
 def task_file(split: str) -> Path:
-    """The committed file of task set ``split`` ('train' or 'test') in the study folder."""
+    """The committed file of task set ``split`` ('train' or 'test') in the task's data folder."""
     if split not in SPLITS:
         raise ValueError(f"split must be 'train' or 'test', got {split!r}")
     return DATA_DIR / f"tasks_{split}.npz"
 
 
 def load_tasks(split: str) -> TaskSet:
-    """The committed task set ``split`` ('train' or 'test') from the study folder."""
+    """The committed task set ``split`` ('train' or 'test') from the task's data folder."""
     with np.load(task_file(split)) as d:
         return TaskSet.from_arrays(d["start"], d["teach"], d["teach_index"])
 

@@ -1,7 +1,7 @@
 """Write the servoing task sets (``tasks_train.npz``, ``tasks_test.npz``) from the seeded sampler.
 
-``python -m replication.tasks.servoing.generate`` writes them into the study folder
-(``data.DATA_DIR``). Its own module: it needs both the geometry (``data``) and the arm
+``python -m replication.tasks.servoing.generate`` writes them into the task's data folder
+(``data.DATA_DIR``, ``experiments/tasks/servoing/``). Its own module: it needs both the geometry (``data``) and the arm
 (``arm``, which reads the geometry), so neither of those imports the other back.
 """
 
