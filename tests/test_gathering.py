@@ -220,3 +220,18 @@ def test_batch_read_and_write_reach_the_right_body_fields():
 
 # the compiled world: see conftest.GATHERING_WORLD
 pytestmark = [GATHERING_WORLD]
+
+
+def test_the_reference_drive_formulas_are_its_own_and_agree():
+    """The pymunk reference writes the torque ramp and the homing rule itself (it imports
+    production's constants only): on random speeds, commands and angles, bit for bit the same."""
+    from replication.references.gathering import world as ref
+    from replication.tasks.gathering import world as prod
+
+    assert ref.drive_ramp is not prod.drive_ramp and ref.wheels_for_angle is not prod.wheels_for_angle
+    rng = np.random.default_rng(0)
+    theta = np.concatenate([rng.uniform(-np.pi, np.pi, 10_000), [0.0, -0.0, np.pi / 2, -np.pi / 2, np.pi]])
+    assert np.array_equal(ref.wheels_for_angle(theta), prod.wheels_for_angle(theta))
+    v = rng.uniform(-1, 1, (10_000, 1))
+    u = np.concatenate([rng.uniform(-1, 1, (9_990, 2)), np.zeros((10, 2))])
+    assert np.array_equal(ref.drive_ramp(v, u), prod.drive_ramp(v, u))

@@ -2,9 +2,11 @@
 
 The model (Jang 2015 after Hewland's JBox2D ``hons-simulator``: ground friction, drive, lateral
 grip, the 1/2/3-pusher rule) is the one described in ``replication/tasks/gathering/world.py``,
-and its *definitions* are imported from there, not repeated: the physical constants, ``Arena``,
-``Layout`` (objects placed from the seed by that module's ``random_layout``), and the drive's
-formulas ``drive_ramp`` and ``wheels_for_angle``. What is this module's own is the former
+and only its *data* are imported from there: the physical constants, ``Arena`` and ``Layout``
+(objects placed from the seed by that module's ``random_layout``). Its formulas are this
+module's own, written again from the model (the drive's torque ramp :func:`drive_ramp` and the
+homing rule :func:`wheels_for_angle`), so that the reference does not share a mistake of
+production's code. Also this module's own is the former
 implementation of the step: one ``pymunk.Space`` per team episode (:class:`World`) with
 velocity-only ``PivotJoint`` + ``GearJoint`` ground friction and pivot welds for the grips;
 :class:`Worlds` steps many of them per call in a Python loop over worlds (one ``pymunk.batch``
@@ -37,6 +39,8 @@ from replication.tasks.gathering.constants import (
     GRIP_REACH,
     LATERAL_CAP,
     LATERAL_GAIN,
+    RAMP_FLAT,
+    RAMP_ZERO,
     ROBOT_ELASTICITY,
     ROBOT_FRICTION,
     ROBOT_GROUND_COF,
@@ -50,7 +54,29 @@ from replication.tasks.gathering.constants import (
     WHEEL_OFFSET,
     G,
 )
-from replication.tasks.gathering.world import Arena, Layout, drive_ramp, wheels_for_angle
+from replication.tasks.gathering.world import Arena, Layout
+
+
+def drive_ramp(v: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Torque factor of a wheel commanded ``u`` at forward speed ``v``: 1 up to ``RAMP_FLAT``
+    m/s in the commanded direction, falling linearly to 0 at ``RAMP_ZERO`` (the reference's own
+    form of the model's ramp)."""
+    along = np.where(u > 0, v, np.where(u < 0, -v, 0.0))  # speed in the commanded direction
+    return np.minimum(np.maximum((RAMP_ZERO - along) / (RAMP_ZERO - RAMP_FLAT), 0.0), 1.0)
+
+
+def wheels_for_angle(theta: np.ndarray) -> np.ndarray:
+    """Wheels (L, R) that turn a robot towards a target at angle ``theta`` (robot frame): the
+    wheel on the target's side slows by the deviation from the front (from the rear, driving
+    backwards, for a target behind); the reference's own form of the simulator's rule."""
+    behind = ~(np.abs(theta) <= np.pi / 2)
+    deviation = np.where(behind, np.pi - np.abs(theta), np.abs(theta))
+    inner = (np.pi / 2 - deviation) / (np.pi / 2)
+    direction = np.where(behind, -1.0, 1.0)
+    towards_left = theta >= 0
+    return np.stack([direction * np.where(towards_left, inner, 1.0),
+                     direction * np.where(towards_left, 1.0, inner)], axis=-1)
+
 
 F = pymunk.batch.BodyFields
 READ_FIELDS = F.POSITION | F.ANGLE | F.VELOCITY | F.ANGULAR_VELOCITY
