@@ -11,6 +11,7 @@ one-sided permutation test) and the rank of the thesis's best cell among ours (s
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -101,28 +102,30 @@ def _ci(x: np.ndarray, rng: np.random.Generator) -> str:
     return f"[{lo:.3g}, {hi:.3g}]"
 
 
+def _tuning_table(results: dict, claim: str, cells: Iterable[tuple[dict, str, float]]) -> pd.DataFrame:
+    """A tuning table cell by cell: for each (setting columns, condition, original) of ``cells``,
+    the original beside the replicated mean best fitness and its CI (claim ``claim``'s stream)."""
+    rows = []
+    for setting, cell, o in cells:
+        x = _fit(results, cell)
+        rows.append({**setting, "original": o, "runs": x.size,
+                     "mean": float(x.mean()) if x.size else np.nan,
+                     "ci_95": _ci(x, _cell_rng(claim, cell))})
+    return pd.DataFrame(rows)
+
+
 def table_7_1(results: dict) -> pd.DataFrame:
     """Table 7.1 cell by cell: original beside the replicated mean best fitness and its CI."""
-    rows = []
-    for pc, pm, *orig in GA_ROWS:
-        for n, o in zip(GA_N, orig):
-            x = _fit(results, ga_cell(pc, pm, n))
-            rows.append({"pc": pc, "pm": pm, "N": n, "original": o, "runs": x.size,
-                         "mean": float(x.mean()) if x.size else np.nan,
-                         "ci_95": _ci(x, _cell_rng("ga_tuning", ga_cell(pc, pm, n)))})
-    return pd.DataFrame(rows)
+    return _tuning_table(results, "ga_tuning", (({"pc": pc, "pm": pm, "N": n}, ga_cell(pc, pm, n), o)
+                                                for pc, pm, *orig in GA_ROWS
+                                                for n, o in zip(GA_N, orig)))
 
 
 def table_7_2(results: dict) -> pd.DataFrame:
     """Table 7.2 cell by cell (5 hidden units)."""
-    rows = []
-    for (c1, c2), orig in PSO_ROWS.items():
-        for w, o in zip(PSO_W, orig):
-            x = _fit(results, pso_cell(c1, c2, w))
-            rows.append({"c1": c1, "c2": c2, "w": w, "original": o, "runs": x.size,
-                         "mean": float(x.mean()) if x.size else np.nan,
-                         "ci_95": _ci(x, _cell_rng("pso_tuning", pso_cell(c1, c2, w)))})
-    return pd.DataFrame(rows)
+    return _tuning_table(results, "pso_tuning", (({"c1": c1, "c2": c2, "w": w}, pso_cell(c1, c2, w), o)
+                                                 for (c1, c2), orig in PSO_ROWS.items()
+                                                 for w, o in zip(PSO_W, orig)))
 
 
 def table_7_3(results: dict) -> pd.DataFrame:
