@@ -1,4 +1,4 @@
-"""The exact shortcuts (neat_fast, neat_fast_species) give neat-python's own populations, bit for bit.
+"""The exact shortcuts (algorithms/neat/fast.py, fast_species.py) give neat-python's own populations, bit for bit.
 
 Each test runs two drivers from one seed side by side: one with neat-python's classes
 (``DefaultReproduction.reproduce`` with the spawn fix, i.e. ``SpawnFixReproduction``, and

@@ -8,16 +8,16 @@ Ostermeier (2001), Evol. Comput. 9(2); by default the runs of one dimension are 
 as arrays (``batch_cmaes``: Hansen's reference update, purecma's), or one pycma object per run
 (``cma_engine: pycma``); see ``eant2/runs.py``.
 
-The nested loops of Fig. 3: start from minimal networks (``eant2_mutation.minimal_genome``);
+The nested loops of Fig. 3: start from minimal networks (``eant2/mutation.minimal_genome``);
 structural exploitation = ``cma_runs`` (2) CMA-ES runs per new individual, started at its
 current weights with per-gene initial steps ``sigma0 / (1 + age^2)`` (newer genes search wider,
 Sec. 3.3.2; the age rule is the Rust reference implementation's, ``pengowen123/eant2``), each
 stopped when the largest standard deviation falls below ``cma_min_std`` (5e-5) or after
 ``cma_max_iterations`` (500) iterations, or at a condition number of C above 1e14, the
 flat-fitness stops switched off on purpose (the budget decides); the best point of an
-individual's runs becomes its weights. Then selection (``eant2_selection``) keeps up
+individual's runs becomes its weights. Then selection (``eant2/selection.py``) keeps up
 to ``population`` (30) individuals, and structural exploration gives each ``children`` (2)
-mutated copies (``eant2_mutation``), which are optimised in the next generation; parents keep
+mutated copies (``eant2/mutation.py``), which are optimised in the next generation; parents keep
 their weights (they were optimised already).
 
 One runner "generation" (ask/tell round) = one CMA-ES iteration of every active run of the

@@ -18,7 +18,7 @@ Three things neat-python 2.0 does that this driver works around (see the study R
   how often the fix changed the outcome (``spawn_fixes``).
 
 Reproduction and speciation run neat-python's algorithms through exact shortcuts
-(``neat_fast.FastReproduction``, ``neat_fast_species.FastSpeciesSet``, installed by
+(``fast.FastReproduction``, ``fast_species.FastSpeciesSet``, installed by
 ``load_config``): the same genomes, species and ``random`` draws, several times faster at 500
 inputs and about 1.6 times at CartPole's size (``tests/test_neat_fast.py`` compares them with
 neat-python's own classes).

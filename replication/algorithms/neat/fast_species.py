@@ -16,7 +16,7 @@ changes no sum (a trailing ``+ 0.0`` turns a ``-0.0`` into Python's ``0.0``). Th
 the Python floats neat-python computes; ``tests/test_neat_fast.py`` compares whole runs.
 
 Small genomes (CartPole's ~8 connection genes, where the array set-up costs more than it
-saves) get the same ``speciate`` with ``neat_fast_distance.genome_distance``: neat-python's
+saves) get the same ``speciate`` with ``fast_distance.genome_distance``: neat-python's
 distance written out, the same float operations in the same order. The mean and standard
 deviation of the distances, which neat-python computes only for a ``reporters.info`` message,
 are skipped when no reporter is attached.
@@ -131,7 +131,7 @@ class FastSpeciesSet(neat.DefaultSpeciesSet):
 
     Gene arrays are cached per genome object between generations (elites and representatives
     recur); neat-python never changes a genome once reproduction has made it. Genome classes
-    other than neat-python's own (see ``neat_fast.supports``) get neat-python's ``speciate``;
+    other than neat-python's own (see ``fast.supports``) get neat-python's ``speciate``;
     populations of small genomes (fewer than ``_MIN_GENES`` connection genes on average) the
     written-out distance. The same result in every case.
     """

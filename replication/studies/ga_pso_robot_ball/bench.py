@@ -118,4 +118,4 @@ def run(quick: bool = False) -> dict[str, float]:
     res["thesis_decisions_per_configuration"] = 50 * 300 * 80 * 4 * 2000.0  # Fig. 7.2: 9.6e9
     res.update(lockstep_generation(quick))
     res.update(rates(quick))
-    return res  # printed by replication.benchmarks.run_benchmark
+    return res  # printed by replication.studies.run_benchmark
