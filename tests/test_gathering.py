@@ -222,10 +222,13 @@ def test_batch_read_and_write_reach_the_right_body_fields():
 pytestmark = [GATHERING_WORLD]
 
 
-def test_the_reference_drive_formulas_are_its_own_and_agree():
-    """The pymunk reference writes the torque ramp and the homing rule itself (it imports
-    production's constants only): on random speeds, commands and angles, bit for bit the same."""
+def test_the_reference_formulas_are_its_own_and_agree():
+    """The reference writes the torque ramp, the homing rule, the rays and the sensor readings
+    itself (it imports production's constants and data classes only): on random inputs, bit for
+    bit the same as production's."""
+    from replication.references.gathering import sensors as ref_sensors
     from replication.references.gathering import world as ref
+    from replication.tasks.gathering import sensors as prod_sensors
     from replication.tasks.gathering import world as prod
 
     assert ref.drive_ramp is not prod.drive_ramp and ref.wheels_for_angle is not prod.wheels_for_angle
@@ -235,3 +238,15 @@ def test_the_reference_drive_formulas_are_its_own_and_agree():
     v = rng.uniform(-1, 1, (10_000, 1))
     u = np.concatenate([rng.uniform(-1, 1, (9_990, 2)), np.zeros((10, 2))])
     assert np.array_equal(ref.drive_ramp(v, u), prod.drive_ramp(v, u))
+    d = np.concatenate([rng.uniform(-0.1, 5.0, 10_000), [0.0, 0.2, 4.0, np.inf]])
+    for name in ("ir_reading", "us_reading"):
+        assert getattr(ref_sensors, name) is not getattr(prod_sensors, name)
+        assert np.array_equal(getattr(ref_sensors, name)(d), getattr(prod_sensors, name)(d)), name
+    points, home = rng.uniform(-1, 11, (1_000, 2)), Arena().home
+    assert np.array_equal(ref_sensors.floor_reading(points, home), prod_sensors.floor_reading(points, home))
+    robots, needed = rng.integers(0, 6, 1_000).astype(float), rng.integers(0, 8, 1_000).astype(float)
+    assert np.array_equal(ref_sensors.camera_reading(robots, needed), prod_sensors.camera_reading(robots, needed))
+    rpos, rang = rng.uniform(0, 10, (3, 4, 2)), rng.uniform(-7, 7, (3, 4))
+    fan = (prod_sensors.RAY_BEARING, prod_sensors.RAY_ANGLE)
+    for a, b in zip(ref_sensors.rays(rpos, rang, *fan), prod_sensors.rays(rpos, rang, *fan)):
+        assert np.array_equal(a, b)

@@ -1,11 +1,13 @@
 """The 11 sensor readings of every robot of every world at once: the reference's numpy geometry.
 
 The sensors (Jang 2015 Table 2, the simulator's reading functions, the cone approximation, the
-input order) are the ones described in ``replication/tasks/gathering/sensors.py``, and their
-*definitions* are imported from there, not repeated: the sensor table (bearings, fields of
-view, ranges, the rays' fan ``RAY_*``), the rays' origins and directions (``rays``) and the
-reading functions (``ir_reading``, ``us_reading``, ``floor_reading``, ``camera_reading``, the
-colour code ``COLOUR_OF``). What is this module's own is the former implementation of the
+input order) are the ones described in ``replication/tasks/gathering/sensors.py``, and only
+its *constants* are imported from there: the sensor table (bearings, fields of view, ranges,
+the rays' fan ``RAY_*``, the colour code ``COLOUR_OF``). The rays' origins and directions
+(:func:`rays`) and the reading functions (:func:`ir_reading`, :func:`us_reading`,
+:func:`floor_reading`, :func:`camera_reading`) are written here again from the simulator's
+reading functions, so that the reference does not share a mistake of production's code. Also
+this module's own is the former implementation of the
 geometry, in numpy over all rays and bodies at once: the ray casts (:func:`cast`), the cone
 membership (:func:`in_cone`) and the nearest body in a cone (:func:`cone_nearest`), composed
 into the readings by :func:`observe`. ``tests/test_gathering_sensors.py`` checks the
@@ -29,6 +31,7 @@ from replication.tasks.gathering.sensors import (
     COLOUR_OF,
     COLOUR_RANGE,
     FLOOR_OFFSET,
+    IR_RANGE,
     N_OBS,
     RAY_ANGLE,
     RAY_BEARING,
@@ -39,14 +42,58 @@ from replication.tasks.gathering.sensors import (
     TRASH,
     US_BEARINGS,
     US_FOV,
+    US_MIN,
     US_RANGE,
     WALL,
-    camera_reading,
-    floor_reading,
-    ir_reading,
-    rays,
-    us_reading,
 )
+
+
+def rays(rpos: np.ndarray, rang: np.ndarray, bearing: np.ndarray, angle: np.ndarray
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """Origins on the robot's rim (at ``bearing``) and unit directions (at ``angle``), both in
+    the robot frame, of every ray of every robot: (W, R, K, 2) each, world frame."""
+    at = rang[..., None] + bearing
+    towards = rang[..., None] + angle
+    rim = np.stack([np.cos(at), np.sin(at)], axis=-1)
+    return rpos[:, :, None, :] + ROBOT_RADIUS * rim, np.stack([np.cos(towards), np.sin(towards)], axis=-1)
+
+
+def _khepera(x_mm: np.ndarray) -> np.ndarray:
+    """The simulator's Khepera IR response at ``x_mm``: 6.64 x the Gamma(k 2.5, theta 2) density,
+    capped at 1 (``x_mm`` clamped to [0, 1e6])."""
+    x = np.minimum(np.maximum(x_mm, 0.0), 1e6)
+    density = x ** 1.5 * np.exp(-x / 2.0) / (math.gamma(2.5) * 2.0 ** 2.5)
+    return np.minimum(6.64 * density, 1.0)
+
+
+def ir_reading(d: np.ndarray) -> np.ndarray:
+    """IR from the nearest distance ``d`` (m), scaled onto the curve's 0.2 m; 0 beyond range."""
+    return np.where(d <= IR_RANGE, _khepera(d * (0.2 / IR_RANGE) * 1000.0), 0.0)
+
+
+def us_reading(d: np.ndarray) -> np.ndarray:
+    """Ultrasonic from the nearest distance ``d`` (m): 1 up to ``US_MIN``, falling linearly to
+    0 at ``US_RANGE``, 0 beyond."""
+    falling = 1.0 - (d - US_MIN) / (US_RANGE - US_MIN)
+    return np.where(d <= US_MIN, 1.0, np.where(d <= US_RANGE, falling, 0.0))
+
+
+def floor_reading(point: np.ndarray, home: tuple[float, float, float, float]) -> np.ndarray:
+    """The floor sensor at ``point``: the IR response at its distance (mm) from the home
+    rectangle ``home`` (x0, y0, x1, y1) plus 2.5 mm (0 inside, so 2.5 mm there)."""
+    x0, y0, x1, y1 = home
+    px, py = point[..., 0], point[..., 1]
+    out_x = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
+    out_y = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
+    return _khepera(1000.0 * np.hypot(out_x, out_y) + 2.5)
+
+
+def camera_reading(n_robots: np.ndarray, n_needed: np.ndarray) -> np.ndarray:
+    """The camera's density ratio: R = 1 + the robots seen, N = the robots the boxes seen need;
+    R / N where N > 0 and R <= N, else 0."""
+    r = 1.0 + n_robots
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where((n_needed > 0) & (r <= n_needed), r / np.maximum(n_needed, 1), 0.0)
 
 
 def cast(o: np.ndarray, d: np.ndarray, rpos: np.ndarray, bpos: np.ndarray, bang: np.ndarray,
