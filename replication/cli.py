@@ -17,6 +17,7 @@ import tempfile
 from pathlib import Path
 
 from replication.config import SCALES
+from replication.verify import DEFAULT_BUDGET, DEFAULT_SAMPLE
 
 
 def check_writable(folder: Path, what: str = "output folder") -> None:
@@ -246,6 +247,19 @@ def _settings(args: argparse.Namespace) -> None:
     write_settings(args.study, Path(args.out))
 
 
+def _verify(args: argparse.Namespace) -> None:
+    from replication.studies import registry
+    from replication.verify import main_exit, parse_sample, verify
+
+    n = parse_sample(args.sample)
+    if not args.budget > 0:
+        raise ValueError(f"--budget must be a positive number of core-seconds, got {args.budget}")
+    outcomes = verify(registry(), existing_dir(args.paper_dir, "--paper-dir"), args.scale, n,
+                      args.seed, args.budget, out=lambda line: print(line, flush=True))
+    if main_exit(outcomes):
+        raise SystemExit(1)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m replication``."""
     p = argparse.ArgumentParser(prog="python -m replication", description=__doc__.splitlines()[0])
@@ -322,6 +336,16 @@ def build_parser() -> argparse.ArgumentParser:
     u.add_argument("--force", action="store_true",
                    help="publish even a report that is not complete at the default scale")
     u.set_defaults(func=_publish)
+    v = sub.add_parser("verify", help="rerun a seeded sample of the report's trials and compare "
+                                      "the per-run values it holds (exit 1 on a difference)")
+    v.add_argument("--sample", default=str(DEFAULT_SAMPLE),
+                   help=f"trials to draw (default {DEFAULT_SAMPLE}), or 'all'")
+    v.add_argument("--seed", type=int, default=0, help="seed of the draw (default 0)")
+    v.add_argument("--scale", choices=SCALES, default="quick")
+    v.add_argument("--paper-dir", default="paper", help="report folder (default: the committed paper/)")
+    v.add_argument("--budget", type=float, default=DEFAULT_BUDGET,
+                   help=f"estimated core-seconds the drawn sample may cost (default {DEFAULT_BUDGET:.0f})")
+    v.set_defaults(func=_verify)
     return p
 
 

@@ -18,12 +18,14 @@ from pathlib import Path
 import pandas as pd
 
 from replication.analysis.files import read_csv, verify_manifest
+from replication.analysis.report import write_table
 from replication.atomic import replace_dir
 from replication.config import Condition, conditions
 from replication.integrity import IntegrityError, chunk_problem, read_json, summary_problem
 from replication.jobs import chunk_path
 from replication.studies import get_study
 from replication.trial import TrialPaths
+from replication.verify import TRIALS_TABLE
 
 #: an analysis input named so is a manifest: ``sha256sum`` lines of the files it vouches for
 MANIFEST_SUFFIX = ".done"
@@ -115,6 +117,18 @@ def check_analysis_inputs(study: str, scale: str, results: Path) -> None:
             read_csv(path)
 
 
+#: the per-run values every study's report holds (what ``python -m replication verify`` checks)
+TRIALS_COLUMNS = ("generations", "evaluations", "steps", "solved", "fitness", "nodes", "connections")
+
+
+def trials_table(loaded: dict[str, tuple[pd.DataFrame, pd.DataFrame]]) -> pd.DataFrame:
+    """One row per trial of every condition: condition, seed and :data:`TRIALS_COLUMNS` from its
+    summary (``tables/trials.csv`` of every study; ``replication.verify`` reruns and compares)."""
+    parts = [trials.assign(condition=name)[["condition", "seed", *TRIALS_COLUMNS]]
+             for name, (trials, _) in loaded.items()]
+    return pd.concat(parts, ignore_index=True)
+
+
 def analyse(study: str, scale: str, results: Path, paper: Path) -> None:
     """Tables, figures and claim verdicts of a study into ``paper/<study>``, all or nothing.
 
@@ -132,6 +146,7 @@ def analyse(study: str, scale: str, results: Path, paper: Path) -> None:
         made = staging / study
         if not made.is_dir():
             raise RuntimeError(f"the analysis of {study} wrote nothing into {made}")
+        write_table(trials_table(loaded), made / "tables" / TRIALS_TABLE)
         replace_dir(made, paper / study)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
