@@ -38,12 +38,15 @@ if (_versions := startup_line(_prov)) is not None:
 if (_numeric := numeric.startup_line()) is not None:
     print(_numeric, file=sys.stderr)
 PY = sys.executable
+#: every study's episode animations (experiments/<study>/animations.csv), filled by study.smk
+ANIMATION_FILES = []
 
 
 rule all:
     default_target: True
     input:
         f"{PAPER}/replication.md",
+        lambda w: ANIMATION_FILES,
         f"{PAPER}/PROVENANCE.json",
         [f"{PAPER}/COMPARISON.md"] if SCALE == COMMITTED_SCALE and PAPER != COMMITTED else [],
 

@@ -247,6 +247,24 @@ def _settings(args: argparse.Namespace) -> None:
     write_settings(args.study, Path(args.out))
 
 
+def _show(args: argparse.Namespace) -> None:
+    from replication.animate import animate
+    from replication.config import condition
+    from replication.trial import SEED_LIMIT
+
+    if not 0 <= args.seed < SEED_LIMIT:
+        raise ValueError(f"--seed must be a non-negative integer below 2**63, got {args.seed}")
+    cond = condition(args.study, args.condition, args.scale)
+    results = Path(args.results or f"results/{args.study}/{args.scale}")
+    out = Path(args.out or f"results/{args.scale}/show/{args.study}_{args.condition}_seed{args.seed}.gif")
+    if out.suffix != ".gif":
+        raise ValueError(f"--out {str(out)!r}: the animation is a GIF; name it <file>.gif")
+    check_writable(out.parent, "--out")
+    meta = animate(cond, args.seed, results, out)
+    print(f"{out}: {cond.study}/{cond.name} seed {args.seed}, generation {meta['generation']}, "
+          f"score {meta['score']!r}")
+
+
 def _verify(args: argparse.Namespace) -> None:
     from replication.studies import registry
     from replication.verify import main_exit, parse_sample, verify
@@ -336,6 +354,15 @@ def build_parser() -> argparse.ArgumentParser:
     u.add_argument("--force", action="store_true",
                    help="publish even a report that is not complete at the default scale")
     u.set_defaults(func=_publish)
+    w = sub.add_parser("show", help="animate a finished trial's champion on the episode it was "
+                                    "scored on (a GIF)")
+    w.add_argument("study")
+    w.add_argument("condition")
+    w.add_argument("--seed", type=int, required=True)
+    w.add_argument("--scale", choices=SCALES, default="quick")
+    w.add_argument("--results", help="the study's results folder (default results/<study>/<scale>)")
+    w.add_argument("--out", help="the GIF to write (default results/<scale>/show/<study>_<condition>_seed<N>.gif)")
+    w.set_defaults(func=_show)
     v = sub.add_parser("verify", help="rerun a seeded sample of the report's trials and compare "
                                       "the per-run values it holds (exit 1 on a difference)")
     v.add_argument("--sample", default=str(DEFAULT_SAMPLE),

@@ -7,6 +7,7 @@ import os
 import sys
 
 from replication.analysis.report import figure_labels as _figure_labels
+from replication.animate import animation_labels as _animation_labels, read_animations as _read_animations
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
 from replication.costs import job_seconds as _job_seconds
@@ -72,6 +73,7 @@ rule:
     localrule: True
     input:
         f"{PAPER}/{STUDY}/claims.csv",
+        [f"{PAPER}/{STUDY}/animations/{a['name']}.gif" for a in _checked(_read_animations, _EXPERIMENTS / STUDY)],
 
 
 # A trial job reruns when its condition's fingerprint (budget, parameters, the files its method
@@ -173,3 +175,51 @@ rule:
     shell:
         "{params.py} -m replication analyse {params.study} --scale {params.scale}"
         " --results {params.results} --paper {params.paper} 2> {log}"
+
+
+# Episode animations (experiments/<study>/animations.csv: a named seed of a named condition): the
+# stored champion on the episode it was scored on, from the finished trial's files (its chunk
+# file is the declared input, so Snakemake runs the trial first). Into animations/, not figures/:
+# the analysis owns figures/ as a directory output.
+ANIMATIONS = {a["name"]: a for a in _checked(_read_animations, _EXPERIMENTS / STUDY)}
+ANIMATION_FILES.extend(f"{PAPER}/{STUDY}/animations/{name}.gif" for name in ANIMATIONS)
+
+
+def _animation_chunk(conds, animations, results):
+    def chunk(w):
+        a = animations[w.name]
+        c = conds[a["condition"]]
+        k = next(i for i, seeds in enumerate(c.chunks) if a["seed"] in seeds)
+        return f"{results}/{c.name}/chunk_{k}.json"
+
+    return chunk
+
+
+if ANIMATIONS:
+
+    rule:
+        name:
+            f"{STUDY}_animation"
+        input:
+            _animation_chunk(CONDITIONS, ANIMATIONS, RESULTS),
+        output:
+            gif=report(f"{PAPER}/{STUDY}/animations/{{name}}.gif", caption="report/animation.rst",
+                       category=STUDY, subcategory="animations", labels=_animation_labels),
+            meta=f"{PAPER}/{STUDY}/animations/{{name}}.json",
+        log:
+            f"{RESULTS}/logs/animation_{{name}}.log",
+        wildcard_constraints:
+            name="|".join(ANIMATIONS),
+        params:
+            py=PY,
+            study=STUDY,
+            scale=SCALE,
+            results=RESULTS,
+            condition=(lambda a: lambda w: a[w.name]["condition"])(ANIMATIONS),
+            seed=(lambda a: lambda w: a[w.name]["seed"])(ANIMATIONS),
+            code=code_digest(["replication.animate"]),
+        conda:
+            "../environment.yaml"
+        shell:
+            "{params.py} -m replication show {params.study} {params.condition} --seed {params.seed}"
+            " --scale {params.scale} --results {params.results} --out {output.gif} 2> {log}"

@@ -1,0 +1,355 @@
+"""Episode animations of a finished trial's champion: what was scored, drawn from the task's state.
+
+A champion is the stored best genome of one seed of one condition (``seed_<s>.json`` of the
+trial, its ``champion``): no evolution runs here. Its episode is the one it was scored on: the
+trial's episodes of generation ``g`` come from ``stream(root, STREAM_EVAL, g)``
+(``replication.trial``) and are drawn for the whole population of that generation, one row of
+initial states per individual; the champion is the best genome of the generation ``g`` whose
+log's ``best`` first equals the champion's fitness. Which row it held is not recorded, so the
+champion is evaluated on every row of that generation's draw (the trial's own evaluator, input
+scheme included) and the first row on which it scores the recorded fitness is shown; none
+doing so is an error (the stored genome does not give the recorded fitness). The episode is
+then stepped again one step at a time, each frame drawn from the task's state, and its return
+must equal the batched one: the score in the title is the trial's recorded fitness.
+
+Tasks drawn (:data:`RECORDERS`): CartPole (cart and pole from the state (x, theta));
+BipedalWalker (terrain, hull and legs: the polygons of gymnasium's Box2D bodies each step). Methods:
+NEAT (the genome rebuilt with neat-python's config of the condition's INI). Other tasks and
+methods raise ``ValueError`` naming what is missing.
+
+Output: an animated GIF (matplotlib's ``PillowWriter``), at most :data:`MAX_FRAMES` frames at
+:data:`FPS` frames a second (every ``k``-th step, ``k`` the smallest that fits), small enough for a
+report (about 0.1-0.3 MB); same inputs and versions, same bytes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from replication.atomic import atomic_write
+from replication.integrity import read_json, summary_problem
+from replication.trial import STREAM_EVAL, TrialPaths, make_evaluator, make_setup, seed_sequence, stream
+
+if TYPE_CHECKING:
+    from replication.config import Condition
+
+FPS = 10
+MAX_FRAMES = 100  # 10 s at FPS
+DPI = 80
+#: the data file of a study's animations: which condition's which seed each one shows
+ANIMATIONS_FILE = "animations.csv"
+ANIMATIONS_COLUMNS = ("name", "condition", "seed", "what")
+
+
+class TrialNotRun(FileNotFoundError):
+    """The trial whose champion is asked for has no finished, intact output."""
+
+
+@dataclass(frozen=True)
+class Episode:
+    """A champion's episode: the task's states per step, its return, where it was scored."""
+
+    states: np.ndarray | list  # the task's state after reset, then after each step
+    score: float
+    generation: int
+    row: int
+
+
+def read_animations(folder: Path) -> list[dict]:
+    """The rows of ``experiments/<study>/animations.csv`` (none without the file); ``ValueError``
+    naming file and line for a bad row."""
+    import csv
+
+    path = Path(folder) / ANIMATIONS_FILE
+    if not path.is_file():
+        return []
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if tuple(reader.fieldnames or ()) != ANIMATIONS_COLUMNS:
+            raise ValueError(f"{path}: columns must be {','.join(ANIMATIONS_COLUMNS)}, got {reader.fieldnames}")
+        rows = []
+        for i, row in enumerate(reader, start=2):
+            if not row["seed"].isdigit():
+                raise ValueError(f"{path}: line {i}: seed {row['seed']!r} is not a non-negative integer")
+            rows.append({**row, "seed": int(row["seed"])})
+    return rows
+
+
+def finished_summary(cond: Condition, seed: int, results: Path) -> dict:
+    """The trial's summary if it finished with this condition's code and config and its files
+    match their digests; :class:`TrialNotRun` naming the file and the command otherwise."""
+    paths = TrialPaths(Path(results) / cond.name, seed)
+    hint = (f"run it first: snakemake {cond.study} --config scale={cond.scale} (or python -m "
+            f"replication trial {cond.study} {cond.name} --seed {seed} --scale {cond.scale})")
+    if not paths.champion.is_file():
+        raise TrialNotRun(f"{cond.study}/{cond.name} seed {seed} at scale {cond.scale} has not run "
+                          f"({paths.champion} is missing): {hint}")
+    summary = read_json(paths.champion)
+    problem = summary_problem(summary, paths.out_dir)
+    if problem is None and summary.get("fingerprint") != cond.fingerprint:
+        problem = "it ran with other code or config than this condition's"
+    if problem is not None:
+        raise TrialNotRun(f"{paths.champion}: {problem}: {hint}")
+    return summary
+
+
+def _neat_population(cond: Condition, genome: dict, n: int):
+    """``n`` copies of the stored NEAT champion, compiled as the method compiles them."""
+    from replication.algorithms.neat.algorithm import genome_from_dict
+    from replication.nets.neat_compile import compile_population
+
+    if cond.method != "neat":
+        raise ValueError(f"{cond.study}/{cond.name}: animations rebuild NEAT champions only, "
+                         f"not method {cond.method!r}")
+    algo = cond.method_class.create(make_setup(cond), np.random.default_rng(0))  # its config only
+    g = genome_from_dict(genome)
+    return compile_population([g] * n, algo.config.genome_config)
+
+
+def _scored_generation(log: list[dict], fitness: float) -> tuple[int, int]:
+    """(generation, population size) of the first generation whose best is the champion's fitness."""
+    before = 0
+    for row in log:
+        if float(row["best"]) == fitness:
+            return int(row["generation"]), int(row["evaluations"]) - before
+        before = int(row["evaluations"])
+    raise ValueError(f"no generation of the log has best = the champion's fitness {fitness!r}")
+
+
+def _read_log(path: Path) -> list[dict]:
+    import csv
+
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def cartpole_episode(cond: Condition, controller, initial: np.ndarray) -> tuple[np.ndarray, float]:
+    """One CartPole episode of a one-row controller from ``initial`` (4,), stepped as the batched
+    task steps it: the states after each step and the return."""
+    from replication.tasks.classic_control import cartpole as cp
+
+    alpha = float(cond.task_params.get("alpha", 0.0))
+    max_steps = cond.max_steps or cp.MAX_STEPS
+    controller.reset(1, None)
+    s = np.asarray(initial, dtype=np.float64).reshape(4, 1, 1).copy()
+    states, balance, position = [s[:, 0, 0].copy()], 0.0, 0.0  # summed apart, as the task does
+    for _ in range(max_steps):
+        obs = s.astype(np.float32).astype(np.float64).transpose(1, 2, 0)
+        out = controller(obs)[..., 0]
+        if not np.isfinite(out).all():
+            return np.array(states), cp.worst_fitness(alpha, max_steps)
+        cp.advance(s, np.where(out > 0.0, cp.FORCE_MAG, -cp.FORCE_MAG))
+        balance += 1.0
+        if alpha:
+            position -= alpha * abs(float(np.float64(np.float32(s[0, 0, 0]))))
+        states.append(s[:, 0, 0].copy())
+        if abs(s[0, 0, 0]) > cp.X_THRESHOLD or abs(s[2, 0, 0]) > cp.THETA_THRESHOLD:
+            break
+    return np.array(states), balance + position
+
+
+def cartpole_initial(cond: Condition, rng: np.random.Generator, n: int) -> np.ndarray:
+    """The initial states (n, episodes, 4) the task draws for ``n`` individuals from ``rng``."""
+    from replication.tasks.classic_control.cartpole import reset_states
+
+    return reset_states(rng, (n, cond.episodes))
+
+
+def cartpole_draw(ax, states: np.ndarray) -> Callable[[int], None]:
+    """Artists of cart and pole on ``ax``; returns ``update(i)`` drawing state ``i``."""
+    from matplotlib.patches import Rectangle
+
+    from replication.tasks.classic_control import cartpole as cp
+
+    ax.set_xlim(-cp.X_THRESHOLD - 0.3, cp.X_THRESHOLD + 0.3)
+    ax.set_ylim(-0.3, 1.3)
+    ax.set_aspect("equal")
+    ax.axhline(0, color="0.5", lw=1)
+    for x in (-cp.X_THRESHOLD, cp.X_THRESHOLD):
+        ax.axvline(x, color="tab:red", lw=0.8, ls=":")
+    ax.set_yticks([])
+    ax.set_xlabel("cart position x (m)")
+    cart = Rectangle((0, 0), 0.4, 0.2, color="tab:blue")
+    ax.add_patch(cart)
+    (pole,) = ax.plot([], [], color="tab:brown", lw=4, solid_capstyle="round")
+    text = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top", fontsize=8)
+
+    def update(i: int) -> None:
+        x, theta = states[i, 0], states[i, 2]
+        cart.set_xy((x - 0.2, 0.0))
+        top = (x + 2 * cp.LENGTH * math.sin(theta), 0.2 + 2 * cp.LENGTH * math.cos(theta))
+        pole.set_data([x, top[0]], [0.2, top[1]])
+        text.set_text(f"step {i}")
+
+    return update
+
+
+def bipedal_initial(cond: Condition, rng: np.random.Generator, n: int) -> np.ndarray:
+    """The env reset seeds (n, episodes) the task draws for ``n`` individuals from ``rng``."""
+    return rng.integers(0, 2**31 - 1, size=n * cond.episodes).reshape(n, cond.episodes)
+
+
+def _bipedal_shapes(env) -> dict:
+    """The walker's hull and legs as world-coordinate polygons, from the Box2D bodies."""
+    def polys(body) -> list[np.ndarray]:
+        return [np.array([body.transform * v for v in f.shape.vertices]) for f in body.fixtures]
+    return {"hull": polys(env.hull), "legs": [p for leg in env.legs for p in polys(leg)]}
+
+
+def bipedal_episode(cond: Condition, controller, seed: np.integer) -> tuple[list, float]:
+    """One BipedalWalker episode of a one-row controller from reset seed ``seed``, stepped as
+    the batched task steps it: the walker's shapes after reset and each step (plus the terrain
+    once, in the first frame), and the return."""
+    import gymnasium as gym
+
+    from replication.tasks.locomotion import bipedal as bp
+
+    max_steps = cond.max_steps or bp.MAX_STEPS
+    env = gym.make(bp.ENV_ID).unwrapped
+    try:
+        obs = np.empty((1, bp.N_OBS))
+        obs[0], _ = env.reset(seed=int(seed))
+        controller.reset(1, None)
+        terrain = [np.array(poly) for poly, _ in env.terrain_poly]
+        frames, ret = [{**_bipedal_shapes(env), "terrain": terrain}], 0.0
+        for _ in range(max_steps):
+            out = np.asarray(controller(obs.reshape(1, 1, bp.N_OBS).copy()), dtype=float)
+            if not (np.isfinite(out).all() and np.isfinite(obs).all()):
+                return frames, bp.worst_fitness(max_steps)
+            o, r, terminated, _, _ = env.step(np.clip(out.reshape(bp.N_ACT), -1.0, 1.0))
+            obs[0] = o
+            ret += float(r)
+            frames.append(_bipedal_shapes(env))
+            if terminated:
+                break
+        if not np.isfinite(obs).all():
+            return frames, bp.worst_fitness(max_steps)
+        return frames, ret
+    finally:
+        env.close()
+
+
+def bipedal_draw(ax, frames: list) -> Callable[[int], None]:
+    """The terrain, then the hull and legs of frame ``i`` (world units of Box2D)."""
+    from matplotlib.collections import PolyCollection
+
+    xs = np.concatenate([np.concatenate(f["hull"])[:, 0] for f in frames])
+    lo, hi = float(xs.min()) - 3.0, float(xs.max()) + 3.0
+    ground = PolyCollection([p for p in frames[0]["terrain"] if p[:, 0].max() >= lo and p[:, 0].min() <= hi],
+                            facecolor="0.6", edgecolor="0.4")
+    ax.add_collection(ground)
+    hull = PolyCollection([], facecolor="tab:purple", edgecolor="k")
+    legs = PolyCollection([], facecolor="tab:orange", edgecolor="k")
+    ax.add_collection(hull)
+    ax.add_collection(legs)
+    ys = np.concatenate([np.concatenate(f["hull"])[:, 1] for f in frames])
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(min(float(ys.min()) - 3.0, 2.0), float(ys.max()) + 1.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (Box2D units)")
+    text = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top", fontsize=8)
+
+    def update(i: int) -> None:
+        hull.set_verts(frames[i]["hull"])
+        legs.set_verts(frames[i]["legs"])
+        text.set_text(f"step {i}")
+
+    return update
+
+
+#: per task: (initial states of n individuals from the generation's stream, one episode, drawer)
+RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
+    "cartpole": (cartpole_initial, cartpole_episode, cartpole_draw),
+    "bipedal": (bipedal_initial, bipedal_episode, bipedal_draw),
+}
+
+
+def champion_episode(cond: Condition, summary: dict, results: Path) -> Episode:
+    """The champion's scored episode (module docstring): states, return, generation, row."""
+    if cond.task not in RECORDERS:
+        raise ValueError(f"{cond.study}/{cond.name}: no animation for task {cond.task!r} yet "
+                         f"(drawn: {', '.join(RECORDERS)})")
+    initial_of, episode_of, _ = RECORDERS[cond.task]
+    seed, fitness = int(summary["seed"]), float(summary["fitness"])
+    log = _read_log(TrialPaths(Path(results) / cond.name, seed).log)
+    gen, evals = _scored_generation(log, fitness)
+    n = evals // cond.episodes
+    root = seed_sequence(cond.study, cond.name, seed)
+    batch = _neat_population(cond, summary["champion"]["genome"], n)
+    scored = make_evaluator(cond, root)(batch, stream(root, STREAM_EVAL, gen), cond.episodes)
+    rows = np.flatnonzero(scored.fitness == fitness)
+    if rows.size == 0:
+        raise ValueError(f"{cond.study}/{cond.name} seed {seed}: the stored champion scores "
+                         f"{scored.fitness.max()!r} at best on generation {gen}'s episodes, "
+                         f"not its recorded fitness {fitness!r}")
+    row = int(rows[0])
+    if cond.episodes != 1 or cond.inputs and cond.inputs.get("scheme") != "plain":
+        raise ValueError(f"{cond.study}/{cond.name}: animations step one episode of a plain-input "
+                         "network; this condition has several episodes or another input scheme")
+    initial = initial_of(cond, stream(root, STREAM_EVAL, gen), n)[row, 0]
+    one = _neat_population(cond, summary["champion"]["genome"], 1)
+    states, ret = episode_of(cond, one, initial)
+    if ret != fitness:
+        raise ValueError(f"{cond.study}/{cond.name} seed {seed}: the stepped episode returns "
+                         f"{ret!r}, the batched one {fitness!r}")
+    return Episode(states, ret, gen, row)
+
+
+def render(cond: Condition, seed: int, ep: Episode, out: Path) -> Path:
+    """The episode as an animated GIF at ``out`` (written atomically)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    _, _, draw = RECORDERS[cond.task]
+    every = max(1, math.ceil(len(ep.states) / MAX_FRAMES))
+    frames = list(range(0, len(ep.states), every))
+    if frames[-1] != len(ep.states) - 1:
+        frames.append(len(ep.states) - 1)
+    with plt.rc_context({"svg.hashsalt": "replication", "font.size": 8}):
+        fig, ax = plt.subplots(figsize=(5, 2.6), dpi=DPI)
+        update = draw(ax, ep.states)
+        ax.set_title(f"{cond.study} / {cond.name}, seed {seed}, generation {ep.generation}\n"
+                     f"score {ep.score!r} (the trial's recorded fitness)", fontsize=8)
+        fig.tight_layout()
+        anim = FuncAnimation(fig, update, frames=frames, blit=False)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "a.gif"
+            anim.save(path, writer=PillowWriter(fps=FPS), dpi=DPI)
+            plt.close(fig)
+            atomic_write(Path(out), path.read_bytes())
+    return Path(out)
+
+
+def animate(cond: Condition, seed: int, results: Path, out: Path) -> dict:
+    """Render the champion's episode of a finished trial to ``out`` (a GIF) and its caption
+    values to ``out`` with suffix ``.json``; returns them."""
+    summary = finished_summary(cond, seed, results)
+    ep = champion_episode(cond, summary, results)
+    render(cond, seed, ep, out)
+    meta = {"study": cond.study, "condition": cond.name, "seed": seed, "scale": cond.scale,
+            "generation": ep.generation, "score": ep.score, "fitness": float(summary["fitness"]),
+            "row": ep.row, "steps": len(ep.states) - 1}
+    atomic_write(Path(out).with_suffix(".json"), json.dumps(meta, indent=1, sort_keys=True) + "\n")
+    return meta
+
+
+def animation_labels(wildcards, output) -> dict[str, str]:
+    """``labels=`` of an animation in Snakemake's report (read when the report is built, from
+    the caption values the rule wrote beside the GIF)."""
+    path = Path(output.meta)
+    meta = json.loads(path.read_text()) if path.is_file() else {}
+    return {"animation": wildcards.name, "study": str(meta.get("study", "")),
+            "condition": str(meta.get("condition", "")), "seed": str(meta.get("seed", "")),
+            "generation": str(meta.get("generation", "")), "score": repr(meta.get("score", ""))
+            if "score" in meta else ""}
