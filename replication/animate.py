@@ -13,7 +13,10 @@ then stepped again one step at a time, each frame drawn from the task's state, a
 must equal the batched one: the score in the title is the trial's recorded fitness.
 
 Tasks drawn (:data:`RECORDERS`): CartPole (cart and pole from the state (x, theta));
-BipedalWalker (terrain, hull and legs: the polygons of gymnasium's Box2D bodies each step). Methods:
+BipedalWalker (terrain, hull and legs: the polygons of gymnasium's Box2D bodies each step);
+servoing (one move, so the frames follow the camera from the start pose to the moved one on a
+straight line: the four markers of the first tasks in the image, moving towards the teach
+image, and the camera's path; the score is F of the whole task set). Methods:
 NEAT (the genome rebuilt with neat-python's config of the condition's INI). Other tasks and
 methods raise ``ValueError`` naming what is missing.
 
@@ -265,10 +268,88 @@ def bipedal_draw(ax, frames: list) -> Callable[[int], None]:
     return update
 
 
+SERVOING_TASKS = 3  # tasks of the set shown (the score is the whole set's F)
+SERVOING_FRAMES = 40  # frames of the one move, start to end, then held
+
+
+def servoing_initial(cond: Condition, rng: np.random.Generator, n: int) -> np.ndarray:
+    """The servoing task set is fixed (its ``rng`` unused): one placeholder per individual."""
+    return np.zeros((n, cond.episodes))
+
+
+def servoing_episode(cond: Condition, controller, _initial) -> tuple[list, float]:
+    """The champion's one move on the first :data:`SERVOING_TASKS` tasks of its set, the
+    camera going from the start pose to the moved one (``SERVOING_FRAMES`` poses on that
+    line), each frame the four markers' image positions from the task's projection; the score
+    is F of the whole set, by the task's own evaluate."""
+    from replication.tasks.servoing import data as sd
+    from replication.tasks.servoing import task as st
+    from replication.trial import task_kwargs
+
+    kwargs = task_kwargs(cond)
+    tasks = st.task_set(kwargs.get("split", "train"))
+    score = float(cond.task_spec.evaluate(controller, None, 1, **kwargs).fitness[0])
+    k = SERVOING_TASKS
+    controller.reset(k, None)
+    move = np.asarray(controller(np.ascontiguousarray(tasks.obs[None, :k])), dtype=float)[0]
+    move = move * float(kwargs.get("move_scale", st.MOVE_SCALE_MM))
+    step = np.stack([move[:, 0], move[:, 1], -move[:, 2]], axis=1)  # camera pose change
+    goal = sd.project(tasks.goal[:k])
+    frames = []
+    for lam in np.linspace(0.0, 1.0, SERVOING_FRAMES):
+        pose = tasks.start[:k] + lam * step
+        frames.append({"pose": pose, "image": sd.project(pose), "goal": goal})
+    return frames, score
+
+
+def servoing_draw(ax, frames: list) -> Callable[[int], None]:
+    """The sensor with the teach image (crosses) and the markers now (dots), per task a
+    colour; inset: the camera's path (x, z) so far."""
+    from matplotlib.patches import Rectangle
+
+    from replication.tasks.servoing import data as sd
+
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:red")
+    w, h = sd.SENSOR_MM[0] / 2, sd.SENSOR_MM[1] / 2
+    ax.add_patch(Rectangle((-w, -h), 2 * w, 2 * h, fill=False, ls="--", color="0.5"))
+    every = np.concatenate([np.concatenate([f["image"], f["goal"]]) for f in frames]).reshape(-1, 2)
+    lim = float(np.abs(every).max()) * 1.1
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("u (mm on the sensor)")
+    ax.set_ylabel("v (mm)")
+    first = frames[0]
+    dots = []
+    for t in range(len(first["goal"])):
+        g = first["goal"][t].reshape(4, 2)
+        ax.plot(g[:, 0], g[:, 1], "x", color=colours[t % 4], ms=6)
+        (d,) = ax.plot([], [], "o", color=colours[t % 4], ms=4)
+        dots.append(d)
+    inset = ax.inset_axes([1.05, 0.0, 0.8, 1.0])
+    poses = np.stack([f["pose"] for f in frames])  # (T, tasks, 3)
+    inset.set_xlim(poses[..., 0].min() - 20, poses[..., 0].max() + 20)
+    inset.set_ylim(poses[..., 2].min() - 20, poses[..., 2].max() + 20)
+    inset.set_xlabel("camera x (mm)")
+    inset.set_ylabel("camera z (mm)")
+    paths = [inset.plot([], [], "-", color=colours[t % 4])[0] for t in range(poses.shape[1])]
+    text = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top", fontsize=8)
+
+    def update(i: int) -> None:
+        for t, d in enumerate(dots):
+            m = frames[i]["image"][t].reshape(4, 2)
+            d.set_data(m[:, 0], m[:, 1])
+            paths[t].set_data(poses[: i + 1, t, 0], poses[: i + 1, t, 2])
+        text.set_text(f"move {100 * i / max(len(frames) - 1, 1):.0f}%")
+
+    return update
+
+
 #: per task: (initial states of n individuals from the generation's stream, one episode, drawer)
 RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
     "cartpole": (cartpole_initial, cartpole_episode, cartpole_draw),
     "bipedal": (bipedal_initial, bipedal_episode, bipedal_draw),
+    "servoing": (servoing_initial, servoing_episode, servoing_draw),
 }
 
 
@@ -317,7 +398,7 @@ def render(cond: Condition, seed: int, ep: Episode, out: Path) -> Path:
     if frames[-1] != len(ep.states) - 1:
         frames.append(len(ep.states) - 1)
     with plt.rc_context({"svg.hashsalt": "replication", "font.size": 8}):
-        fig, ax = plt.subplots(figsize=(5, 2.6), dpi=DPI)
+        fig, ax = plt.subplots(figsize=(6, 2.8), dpi=DPI)
         update = draw(ax, ep.states)
         ax.set_title(f"{cond.study} / {cond.name}, seed {seed}, generation {ep.generation}\n"
                      f"score {ep.score!r} (the trial's recorded fitness)", fontsize=8)

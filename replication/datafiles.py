@@ -120,8 +120,9 @@ def check_study_data(folder: Path) -> None:
 
 
 #: files of a study folder that no rule's output depends on: prose, the rules themselves (their
-#: code is Snakemake's own trigger) and the measured rates (the cost table only)
-NOT_READ = ("README.md", "Snakefile", "rates.csv")
+#: code is Snakemake's own trigger), the measured rates (the cost table only) and the list of
+#: episode animations (read by the workflow's animation rules, ``replication.animate``)
+NOT_READ = ("README.md", "Snakefile", "rates.csv", "animations.csv")
 
 
 def study_reads(folder: Path, data_files: list[str | Path]) -> list[str]:

@@ -80,7 +80,9 @@ def test_report_renders_every_image_and_a_section_per_study(report_html, tmp_pat
     assert sorted(check["categories"]) == sorted(STUDIES)
     paper = report_html.parent / "paper"  # the fixture's copy of the committed paper/
     pngs = sorted(str(p) for s in STUDIES for p in (paper / s / "figures").glob("*.png"))
-    assert sorted(p for p, _ in check["images"]) == pngs
+    # the episode animations (GIFs) the committed paper/ holds (none before its first run with them)
+    gifs = sorted(str(p) for s in STUDIES for p in (paper / s / "animations").glob("*.gif"))
+    assert sorted(p for p, _ in check["images"]) == sorted(pngs + gifs)
     assert [p for p, ok in check["images"] if not ok] == []
     # the rendered menu: one entry per study
     menu = re.findall(r"<span>([a-z0-9_]+)</span>", dom)
@@ -91,7 +93,14 @@ def test_every_figure_caption_names_the_source_figure_and_the_verdict(report_htm
     results = _embedded(report_html, "results")
     categories = _embedded(report_html, "categories")
     for study in STUDIES:
-        assert set(categories[study]) == {"claims", "figures", "tables"}
+        animated = sorted((report_html.parent / "paper" / study / "animations").glob("*.gif"))
+        assert set(categories[study]) == {"claims", "figures", "tables"} | ({"animations"} if animated else set())
+        for path in categories[study].get("animations", []):  # captioned with what and when
+            label = results[path]["labels"]
+            meta = json.loads(Path(path).with_suffix(".json").read_text())
+            assert (label["study"], label["condition"], label["seed"]) == (study, meta["condition"], str(meta["seed"]))
+            assert label["score"] == repr(meta["score"]) and label["generation"] == str(meta["generation"])
+            assert f"seed {meta['seed']}, scored at generation {meta['generation']}" in results[path]["caption"]
         claims = pd.read_csv(ROOT / "paper" / study / "claims.csv").set_index("claim_id")
         for path in categories[study]["figures"]:
             r = results[path]

@@ -32,7 +32,8 @@ if SPEC.has("settings"):
 # the study's data tables the analysis reads (the source's values, the scales that would test a
 # claim, the figure list): an edit to one reruns the analysis, never a stale report
 # (rates.csv and units.csv only feed the cost table; the claims' testable_at reads run_costs.csv)
-STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv") if p.name not in ("rates.csv", "units.csv"))
+STUDY_DATA = sorted(str(p) for p in (_EXPERIMENTS / STUDY).glob("*.csv")
+                    if p.name not in ("rates.csv", "units.csv", "animations.csv"))
 # every file the settings, analysis and test-score rules may read (the study schema, the study
 # folder's data files, its tasks' data files): each such rule lists them all as inputs, so an
 # edited task set or INI reruns the tables computed from it (tests/test_rule_inputs.py traces it)
@@ -180,7 +181,9 @@ rule:
 # Episode animations (experiments/<study>/animations.csv: a named seed of a named condition): the
 # stored champion on the episode it was scored on, from the finished trial's files (its chunk
 # file is the declared input, so Snakemake runs the trial first). Into animations/, not figures/:
-# the analysis owns figures/ as a directory output.
+# the analysis owns figures/ as a directory output. The analysis swaps paper/<study>/ in whole,
+# so the study's claims.csv is an input too: an animation is made after the analysis, and again
+# after an analysis that reran (it reads nothing of it).
 ANIMATIONS = {a["name"]: a for a in _checked(_read_animations, _EXPERIMENTS / STUDY)}
 ANIMATION_FILES.extend(f"{PAPER}/{STUDY}/animations/{name}.gif" for name in ANIMATIONS)
 
@@ -201,7 +204,8 @@ if ANIMATIONS:
         name:
             f"{STUDY}_animation"
         input:
-            _animation_chunk(CONDITIONS, ANIMATIONS, RESULTS),
+            chunk=_animation_chunk(CONDITIONS, ANIMATIONS, RESULTS),
+            after=f"{PAPER}/{STUDY}/claims.csv",
         output:
             gif=report(f"{PAPER}/{STUDY}/animations/{{name}}.gif", caption="report/animation.rst",
                        category=STUDY, subcategory="animations", labels=_animation_labels),
