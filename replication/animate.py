@@ -16,7 +16,10 @@ Tasks drawn (:data:`RECORDERS`): CartPole (cart and pole from the state (x, thet
 BipedalWalker (terrain, hull and legs: the polygons of gymnasium's Box2D bodies each step);
 servoing (one move, so the frames follow the camera from the start pose to the moved one on a
 straight line: the four markers of the first tasks in the image, moving towards the teach
-image, and the camera's path; the score is F of the whole task set). Methods:
+image, and the camera's path; the score is F of the whole task set); robot-ball (arena,
+target, balls, the robot with its heading and IR rays: the champion's first row of snapshots,
+recorded from the task's own batched loop, :func:`robot_ball_episode`; the score is F, the
+mean over its rows). Methods:
 NEAT (the genome rebuilt with neat-python's config of the condition's INI). Other tasks and
 methods raise ``ValueError`` naming what is missing.
 
@@ -345,20 +348,129 @@ def servoing_draw(ax, frames: list) -> Callable[[int], None]:
     return update
 
 
+class _Plain:
+    """A controller seen without its row selection, so the task's loop never compacts the
+    batch (the worlds keep their places; compaction changes no result, the task says)."""
+
+    def __init__(self, inner) -> None:
+        self.inner, self.n_individuals = inner, inner.n_individuals
+
+    def reset(self, n_episodes: int, rng) -> None:
+        self.inner.reset(n_episodes, rng)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.inner(obs)
+
+
+def robot_ball_episode(cond: Condition, batch, rng: np.random.Generator, row: int
+                       ) -> tuple[list, float]:
+    """The champion's first row of snapshots, recorded from the task's own loop: the batch of
+    champions is evaluated again on the generation's stream, and after every step the robot
+    and balls of world (``row``, row 0) are copied (the physics' step functions wrapped for
+    the call). The row ends as the loop ends it (last target touched, a collision, the step
+    limit); its return is recomputed from the recorded states and must equal the batched one."""
+    from replication.tasks.robot_ball import physics as ph
+    from replication.tasks.robot_ball import task as rb
+    from replication.trial import task_kwargs
+
+    kwargs = task_kwargs(cond)
+    n_rows = cond.episodes
+    world = rb.world_from({k: v for k, v in kwargs.items() if k not in ("snapshots", "max_steps")})
+    idx = row * n_rows
+    frames: list[dict] = []
+    robot: dict = {}
+    step_robot, step_balls = ph.robot_step, ph.balls_step
+
+    def robot_step(r, *a, **k):
+        step_robot(r, *a, **k)
+        robot["r"] = r
+
+    def balls_step(b, w):
+        step_balls(b, w)
+        r = robot["r"]
+        frames.append({"x": float(r["x"][idx]), "y": float(r["y"][idx]), "phi": float(r["phi"][idx]),
+                       "bx": b["x"][idx].copy(), "by": b["y"][idx].copy()})
+
+    ph.robot_step, ph.balls_step = robot_step, balls_step
+    try:
+        ev = cond.task_spec.evaluate(_Plain(batch), rng, n_rows, **kwargs)
+    finally:
+        ph.robot_step, ph.balls_step = step_robot, step_balls
+    m, max_steps = int(kwargs.get("snapshots", 10)), int(kwargs.get("max_steps", rb.MAX_STEPS))
+    touches, t, end, score = 0, 0, len(frames), None
+    for i, f in enumerate(frames):  # the loop's end rule, on the recorded states
+        r = {"x": np.array([f["x"]]), "y": np.array([f["y"]])}
+        touched, collided = ph.contacts(r, {"x": f["bx"][None], "y": f["by"][None]}, world)
+        t += 1
+        if touched[0]:
+            touches, t = touches + 1, 0
+            if touches >= m:
+                end, score = i + 1, float(touches)
+                break
+        elif collided[0] or t >= max_steps:
+            end, score = i + 1, touches + float(np.exp(-world.k * math.hypot(f["x"], f["y"])))
+            break
+    if score is None or score != float(ev.returns[row, 0]):
+        raise ValueError(f"{cond.study}/{cond.name}: the recorded row scores {score!r}, the "
+                         f"task's loop {float(ev.returns[row, 0])!r}")
+    return frames[:end], float(ev.fitness[row])
+
+
+def robot_ball_draw(ax, frames: list, world=None) -> Callable[[int], None]:
+    """The arena, the target (centre), the balls and the robot with its heading and IR rays."""
+    from matplotlib.patches import Circle
+
+    from replication.tasks.robot_ball import physics as ph
+
+    w = world or ph.World(n_balls=len(frames[0]["bx"]))
+    ax.add_patch(Circle((0, 0), w.wall_radius, fill=False, color="0.3"))
+    ax.add_patch(Circle((0, 0), 0.05, color="tab:green"))
+    ax.set_xlim(-w.wall_radius - 0.1, w.wall_radius + 0.1)
+    ax.set_ylim(-w.wall_radius - 0.1, w.wall_radius + 0.1)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    balls = [ax.add_patch(Circle((0, 0), w.ball_radius, color="tab:red", alpha=0.7)) for _ in frames[0]["bx"]]
+    body = ax.add_patch(Circle((0, 0), w.robot_radius, color="tab:blue"))
+    (heading,) = ax.plot([], [], color="k", lw=1.5)
+    rays = [ax.plot([], [], color="tab:orange", lw=0.8)[0] for _ in w.ray_angles()]
+    (trail,) = ax.plot([], [], color="tab:blue", lw=0.6, alpha=0.5)
+    text = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top", fontsize=8)
+
+    def update(i: int) -> None:
+        f = frames[i]
+        for c, x, y in zip(balls, f["bx"], f["by"]):
+            c.center = (x, y)
+        body.center = (f["x"], f["y"])
+        heading.set_data([f["x"], f["x"] + w.robot_radius * math.cos(f["phi"])],
+                         [f["y"], f["y"] + w.robot_radius * math.sin(f["phi"])])
+        for ray, k in zip(rays, w.ray_angles()):
+            a = f["phi"] + k
+            x0, y0 = f["x"] + w.robot_radius * math.cos(a), f["y"] + w.robot_radius * math.sin(a)
+            ray.set_data([x0, x0 + w.ir_range * math.cos(a)], [y0, y0 + w.ir_range * math.sin(a)])
+        trail.set_data([g["x"] for g in frames[: i + 1]], [g["y"] for g in frames[: i + 1]])
+        text.set_text(f"step {i}")
+
+    return update
+
+
 #: per task: (initial states of n individuals from the generation's stream, one episode, drawer)
 RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
     "cartpole": (cartpole_initial, cartpole_episode, cartpole_draw),
     "bipedal": (bipedal_initial, bipedal_episode, bipedal_draw),
     "servoing": (servoing_initial, servoing_episode, servoing_draw),
 }
+#: tasks recorded from their own batched loop: (episode of the champion's row, drawer)
+RECORDED: dict[str, tuple[Callable, Callable]] = {
+    "robot_ball": (robot_ball_episode, robot_ball_draw),
+}
 
 
 def champion_episode(cond: Condition, summary: dict, results: Path) -> Episode:
     """The champion's scored episode (module docstring): states, return, generation, row."""
-    if cond.task not in RECORDERS:
+    if cond.task not in RECORDERS and cond.task not in RECORDED:
         raise ValueError(f"{cond.study}/{cond.name}: no animation for task {cond.task!r} yet "
-                         f"(drawn: {', '.join(RECORDERS)})")
-    initial_of, episode_of, _ = RECORDERS[cond.task]
+                         f"(drawn: {', '.join([*RECORDERS, *RECORDED])})")
     seed, fitness = int(summary["seed"]), float(summary["fitness"])
     log = _read_log(TrialPaths(Path(results) / cond.name, seed).log)
     gen, evals = _scored_generation(log, fitness)
@@ -372,7 +484,17 @@ def champion_episode(cond: Condition, summary: dict, results: Path) -> Episode:
                          f"{scored.fitness.max()!r} at best on generation {gen}'s episodes, "
                          f"not its recorded fitness {fitness!r}")
     row = int(rows[0])
-    if cond.episodes != 1 or cond.inputs and cond.inputs.get("scheme") != "plain":
+    if cond.inputs and cond.inputs.get("scheme") != "plain":
+        raise ValueError(f"{cond.study}/{cond.name}: animations show plain-input networks; this "
+                         f"condition's input scheme is {cond.inputs.get('scheme')!r}")
+    if cond.task in RECORDED:
+        states, ret = RECORDED[cond.task][0](cond, batch, stream(root, STREAM_EVAL, gen), row)
+        if ret != fitness:
+            raise ValueError(f"{cond.study}/{cond.name} seed {seed}: the recorded rows score "
+                             f"{ret!r}, the trial {fitness!r}")
+        return Episode(states, ret, gen, row)
+    initial_of, episode_of, _ = RECORDERS[cond.task]
+    if cond.episodes != 1:
         raise ValueError(f"{cond.study}/{cond.name}: animations step one episode of a plain-input "
                          "network; this condition has several episodes or another input scheme")
     initial = initial_of(cond, stream(root, STREAM_EVAL, gen), n)[row, 0]
@@ -392,7 +514,7 @@ def render(cond: Condition, seed: int, ep: Episode, out: Path) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    _, _, draw = RECORDERS[cond.task]
+    draw = RECORDERS[cond.task][2] if cond.task in RECORDERS else RECORDED[cond.task][1]
     every = max(1, math.ceil(len(ep.states) / MAX_FRAMES))
     frames = list(range(0, len(ep.states), every))
     if frames[-1] != len(ep.states) - 1:

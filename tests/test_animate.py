@@ -97,3 +97,15 @@ def test_every_listed_animation_names_a_condition_and_seed_of_its_study():
             cond = condition(folder.name, a["condition"], "quick")
             assert a["seed"] in cond.seeds
             assert condition(folder.name, a["condition"], "smoke").runs > a["seed"]
+
+
+def test_a_robot_ball_episode_is_recorded_from_the_tasks_loop_and_scores_the_fitness(tmp_path):
+    """cross_study's NEAT on robot-ball (4 balls, 3 snapshots per row): the score is F (the
+    mean over its rows) and the recorded row's own return was checked against the loop's."""
+    cond = condition("cross_study", "neat_robot_ball", "quick")
+    run_trial(cond, 0, tmp_path / cond.name, log=lambda m: None)
+    summary = finished_summary(cond, 0, tmp_path)
+    ep = champion_episode(cond, summary, tmp_path)
+    assert ep.score == summary["fitness"]
+    assert len(ep.states) >= 1 and set(ep.states[0]) == {"x", "y", "phi", "bx", "by"}
+    assert len(ep.states[0]["bx"]) == 4
