@@ -4,11 +4,13 @@ A champion is the stored best genome of one seed of one condition (``seed_<s>.js
 trial, its ``champion``): no evolution runs here. Its episode is the one it was scored on: the
 trial's episodes of generation ``g`` come from ``stream(root, STREAM_EVAL, g)``
 (``replication.trial``) and are drawn for the whole population of that generation, one row of
-initial states per individual; the champion is the best genome of the generation ``g`` whose
-log's ``best`` first equals the champion's fitness. Which row it held is not recorded, so the
-champion is evaluated on every row of that generation's draw (the trial's own evaluator, input
-scheme included) and the first row on which it scores the recorded fitness is shown; none
-doing so is an error (the stored genome does not give the recorded fitness). The episode is
+initial states per individual (or shared by all). neat-python evaluates a surviving elite again
+each generation and keeps the last value, so the champion's recorded fitness is that of the
+last generation it was evaluated in, which is not recorded, nor is its row. So, for the
+generations whose log's ``best`` reaches that fitness, the latest first, the champion is
+evaluated on every row of the generation's draw (the trial's own evaluator, input scheme
+included); the first generation and row on which it scores exactly its recorded fitness are
+shown, and none doing so is an error (the stored genome does not give the recorded fitness). The episode is
 then stepped again one step at a time, each frame drawn from the task's state, and its return
 must equal the batched one: the score in the title is the trial's recorded fitness.
 
@@ -19,7 +21,9 @@ straight line: the four markers of the first tasks in the image, moving towards 
 image, and the camera's path; the score is F of the whole task set); robot-ball (arena,
 target, balls, the robot with its heading and IR rays: the champion's first row of snapshots,
 recorded from the task's own batched loop, :func:`robot_ball_episode`; the score is F, the
-mean over its rows). Methods:
+mean over its rows); gathering (arena, home strip, resources and trash, the robots: the first
+layout of the champion's team, played by the task's own ``play_block`` in a recording world,
+:func:`gathering_episode`; the score is the mean over its layouts). Methods:
 NEAT (the genome rebuilt with neat-python's config of the condition's INI). Other tasks and
 methods raise ``ValueError`` naming what is missing.
 
@@ -120,14 +124,18 @@ def _neat_population(cond: Condition, genome: dict, n: int):
     return compile_population([g] * n, algo.config.genome_config)
 
 
-def _scored_generation(log: list[dict], fitness: float) -> tuple[int, int]:
-    """(generation, population size) of the first generation whose best is the champion's fitness."""
-    before = 0
+def _candidate_generations(log: list[dict], fitness: float) -> list[tuple[int, int]]:
+    """(generation, individuals evaluated) of every generation whose best reaches the champion's
+    fitness, the latest first: neat-python evaluates a surviving elite again each generation and
+    keeps the last value, so the champion's fitness is that of the last generation it was in."""
+    out, before = [], 0
     for row in log:
-        if float(row["best"]) == fitness:
-            return int(row["generation"]), int(row["evaluations"]) - before
+        if float(row["best"]) >= fitness:
+            out.append((int(row["generation"]), int(row["evaluations"]) - before))
         before = int(row["evaluations"])
-    raise ValueError(f"no generation of the log has best = the champion's fitness {fitness!r}")
+    if not out:
+        raise ValueError(f"no generation of the log has best >= the champion's fitness {fitness!r}")
+    return out[::-1]
 
 
 def _read_log(path: Path) -> list[dict]:
@@ -454,6 +462,89 @@ def robot_ball_draw(ax, frames: list, world=None) -> Callable[[int], None]:
     return update
 
 
+def gathering_episode(cond: Condition, batch, rng: np.random.Generator, row: int
+                      ) -> tuple[list, float]:
+    """The champion's team on the generation's layouts (drawn from the stream as the task draws
+    them: every individual of a generation plays the same ones), played by the task's own
+    ``play_block`` in a world that copies the robots and boxes of the first layout after every
+    control step; its score is the task's, and the fitness their mean over the layouts."""
+    from replication.tasks.gathering import task as gt
+    from replication.tasks.gathering.world import Worlds, random_layout
+    from replication.trial import task_kwargs
+    from replication.workers import take_individuals
+
+    kwargs = task_kwargs(cond)
+    max_steps = int(kwargs.pop("max_steps", gt.MAX_STEPS))
+    p = gt.check_params(kwargs)
+    arena, counts, n_r = gt.arena_of(p), gt.counts_of(p), int(p["n_robots"])
+    layouts = [random_layout(rng, arena, n_r, counts) for _ in range(cond.episodes)]
+    one = take_individuals(batch, row, row + 1)
+    one.reset(cond.episodes * n_r, rng)
+    frames: list[dict] = []
+
+    class Recorded(Worlds):
+        """The task's world, its first layout's bodies copied after each control step."""
+
+        def __init__(self, *a, **k) -> None:
+            super().__init__(*a, **k)
+            self.record()
+
+        def record(self) -> None:
+            if self.active[0]:
+                frames.append({"rpos": self.rpos[0].copy(), "rang": self.rang[0].copy(),
+                               "bpos": self.bpos[0].copy(), "bang": self.bang[0].copy(),
+                               "collected": self.collected[0].copy(), "trash": self.trash[0].copy(),
+                               "side": self.half[0] * 2, "arena": arena})
+
+        def advance(self, wheels: np.ndarray) -> None:
+            super().advance(wheels)
+            self.record()
+
+    out = gt.play_block(one, layouts, arena, int(p["wait_steps"]), max_steps, worlds=Recorded)
+    return frames, float(np.asarray(out["score"], dtype=float).mean())
+
+
+def gathering_draw(ax, frames: list) -> Callable[[int], None]:
+    """The arena, the home strip, the boxes (resources green, trash grey, outlined once home)
+    and the robots with their headings."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Circle, Rectangle
+
+    from replication.tasks.gathering.constants import ROBOT_RADIUS
+
+    arena = frames[0]["arena"]
+    x0, y0, x1, y1 = arena.home
+    ax.add_patch(Rectangle((0, 0), arena.size, arena.size, fill=False, color="0.3"))
+    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color="tab:olive", alpha=0.25))
+    ax.set_xlim(-0.2, arena.size + 0.2)
+    ax.set_ylim(-0.2, arena.size + 0.2)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    colours = np.where(frames[0]["trash"], "0.45", "tab:green")
+    boxes = PolyCollection([], facecolors=colours, edgecolors="k")
+    ax.add_collection(boxes)
+    robots = [ax.add_patch(Circle((0, 0), ROBOT_RADIUS, color="tab:blue")) for _ in frames[0]["rpos"]]
+    heads = [ax.plot([], [], color="w", lw=1.2)[0] for _ in frames[0]["rpos"]]
+    text = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top", fontsize=8)
+    unit = np.array([[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]])
+
+    def update(i: int) -> None:
+        f = frames[i]
+        polys = []
+        for (x, y), a, side in zip(f["bpos"], f["bang"], f["side"]):
+            rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+            polys.append(unit * side @ rot.T + (x, y))
+        boxes.set_verts(polys)
+        boxes.set_linewidths(np.where(f["collected"], 2.0, 0.5))
+        for c, h, (x, y), a in zip(robots, heads, f["rpos"], f["rang"]):
+            c.center = (x, y)
+            h.set_data([x, x + ROBOT_RADIUS * math.cos(a)], [y, y + ROBOT_RADIUS * math.sin(a)])
+        text.set_text(f"step {i}, home {int(f['collected'].sum())}")
+
+    return update
+
+
 #: per task: (initial states of n individuals from the generation's stream, one episode, drawer)
 RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
     "cartpole": (cartpole_initial, cartpole_episode, cartpole_draw),
@@ -463,6 +554,7 @@ RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
 #: tasks recorded from their own batched loop: (episode of the champion's row, drawer)
 RECORDED: dict[str, tuple[Callable, Callable]] = {
     "robot_ball": (robot_ball_episode, robot_ball_draw),
+    "gathering": (gathering_episode, gathering_draw),
 }
 
 
@@ -473,16 +565,21 @@ def champion_episode(cond: Condition, summary: dict, results: Path) -> Episode:
                          f"(drawn: {', '.join([*RECORDERS, *RECORDED])})")
     seed, fitness = int(summary["seed"]), float(summary["fitness"])
     log = _read_log(TrialPaths(Path(results) / cond.name, seed).log)
-    gen, evals = _scored_generation(log, fitness)
-    n = evals // cond.episodes
     root = seed_sequence(cond.study, cond.name, seed)
-    batch = _neat_population(cond, summary["champion"]["genome"], n)
-    scored = make_evaluator(cond, root)(batch, stream(root, STREAM_EVAL, gen), cond.episodes)
-    rows = np.flatnonzero(scored.fitness == fitness)
-    if rows.size == 0:
+    evaluate = make_evaluator(cond, root)
+    best_seen = -math.inf
+    for gen, evals in _candidate_generations(log, fitness):
+        n = evals // cond.episodes
+        batch = _neat_population(cond, summary["champion"]["genome"], n)
+        scored = evaluate(batch, stream(root, STREAM_EVAL, gen), cond.episodes)
+        rows = np.flatnonzero(scored.fitness == fitness)
+        if rows.size:
+            break
+        best_seen = max(best_seen, float(scored.fitness.max()))
+    else:
         raise ValueError(f"{cond.study}/{cond.name} seed {seed}: the stored champion scores "
-                         f"{scored.fitness.max()!r} at best on generation {gen}'s episodes, "
-                         f"not its recorded fitness {fitness!r}")
+                         f"{best_seen!r} at best on the episodes of the generations that reach "
+                         f"its recorded fitness {fitness!r}, never that fitness")
     row = int(rows[0])
     if cond.inputs and cond.inputs.get("scheme") != "plain":
         raise ValueError(f"{cond.study}/{cond.name}: animations show plain-input networks; this "
