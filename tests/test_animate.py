@@ -7,6 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from conftest import GATHERING_WORLD
 from PIL import Image, ImageSequence
 
 from replication.animate import (
@@ -109,3 +110,16 @@ def test_a_robot_ball_episode_is_recorded_from_the_tasks_loop_and_scores_the_fit
     assert ep.score == summary["fitness"]
     assert len(ep.states) >= 1 and set(ep.states[0]) == {"x", "y", "phi", "bx", "by"}
     assert len(ep.states[0]["bx"]) == 4
+
+
+@GATHERING_WORLD
+def test_a_gathering_team_is_recorded_from_the_tasks_play_and_scores_the_fitness(tmp_path):
+    """neat_sane_gathering at smoke scale (2 generations of 20 steps): the first layout's
+    bodies are recorded from the task's own play; the score is the recorded fitness."""
+    cond = condition("neat_sane_gathering", "neat_env1", "smoke")
+    run_trial(cond, 0, tmp_path / cond.name, log=lambda m: None)
+    summary = finished_summary(cond, 0, tmp_path)
+    ep = champion_episode(cond, summary, tmp_path)
+    assert ep.score == summary["fitness"]
+    assert 2 <= len(ep.states) <= cond.max_steps + 1
+    assert ep.states[0]["rpos"].shape == (4, 2)
