@@ -7,11 +7,13 @@ import os
 import sys
 
 from replication.analysis.report import figure_labels as _figure_labels
+from replication.cluster import LOCAL_EXECUTORS as _LOCAL_EXECUTORS, job_size as _job_size
+from replication.cluster import load_sizes as _load_sizes, site_resources as _site_resources
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
 from replication.costs import job_seconds as _job_seconds
 from replication.datafiles import check_study_data as _check_study_data, study_reads as _study_reads
-from replication.paths import EXPERIMENTS as _EXPERIMENTS
+from replication.paths import EXPERIMENTS as _EXPERIMENTS, ROOT as _ROOT
 from replication.snakecheck import check_paper_dir as _check_paper_dir, checked as _checked
 from replication.snakecheck import damage_param as _damage_param, mark_damaged_chunks as _mark_damaged_chunks
 from replication.studies import STUDIES as _REGISTERED, Study as _Study, get_study as _get_study
@@ -44,6 +46,33 @@ if STUDY in _REGISTERED:  # the data tables' values mean what they must (datafil
 # (replication.snakecheck)
 # (in the main process only: a cluster job parses the workflow again and needs no check)
 DAMAGED = _mark_damaged_chunks(CONDITIONS.values(), RESULTS) if workflow.is_main_process else []
+
+
+# a Slurm job's size (profiles/slurm/resources.yaml) with the site's settings on top (config keys
+# slurm_partition, slurm_account, slurm_qos, slurm_runtime_max; replication/cluster.py): the
+# resources of every rule that runs as a job. Tests' ad-hoc studies have no size: the profile's
+# default-resources.
+SLURM_SIZES = _checked(_load_sizes, _ROOT / "profiles" / "slurm" / "resources.yaml")
+
+
+def slurm_resources(rule):
+    """The resources of a rule's jobs other than cpus_per_task: its size and the site's."""
+    size = _checked(_job_size, SLURM_SIZES, rule, config) if STUDY in _REGISTERED else {}
+    return {k: v for k, v in size.items() if k != "cpus_per_task"} | _site_resources(config)
+
+
+def slurm_cpus(rule):
+    """cpus_per_task of a rule's jobs: the job's threads when the local executor runs it, its
+    size otherwise (Slurm, the job step inside a Slurm job, and a dry run, which cannot tell for
+    which executor it plans); it is the trial's worker pool (REPLICATION_WORKERS)."""
+    cpus = SLURM_SIZES.get(rule, {}).get("cpus_per_task") if STUDY in _REGISTERED else None
+
+    def cpus_per_task(wildcards, threads):
+        plugin = workflow.executor_plugin
+        local = plugin is None or plugin.name in _LOCAL_EXECUTORS
+        return threads if local or cpus is None else cpus
+
+    return cpus_per_task
 
 
 def _fingerprint(conds):
@@ -97,10 +126,12 @@ rule:
         seeds=_seeds(CONDITIONS),
     threads: 1
     priority: _priority(STUDY, SCALE)
-    # the job's cores (on Slurm `--set-resources <study>_trials:cpus_per_task=n`, locally the
-    # threads) are the gathering task's worker pool: REPLICATION_WORKERS changes speed, never bytes
+    # the job's cores (on Slurm profiles/slurm/resources.yaml or `--set-resources
+    # <study>_trials:cpus_per_task=n`, locally the threads) are the gathering task's worker pool:
+    # REPLICATION_WORKERS changes speed, never bytes
     resources:
-        cpus_per_task=lambda wildcards, threads: threads,
+        cpus_per_task=slurm_cpus(f"{STUDY}_trials"),
+        **slurm_resources(f"{STUDY}_trials"),
     conda:
         "../environment.yaml"
     shell:

@@ -1,23 +1,18 @@
 # Paper scale on a Slurm cluster (README.md, "Running the paper scale on a cluster"):
 #   pip install -e ".[cluster]" -c constraints.txt
-#   snakemake --config scale=paper --workflow-profile profiles/slurm
+#   snakemake --workflow-profile profiles/slurm --configfile site.yaml --config scale=paper
 # Every trials job runs one chunk of seeds (seeds_per_job in experiments/<study>/config.yaml);
 # the analysis, report and comparison run in the main snakemake process (localrule), not as jobs.
 #
-# The defaults fit a small node (1-2 cores, 2 GB per job). Partition and account, and more
-# cores or time, come from the command line, e.g.
-#   --default-resources slurm_partition=batch slurm_account=myproj
-#   --set-resources neat_sane_gathering_trials:cpus_per_task=16 neat_sane_gathering_trials:runtime=2880
-# (a --default-resources on the command line replaces this file's default-resources: repeat
-# mem_mb and runtime there, or give partition and account per rule with --set-resources).
+# Each job's size (runtime, mem_mb, cpus_per_task) is not set here but by the workflow, from
+# profiles/slurm/resources.yaml, with the site's partition, account, QoS and runtime ceiling
+# (config keys slurm_partition, slurm_account, slurm_qos, slurm_runtime_max; an example:
+# profiles/site.example.yaml) on top. So a --set-resources RULE:KEY=VALUE on the command line
+# changes that one rule's KEY and nothing else (Snakemake replaces a profile's whole
+# set-resources by the command line's, which is why this file has none).
 #
-# Runtimes (minutes, one core) cover the longest job of the study's trials rule, about twice its
-# wall time estimated from measured costs (experiments/<study>/README.md; Snakemake 9.27 parses a
-# runtime as a time span, so it cannot depend on the condition) and, where a trial needs longer
-# than a usual queue allows, capped: a job that hits its time limit is killed by Slurm and retried
-# (`retries`); the trial resumes from its last checkpoint (at most REPLICATION_CHECKPOINT_SECONDS,
-# default 10 s, old) and ends with the same bytes as an uninterrupted run. Each attempt is a
-# new job of the same size; `retries` bounds the attempts of every job.
+# A job that hits its time limit is killed by Slurm and retried (`retries`); the trial resumes
+# from its last checkpoint and ends with the same bytes as an uninterrupted run.
 executor: slurm
 jobs: 200
 keep-going: true
@@ -28,47 +23,8 @@ rerun-triggers: [mtime, params, input, code]
 # the plugin's first status check (default 40 s) and the pause after a poll that found a job
 # finished; later polls back off by 10 s up to 180 s while nothing finishes
 slurm-init-seconds-before-status-checks: 20
+# rules that resources.yaml does not list (none is submitted today: the other rules are local)
 default-resources:
   mem_mb: 2000
   runtime: 60
   cpus_per_task: 1
-set-resources:
-  # CartPole: most runs solve in tens of generations (a job of 5-25 seeds: minutes); A1: at most
-  # ~2.5 h per run (README: <= 25 core-hours per setting of 10 runs, 1000-step episodes)
-  neat_a1_trials:
-    runtime: 300
-    mem_mb: 2000
-  neat_a1_pipeline_check:
-    runtime: 60
-  # CartPole cells: <= 500 generations of 0.02-0.4 s (paper/neat_esn_scaling/tables/
-  # generation_times.csv) per seed, 1-25 seeds per job; BipedalWalker: 35 CPU-s per generation of
-  # 1600-step episodes measured at generations 0-1 (100 generations: ~1 h, longer as walkers
-  # learn to stay up)
-  neat_esn_scaling_trials:
-    runtime: 360
-    mem_mb: 2000
-  # README: EANT2 0.5-0.8 h per run, the long run ~5 h, NEAT 2.8 h per run, dense NEAT 0.5 h,
-  # CMA-ES 0.6 h (15 M evaluations each); about 40 core-hours in all
-  eant2_servoing_trials:
-    runtime: 360
-    mem_mb: 2000
-  # at most 5.3e10 robot steps for 1100 runs (cost table: ~55 core-hours at ~2.4e5 robot-steps
-  # per core-second): a job of 10 seeds in lockstep, at most 4.8e8 steps, ~0.6 h (rows end at
-  # their first collision, so most jobs take less; touches add snapshots); 2 h a job, resumed
-  # over the retries
-  ga_pso_robot_ball_trials:
-    runtime: 120
-    mem_mb: 2000
-  # one trial: 250 generations x 100 teams x 5 episodes x 10 000 steps = 1.25e9 world-steps, at
-  # the cost table's 29 us each ~10 core-hours. Two cores (REPLICATION_WORKERS = cpus_per_task)
-  # and 12 h a job; give it more cores where nodes have them
-  neat_sane_gathering_trials:
-    runtime: 720
-    cpus_per_task: 2
-    mem_mb: 2000
-  # cross_study (paper budgets, experiments/cross_study/README.md): the longest job is a
-  # gathering cell, 5 seeds x 2000 evaluations x 1000 steps (~170x a quick trial of ~3 CPU-s:
-  # ~8 min per seed, ~45 min per job); the other cells take minutes
-  cross_study_trials:
-    runtime: 120
-    mem_mb: 2000
