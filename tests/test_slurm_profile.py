@@ -1,6 +1,9 @@
 """profiles/slurm plans the paper scale as declared: a dry run (no Slurm needed) of the README's
-cluster command lists every study's trial jobs with the resources the profile gives their rule,
-and the gathering trials' worker pool is their job's cpus_per_task."""
+cluster command, with a site file (partition, account, QoS, a runtime ceiling) and a
+command-line ``--set-resources`` for one rule, lists every study's trial jobs with the size
+profiles/slurm/resources.yaml gives their rule (capped by the ceiling), the site's settings on
+top and the one override on its one rule only; the gathering trials' worker pool is their job's
+cpus_per_task."""
 
 from __future__ import annotations
 
@@ -12,11 +15,16 @@ from pathlib import Path
 import pytest
 import yaml
 
+from replication.cluster import load_sizes
 from replication.config import conditions
 from replication.studies import STUDIES
 
 ROOT = Path(__file__).resolve().parents[1]
-CHECKED = ("mem_mb", "runtime", "cpus_per_task")
+CHECKED = ("mem_mb", "runtime", "cpus_per_task", "slurm_partition", "slurm_account", "qos")
+SITE = {"slurm_partition": "compute", "slurm_account": "myproj", "slurm_qos": "normal",
+        "slurm_runtime_max": 600}
+#: one rule's resource set on the command line: it must change that rule's value only
+OVERRIDE = ("neat_sane_gathering_trials", "cpus_per_task", 4)
 
 
 
@@ -44,9 +52,13 @@ def dry_run(tmp_path_factory) -> list[dict]:
     pytest.importorskip("snakemake_executor_plugin_slurm",
                         reason="the profile's plugin options need pip install -e '.[cluster]'")
     work = tmp_path_factory.mktemp("work")
+    site = work / "site.yaml"
+    site.write_text(yaml.safe_dump(SITE))
+    rule, key, value = OVERRIDE
     res = subprocess.run(
         [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(work),
          "-n", "--printshellcmds", "--workflow-profile", str(ROOT / "profiles" / "slurm"),
+         "--configfile", str(site), "--set-resources", f"{rule}:{key}={value}",
          "--config", "scale=paper"],
         cwd=ROOT, capture_output=True, text=True)
     assert res.returncode == 0, res.stderr[-3000:]
@@ -55,10 +67,25 @@ def dry_run(tmp_path_factory) -> list[dict]:
 
 
 def _declared(rule: str) -> dict[str, str]:
-    profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
-    out = {k: str(v) for k, v in profile["default-resources"].items()}
-    out.update({k: str(v) for k, v in profile.get("set-resources", {}).get(rule, {}).items()})
+    """What a job of the rule must get: its size, the runtime capped, the site's settings, the
+    command line's one override."""
+    size = load_sizes(ROOT / "profiles" / "slurm" / "resources.yaml")[rule]
+    out = {k: str(v) for k, v in size.items()}
+    out["runtime"] = str(min(size["runtime"], SITE["slurm_runtime_max"]))
+    out.update(slurm_partition=SITE["slurm_partition"], slurm_account=SITE["slurm_account"],
+               qos=SITE["slurm_qos"])
+    if rule == OVERRIDE[0]:
+        out[OVERRIDE[1]] = str(OVERRIDE[2])
     return out
+
+
+def test_profile_sets_no_per_rule_resources():
+    """A profile's set-resources is replaced whole by a command line's: the profile has none,
+    the workflow gives every job its size (resources.yaml)."""
+    profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    assert "set-resources" not in profile
+    sizes = load_sizes(ROOT / "profiles" / "slurm" / "resources.yaml")
+    assert {f"{s}_trials" for s in STUDIES} | {"neat_a1_pipeline_check"} == set(sizes)
 
 
 @pytest.mark.parametrize("study", STUDIES)
@@ -67,12 +94,18 @@ def test_every_trial_job_planned_with_the_profile_resources(dry_run, study):
     jobs = [j for j in dry_run if j["rule"] == rule]
     assert len(jobs) == sum(len(c.chunks) for c in conditions(study, "paper"))
     want = _declared(rule)
-    assert set(CHECKED) <= set(want), f"profiles/slurm sets no {set(CHECKED) - set(want)} for {rule}"
     for job in jobs:
         got = {k: job["resources"].get(k) for k in CHECKED}
         assert got == {k: want[k] for k in CHECKED}, (job.get("wildcards"), got)
         # the trial's worker pool is the job's cores (REPLICATION_WORKERS; same bytes for any n)
         assert f"REPLICATION_WORKERS={want['cpus_per_task']} " in job["shell"], job["shell"]
+
+
+def test_pipeline_check_job_has_its_size_and_the_site(dry_run):
+    jobs = [j for j in dry_run if j["rule"] == "neat_a1_pipeline_check"]
+    assert len(jobs) == 1
+    want = _declared("neat_a1_pipeline_check")
+    assert {k: jobs[0]["resources"].get(k) for k in CHECKED} == {k: want[k] for k in CHECKED}
 
 
 def test_analysis_is_not_a_cluster_job():
