@@ -26,9 +26,11 @@ PAPER = config.get("paper_dir") or f"results/{SCALE}/paper"
 from pathlib import Path  # noqa: E402
 
 from replication.analysis.compare import default_scale  # noqa: E402
-from replication.snakecheck import check_configfiles, check_paper_dir, publish_guard  # noqa: E402
+from replication.snakecheck import check_configfiles, check_deployment, check_paper_dir, publish_guard  # noqa: E402
 
 check_configfiles(workflow.configfiles)
+# jobs run this Python (PY): a conda environment or container would be built for no job
+check_deployment(workflow.deployment_settings.deployment_method if workflow.deployment_settings else ())
 check_paper_dir(PAPER)
 COMMITTED = "paper"
 _prov = os.path.join(COMMITTED, "PROVENANCE.json")

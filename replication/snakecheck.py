@@ -84,6 +84,19 @@ def check_configfiles(paths: Iterable[str | Path]) -> None:
         checked(read_yaml_unique, Path(path))
 
 
+def check_deployment(methods: Iterable[object]) -> None:
+    """No software deployment method (``--software-deployment-method conda|apptainer|env-modules``):
+    every job runs the Python that runs snakemake, by its absolute path (the same environment on
+    a shared filesystem), so an environment Snakemake would build or load would be used by no
+    job. The rules' ``conda:`` directive names the package's own environment file for
+    ``snakemake --lint`` only."""
+    names = sorted(str(getattr(m, "name", m)).lower() for m in methods)
+    if names:
+        fail(f"--software-deployment-method {' '.join(names)}: not supported; the jobs run the"
+             f" Python that runs snakemake ({sys.executable}); install the package there"
+             " (README, Running the paper scale on a cluster)")
+
+
 def check_paper_dir(paper: str) -> None:
     """The report folder (``paper_dir``) is no place of the repository (``replication.guard``)."""
     checked(check_output, paper, "paper_dir")

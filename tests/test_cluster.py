@@ -46,3 +46,16 @@ def test_committed_table_loads():
     from replication.paths import ROOT
     sizes = load_sizes(ROOT / "profiles" / "slurm" / "resources.yaml")
     assert sizes["neat_sane_gathering_trials"]["cpus_per_task"] == 2
+
+
+def test_deployment_method_refused(capsys):
+    """Jobs run the Python that runs snakemake: a conda environment or container would be used
+    by no job, so asking for one ends the workflow in one line naming the option."""
+    from replication.snakecheck import check_deployment
+    check_deployment(())  # none: nothing to say
+    with pytest.raises(SystemExit) as err:
+        check_deployment(["CONDA"])
+    assert err.value.code == 2
+    line = capsys.readouterr().err.strip()
+    assert line.startswith("error: --software-deployment-method conda: not supported")
+    assert "\n" not in line
