@@ -49,9 +49,9 @@ DAMAGED = _mark_damaged_chunks(CONDITIONS.values(), RESULTS) if workflow.is_main
 
 
 # a Slurm job's size (profiles/slurm/resources.yaml) with the site's settings on top (config keys
-# slurm_partition, slurm_account, slurm_qos, slurm_runtime_max; replication/cluster.py): the
-# resources of every rule that runs as a job. Tests' ad-hoc studies have no size: the profile's
-# default-resources.
+# slurm_partition, slurm_account, slurm_qos, slurm_runtime_max; replication/cluster.py) are
+# the resources of each job that may run on Slurm; tests' ad-hoc studies have no size (the
+# profile's default-resources then).
 SLURM_SIZES = _checked(_load_sizes, _ROOT / "profiles" / "slurm" / "resources.yaml")
 
 
