@@ -560,6 +560,12 @@ SNAKEMAKE_CASES = {
                                              "is not one of")),
     "a key the workflow schema does not know": (lambda w: ["neat_a1", "--config", "scael=smoke"],
                                                 ("error: workflow.schema.yaml: --config", "'scael' was unexpected")),
+    "a negative runtime ceiling": (lambda w: ["neat_a1", "--config", "scale=smoke", "slurm_runtime_max=-5"],
+                                   ("error: workflow.schema.yaml: --config slurm_runtime_max = -5",
+                                    "minimum")),
+    "a software deployment method": (lambda w: ["neat_a1", "--software-deployment-method", "conda",
+                                                "--config", "scale=smoke"],
+                                     ("error: --software-deployment-method conda: not supported",)),
 }
 
 
