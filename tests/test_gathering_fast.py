@@ -181,8 +181,9 @@ def test_same_seed_same_bytes():
 
 
 def test_constants_are_the_reference_s():
-    """The reference imports the production world's and sensors' definitions (constants, arena,
-    layout, drive formulas, sensor table, reading functions): the same objects, no silent drift."""
+    """The reference imports the production world's and sensors' constants, arena and layout
+    (the same objects, no silent drift), but writes its formulas itself (drive, rays, readings:
+    ``tests/test_gathering.py`` holds them bit for bit against production's)."""
     checked = 0
     for mod_fast, mod_ref in ((gw, ref_world), (gs, ref_sensors)):
         for name in dir(mod_ref):
@@ -191,10 +192,11 @@ def test_constants_are_the_reference_s():
                 assert getattr(mod_fast, name) is b, name
                 checked += 1
     assert checked > 40
-    shared = {gw: (ref_world, ("Arena", "Layout", "drive_ramp", "wheels_for_angle")),
-              gs: (ref_sensors, ("rays", "ir_reading", "us_reading", "floor_reading", "camera_reading"))}
-    for mod_fast, (mod_ref, names) in shared.items():
-        assert all(getattr(mod_ref, name) is getattr(mod_fast, name) for name in names)
+    assert ref_world.Arena is gw.Arena and ref_world.Layout is gw.Layout
+    own = {gw: (ref_world, ("drive_ramp", "wheels_for_angle")),
+           gs: (ref_sensors, ("rays", "ir_reading", "us_reading", "floor_reading", "camera_reading"))}
+    for mod_fast, (mod_ref, names) in own.items():
+        assert not any(getattr(mod_ref, name) is getattr(mod_fast, name) for name in names)
 
 # the compiled world: see conftest.GATHERING_WORLD
 pytestmark = [GATHERING_WORLD]

@@ -1,6 +1,7 @@
 """The batched numpy simulator against the pymunk reference, from the same snapshots."""
 
 import numpy as np
+import pytest
 from scipy import stats
 
 from replication.nets import ctrnn
@@ -63,3 +64,14 @@ def test_same_fitness_distribution_over_many_snapshots():
     assert stats.ks_2samp(mine, theirs).pvalue > 0.05
     assert abs(mine.mean() - theirs.mean()) < 0.1
     assert np.mean(np.abs(mine - theirs) < 1e-3) >= 0.5  # most rows end exactly alike
+
+
+def test_the_reference_ir_reading_is_its_own_and_agrees():
+    """The reference's scalar Eqs. A.1-A.2 (not production's ``ir_from_distances``) on random
+    ray distances, contact and out-of-range ones included."""
+    w = ph.World()
+    rng = np.random.default_rng(0)
+    for _ in range(2_000):
+        d = rng.uniform(-0.01, 1.2 * w.ir_range, len(w.ray_angles()))
+        d[rng.random(d.size) < 0.2] = np.inf
+        assert ref.ir_reading(list(d), w) == pytest.approx(float(ph.ir_from_distances(d, w)), abs=1e-12)

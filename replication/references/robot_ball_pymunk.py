@@ -3,8 +3,9 @@
 Independent of the batched simulator except for the constants: the robot's motor model and
 kinematics are scalar ``math`` code (a plain loop), the balls are pymunk dynamic circles
 (elasticity 1, no friction) inside a circular wall of ``WALL_SEGMENTS`` segments, the IR rays
-are pymunk segment queries and the robot's contacts pymunk shape queries (the robot is a
-sensor shape moved kinematically: any contact ends the snapshot). ``tests/test_robot_ball_ref.py``
+are pymunk segment queries turned into a reading by this module's own scalar Eqs. A.1-A.2
+(:func:`ir_reading`), and the robot's contacts pymunk shape queries (the robot is a sensor
+shape moved kinematically: any contact ends the snapshot). ``tests/test_robot_ball_ref.py``
 checks the batched simulator against it.
 """
 
@@ -33,6 +34,21 @@ def torque(signal: float, omega_axis: float) -> float:
     else:
         tau = 0.0
     return min(max(tau * ph.G_E * ph.G_R, -ph.T_MAX), ph.T_MAX)
+
+
+def ir_reading(dists: list[float], w: ph.World) -> float:
+    """Noise-free IR reading of the rays' hit distances ``dists`` (one per ray of
+    ``w.ray_angles()``): the mean over the rays of cos k (c1 / d^2 + c2) capped at 1, 1 at
+    contact (d <= 0), 0 at or beyond ``w.ir_range`` (thesis Eqs. A.1-A.2, as scalar code)."""
+    values = []
+    for k, d in zip(w.ray_angles(), dists):
+        if d >= w.ir_range:
+            values.append(0.0)
+        elif d <= 0.0:
+            values.append(1.0)
+        else:
+            values.append(min(math.cos(k) * (w.ir_c1 / (d * d) + w.ir_c2), 1.0))
+    return sum(values) / len(values)
 
 
 class RefWorld:
@@ -85,7 +101,7 @@ class RefWorld:
             hit = self.space.segment_query_first((sx, sy), end, 0.0, flt)
             dists.append(0.0 if inside is not None and inside.distance < 0 else
                          (hit.alpha * 10 * w.wall_radius if hit else np.inf))
-        return float(ph.ir_from_distances(np.array(dists), w))
+        return ir_reading(dists, w)
 
     def pu(self) -> float:
         w = self.w
