@@ -142,7 +142,9 @@ def table_7_3(results: dict) -> pd.DataFrame:
             t, mp = results[cond][0], conds[cond]["method_params"]
             keys = ("pc", "pm", "elitism") if method == "ga" else ("c1", "c2", "inertia", "w_generations")
             rows.append({"method": method, "hidden": h, "connections": int(t.connections.iloc[0]),
-                         "pop_size": mp.get("pop_size", 20),
+                         # as configured (every comparison condition sets it); empty where a
+                         # config leaves the method's default (algorithms/params.py), not repeated here
+                         "pop_size": mp.get("pop_size"),
                          "settings": ", ".join(f"{k}={mp[k]}" for k in keys if k in mp),
                          "runs": len(t), "generations": int(t.generations.max()),
                          "evaluations": int(t.evaluations.max())})
