@@ -93,6 +93,8 @@ rule compare:
     input:
         f"{PAPER}/replication.md",
         f"{PAPER}/PROVENANCE.json",
+        # the animations are part of the report compared (made after the studies' analyses)
+        lambda w: ANIMATION_FILES,
         # it reads every file of the committed paper/: a publish reruns the comparison
         sorted(str(p) for p in Path(COMMITTED).rglob("*") if p.is_file() and not p.name.startswith(".")),
     output:
@@ -117,6 +119,7 @@ rule publish:
         publish_guard(SCALE, default_scale()),
         f"{PAPER}/replication.md",
         f"{PAPER}/PROVENANCE.json",
+        lambda w: ANIMATION_FILES,
     log:
         f"results/logs/publish_{SCALE}.log",
     params:
