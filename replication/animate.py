@@ -23,7 +23,10 @@ target, balls, the robot with its heading and IR rays: the champion's first row 
 recorded from the task's own batched loop, :func:`robot_ball_episode`; the score is F, the
 mean over its rows); gathering (arena, home strip, resources and trash, the robots: the first
 layout of the champion's team, played by the task's own ``play_block`` in a recording world,
-:func:`gathering_episode`; the score is the mean over its layouts). Methods:
+:func:`gathering_episode`; the score is the mean over its layouts); the A1 (a side view of every body's position, from MuJoCo's forward kinematics
+of the qpos the task's own rollout traces each control step, :func:`a1_episode`: drawn from the
+state rather than rendered, as MuJoCo's offscreen renderer needs an OpenGL context this
+headless machine may lack). Methods:
 NEAT (the genome rebuilt with neat-python's config of the condition's INI). Other tasks and
 methods raise ``ValueError`` naming what is missing.
 
@@ -545,6 +548,56 @@ def gathering_draw(ax, frames: list) -> Callable[[int], None]:
     return update
 
 
+def a1_episode(cond: Condition, batch, rng: np.random.Generator, row: int) -> tuple[list, float]:
+    """The champion's A1 episode from the task's own batched rollout, its ``trace`` on: the
+    robot's qpos at each control step while it stands (the trace's observation), turned into
+    the world positions of every body by MuJoCo's forward kinematics; the score is the task's."""
+    import mujoco
+
+    from replication.tasks.locomotion import a1
+    from replication.trial import task_kwargs
+
+    trace: list[dict] = []
+    ev = cond.task_spec.evaluate(batch, rng, cond.episodes, trace=trace, **task_kwargs(cond))
+    model = a1.build_model()
+    data = mujoco.MjData(model)
+    frames = []
+    for t in trace:
+        if not t["alive"][row, 0]:
+            break
+        data.qpos[:] = t["obs"][row, 0, :model.nq]
+        mujoco.mj_kinematics(model, data)
+        frames.append({"xpos": data.xpos.copy(), "parent": model.body_parentid.copy()})
+    return frames, float(ev.fitness[row])
+
+
+def a1_draw(ax, frames: list) -> Callable[[int], None]:
+    """Side view (x, z) of the A1: a line from each body to its parent, from the kinematics."""
+    from matplotlib.collections import LineCollection
+
+    xs = np.concatenate([f["xpos"][1:, 0] for f in frames])
+    zs = np.concatenate([f["xpos"][1:, 2] for f in frames])
+    ax.set_xlim(float(xs.min()) - 0.3, float(xs.max()) + 0.3)
+    ax.set_ylim(min(0.0, float(zs.min())) - 0.05, float(zs.max()) + 0.2)
+    ax.set_aspect("equal")
+    ax.axhline(0.0, color="0.5", lw=1)
+    ax.set_xlabel("x (m), forward")
+    ax.set_ylabel("z (m)")
+    legs = LineCollection([], colors="tab:blue", linewidths=2)
+    ax.add_collection(legs)
+    (trunk,) = ax.plot([], [], "s", color="tab:purple", ms=6)
+    text = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top", fontsize=8)
+
+    def update(i: int) -> None:
+        f = frames[i]
+        pos, parent = f["xpos"], f["parent"]
+        legs.set_segments([pos[[parent[b], b]][:, [0, 2]] for b in range(2, len(pos)) if parent[b] > 0])
+        trunk.set_data([pos[1, 0]], [pos[1, 2]])
+        text.set_text(f"step {i}")
+
+    return update
+
+
 #: per task: (initial states of n individuals from the generation's stream, one episode, drawer)
 RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
     "cartpole": (cartpole_initial, cartpole_episode, cartpole_draw),
@@ -555,6 +608,7 @@ RECORDERS: dict[str, tuple[Callable, Callable, Callable]] = {
 RECORDED: dict[str, tuple[Callable, Callable]] = {
     "robot_ball": (robot_ball_episode, robot_ball_draw),
     "gathering": (gathering_episode, gathering_draw),
+    "a1": (a1_episode, a1_draw),
 }
 
 

@@ -123,3 +123,15 @@ def test_a_gathering_team_is_recorded_from_the_tasks_play_and_scores_the_fitness
     assert ep.score == summary["fitness"]
     assert 2 <= len(ep.states) <= cond.max_steps + 1
     assert ep.states[0]["rpos"].shape == (4, 2)
+
+
+def test_an_a1_episode_comes_from_the_tasks_traced_rollout_and_scores_the_fitness(tmp_path):
+    """neat_a1's A1 at smoke scale (2 generations of 50 steps): every frame is the bodies'
+    positions from the qpos the task's rollout traced; the score is the recorded fitness."""
+    cond = condition("neat_a1", "a1_conservative", "smoke")
+    run_trial(cond, 0, tmp_path / cond.name, log=lambda m: None)
+    summary = finished_summary(cond, 0, tmp_path)
+    ep = champion_episode(cond, summary, tmp_path)
+    assert ep.score == summary["fitness"]
+    assert 1 <= len(ep.states) <= cond.max_steps
+    assert ep.states[0]["xpos"].shape[1] == 3 and ep.states[0]["xpos"][1, 2] > 0.1  # trunk above ground
