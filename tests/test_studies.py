@@ -90,7 +90,10 @@ def test_an_edit_to_a_study_data_table_reruns_its_analysis_and_the_report(dry_ru
     jobs = {m.group(1): m.group(2)
             for m in re.finditer(r"rule (\w+):\n\s+input: ([^\n]*)", dry_run_of_the_report)}
     for s in STUDIES:
-        tables = sorted(p for p in (EXPERIMENTS / s).glob("*.csv") if p.name not in ("rates.csv", "units.csv"))
+        # (animations.csv feeds the animation rules, read when the workflow is parsed: their
+        # params; no analysis reads it)
+        tables = sorted(p for p in (EXPERIMENTS / s).glob("*.csv")
+                        if p.name not in ("rates.csv", "units.csv", "animations.csv"))
         assert {"original.csv", "scales.csv"} <= {p.name for p in tables}, s
         for p in tables:
             assert str(p) in jobs[f"{s}_analyse"].split(", "), (s, p.name)
