@@ -124,9 +124,9 @@ TRIALS_COLUMNS = ("generations", "evaluations", "steps", "solved", "fitness", "n
 def trials_table(loaded: dict[str, tuple[pd.DataFrame, pd.DataFrame]]) -> pd.DataFrame:
     """One row per trial of every condition: condition, seed and :data:`TRIALS_COLUMNS` from its
     summary (``tables/trials.csv`` of every study; ``replication.verify`` reruns and compares)."""
-    parts = [trials.assign(condition=name)[["condition", "seed", *TRIALS_COLUMNS]]
-             for name, (trials, _) in loaded.items()]
-    return pd.concat(parts, ignore_index=True)
+    columns = ["condition", "seed", *TRIALS_COLUMNS]
+    parts = [trials.assign(condition=name)[columns] for name, (trials, _) in loaded.items()]
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=columns)
 
 
 def analyse(study: str, scale: str, results: Path, paper: Path) -> None:

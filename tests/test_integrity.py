@@ -291,8 +291,13 @@ def test_the_analysis_replaces_the_study_folder_all_or_nothing(tmp_path, monkeyp
         assert _tree(paper) == before  # the previous folder whole, nothing staged left over
     else:
         workflow.analyse("neat_a1", "smoke", tmp_path / "results", paper)
-        assert _tree(paper) == {"neat_a1/claims.csv": b"claim_id\nnew\n", "neat_a1/claims.md": b"new\n",
-                                "neat_a1/figures/new.png": b"new"}
+        tree = _tree(paper)
+        # every study's per-run table (replication.workflow.trials_table; no trials here)
+        trials = tree.pop("neat_a1/tables/trials.csv")
+        assert trials.decode().splitlines() == [",".join(["condition", "seed", *workflow.TRIALS_COLUMNS])]
+        assert tree.pop("neat_a1/tables/trials.md").startswith(b"| condition | seed |")
+        assert tree == {"neat_a1/claims.csv": b"claim_id\nnew\n", "neat_a1/claims.md": b"new\n",
+                        "neat_a1/figures/new.png": b"new"}
     assert sorted(p.name for p in paper.iterdir()) == ["neat_a1"]
 
 
