@@ -100,14 +100,21 @@ def test_every_listed_animation_names_a_condition_and_seed_of_its_study():
             assert condition(folder.name, a["condition"], "smoke").runs > a["seed"]
 
 
-def test_a_robot_ball_episode_is_recorded_from_the_tasks_loop_and_scores_the_fitness(tmp_path):
-    """cross_study's NEAT on robot-ball (4 balls, 3 snapshots per row): the score is F (the
-    mean over its rows) and the recorded row's own return was checked against the loop's."""
-    cond = condition("cross_study", "neat_robot_ball", "quick")
+def _champion_of_seed_0(study: str, name: str, scale: str, tmp_path):
+    """Run seed 0 of a condition into ``tmp_path``; its condition and champion episode, whose
+    score must be the recorded fitness."""
+    cond = condition(study, name, scale)
     run_trial(cond, 0, tmp_path / cond.name, log=lambda m: None)
     summary = finished_summary(cond, 0, tmp_path)
     ep = champion_episode(cond, summary, tmp_path)
     assert ep.score == summary["fitness"]
+    return cond, ep
+
+
+def test_a_robot_ball_episode_is_recorded_from_the_tasks_loop_and_scores_the_fitness(tmp_path):
+    """cross_study's NEAT on robot-ball (4 balls, 3 snapshots per row): the score is F (the
+    mean over its rows) and the recorded row's own return was checked against the loop's."""
+    _, ep = _champion_of_seed_0("cross_study", "neat_robot_ball", "quick", tmp_path)
     assert len(ep.states) >= 1 and set(ep.states[0]) == {"x", "y", "phi", "bx", "by"}
     assert len(ep.states[0]["bx"]) == 4
 
@@ -116,11 +123,7 @@ def test_a_robot_ball_episode_is_recorded_from_the_tasks_loop_and_scores_the_fit
 def test_a_gathering_team_is_recorded_from_the_tasks_play_and_scores_the_fitness(tmp_path):
     """neat_sane_gathering at smoke scale (2 generations of 20 steps): the first layout's
     bodies are recorded from the task's own play; the score is the recorded fitness."""
-    cond = condition("neat_sane_gathering", "neat_env1", "smoke")
-    run_trial(cond, 0, tmp_path / cond.name, log=lambda m: None)
-    summary = finished_summary(cond, 0, tmp_path)
-    ep = champion_episode(cond, summary, tmp_path)
-    assert ep.score == summary["fitness"]
+    cond, ep = _champion_of_seed_0("neat_sane_gathering", "neat_env1", "smoke", tmp_path)
     assert 2 <= len(ep.states) <= cond.max_steps + 1
     assert ep.states[0]["rpos"].shape == (4, 2)
 
@@ -128,10 +131,6 @@ def test_a_gathering_team_is_recorded_from_the_tasks_play_and_scores_the_fitness
 def test_an_a1_episode_comes_from_the_tasks_traced_rollout_and_scores_the_fitness(tmp_path):
     """neat_a1's A1 at smoke scale (2 generations of 50 steps): every frame is the bodies'
     positions from the qpos the task's rollout traced; the score is the recorded fitness."""
-    cond = condition("neat_a1", "a1_conservative", "smoke")
-    run_trial(cond, 0, tmp_path / cond.name, log=lambda m: None)
-    summary = finished_summary(cond, 0, tmp_path)
-    ep = champion_episode(cond, summary, tmp_path)
-    assert ep.score == summary["fitness"]
+    cond, ep = _champion_of_seed_0("neat_a1", "a1_conservative", "smoke", tmp_path)
     assert 1 <= len(ep.states) <= cond.max_steps
     assert ep.states[0]["xpos"].shape[1] == 3 and ep.states[0]["xpos"][1, 2] > 0.1  # trunk above ground
