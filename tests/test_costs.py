@@ -49,7 +49,7 @@ def test_evaluation_caps_and_generations_by_hand(tmp_path):
         "neat_sparse_30": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_sparse_150": ("neat_evaluations", 5, 5 * 15_000_000),
         "neat_dense_150": ("neat_evaluations", 5, 5 * 450_000),
-        "cmaes_linear": ("cma_evaluations", 5, 5 * 15_000_000)}
+        "cmaes_linear": ("cmaes_evaluations", 5, 5 * 15_000_000)}
     a1 = {w.condition: w for w in costs.work(get_study("neat_a1"), "smoke")}
     assert (a1["cartpole_plain"].unit, a1["cartpole_plain"].units) == ("cartpole_generations", 4 * 30)
     from replication.algorithms.neat.config import load_config
