@@ -230,7 +230,8 @@ def analyse(results: dict[str, tuple[pd.DataFrame, pd.DataFrame]], scale: str, p
                      ignore_index=True)
     nets = {c: read_networks(results_dir, c, results[c][0].seed) for c in (EANT2, GEN5, LONG)
             if c in results}
-    scored = read_test_scores(results_dir, {c: results[c][0].seed for c in (EANT2, LONG) if c in results})
+    # the long run first (the source's Fig 8 is one run's networks through generation 15)
+    scored = read_test_scores(results_dir, {c: results[c][0].seed for c in (LONG, EANT2) if c in results})
     final = trials[["condition", "seed", "fitness", "nodes", "connections", "evaluations",
                     "generations"]].copy()
     write_table(base, tdir / "baselines")
