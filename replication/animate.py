@@ -26,9 +26,9 @@ layout of the champion's team, played by the task's own ``play_block`` in a reco
 :func:`gathering_episode`; the score is the mean over its layouts); the A1 (a side view of every body's position, from MuJoCo's forward kinematics
 of the qpos the task's own rollout traces each control step, :func:`a1_episode`: drawn from the
 state rather than rendered, as MuJoCo's offscreen renderer needs an OpenGL context this
-headless machine may lack). Methods (:data:`CHAMPIONS`): NEAT (the genome rebuilt with
-neat-python's config of the condition's INI), GA and PSO (the CTRNN-family genome in the
-method's layout). Other tasks and methods raise ``ValueError`` naming what is missing.
+headless machine may lack). Methods:
+NEAT (the genome rebuilt with neat-python's config of the condition's INI). Other tasks and
+methods raise ``ValueError`` naming what is missing.
 
 Output: an animated GIF (matplotlib's ``PillowWriter``), at most :data:`MAX_FRAMES` frames at
 :data:`FPS` frames a second (every ``k``-th step, ``k`` the smallest that fits), small enough for a
@@ -49,15 +49,7 @@ import numpy as np
 
 from replication.atomic import atomic_write
 from replication.integrity import read_json, summary_problem
-from replication.trial import (
-    STREAM_EVAL,
-    TrialPaths,
-    make_evaluator,
-    make_setup,
-    n_controller_inputs,
-    seed_sequence,
-    stream,
-)
+from replication.trial import STREAM_EVAL, TrialPaths, make_evaluator, make_setup, seed_sequence, stream
 
 if TYPE_CHECKING:
     from replication.config import Condition
@@ -127,39 +119,12 @@ def _neat_population(cond: Condition, genome: dict, n: int):
     from replication.algorithms.neat.algorithm import genome_from_dict
     from replication.nets.neat_compile import compile_population
 
+    if cond.method != "neat":
+        raise ValueError(f"{cond.study}/{cond.name}: animations rebuild NEAT champions only, "
+                         f"not method {cond.method!r}")
     algo = cond.method_class.create(make_setup(cond), np.random.default_rng(0))  # its config only
     g = genome_from_dict(genome)
     return compile_population([g] * n, algo.config.genome_config)
-
-
-def _ctrnn_population(cond: Condition, champion: dict, n: int):
-    """``n`` copies of a stored GA or PSO champion (a CTRNN-family genome), batched as the
-    method batches it (``genome_search``: its layout from the method's network and the task's
-    sizes)."""
-    from replication.nets import ctrnn
-
-    lay = ctrnn.layout(champion["network"], int(champion["hidden"]), n_controller_inputs(cond),
-                       cond.task_spec.n_out)
-    genome = np.asarray(champion["genome"], dtype=np.float64)
-    return ctrnn.controller(np.repeat(genome[None], n, axis=0), lay)
-
-
-#: method -> ``n`` copies of its stored champion (the champion record of the trial's summary)
-CHAMPIONS: dict[str, Callable] = {
-    "neat": lambda cond, champion, n: _neat_population(cond, champion["genome"], n),
-    "ga": _ctrnn_population,
-    "pso": _ctrnn_population,
-}
-
-
-def _population(cond: Condition, champion: dict, n: int):
-    """``n`` copies of the stored champion of ``cond``'s method; ``ValueError`` for a method
-    whose champions are not rebuilt here."""
-    build = CHAMPIONS.get(cond.method)
-    if build is None:
-        raise ValueError(f"{cond.study}/{cond.name}: animations rebuild the champions of "
-                         f"{', '.join(CHAMPIONS)} only, not method {cond.method!r}")
-    return build(cond, champion, n)
 
 
 def _candidate_generations(log: list[dict], fitness: float) -> list[tuple[int, int]]:
@@ -659,7 +624,7 @@ def champion_episode(cond: Condition, summary: dict, results: Path) -> Episode:
     best_seen = -math.inf
     for gen, evals in _candidate_generations(log, fitness):
         n = evals // cond.episodes
-        batch = _population(cond, summary["champion"], n)
+        batch = _neat_population(cond, summary["champion"]["genome"], n)
         scored = evaluate(batch, stream(root, STREAM_EVAL, gen), cond.episodes)
         rows = np.flatnonzero(scored.fitness == fitness)
         if rows.size:
@@ -684,7 +649,7 @@ def champion_episode(cond: Condition, summary: dict, results: Path) -> Episode:
         raise ValueError(f"{cond.study}/{cond.name}: animations step one episode of a plain-input "
                          "network; this condition has several episodes or another input scheme")
     initial = initial_of(cond, stream(root, STREAM_EVAL, gen), n)[row, 0]
-    one = _population(cond, summary["champion"], 1)
+    one = _neat_population(cond, summary["champion"]["genome"], 1)
     states, ret = episode_of(cond, one, initial)
     if ret != fitness:
         raise ValueError(f"{cond.study}/{cond.name} seed {seed}: the stepped episode returns "

@@ -134,11 +134,3 @@ def test_an_a1_episode_comes_from_the_tasks_traced_rollout_and_scores_the_fitnes
     cond, ep = _champion_of_seed_0("neat_a1", "a1_conservative", "smoke", tmp_path)
     assert 1 <= len(ep.states) <= cond.max_steps
     assert ep.states[0]["xpos"].shape[1] == 3 and ep.states[0]["xpos"][1, 2] > 0.1  # trunk above ground
-
-
-@pytest.mark.parametrize("name", ["cmp_ga_h5", "cmp_pso_h5"])
-def test_a_ga_or_pso_ctrnn_champion_is_rebuilt_and_scores_its_fitness(name, tmp_path):
-    """ga_pso_robot_ball at smoke scale: the stored CTRNN genome, batched in the method's
-    layout, plays the robot-ball row whose score is the trial's recorded fitness."""
-    _, ep = _champion_of_seed_0("ga_pso_robot_ball", name, "smoke", tmp_path)
-    assert len(ep.states) >= 1 and len(ep.states[0]["bx"]) == 4
