@@ -40,8 +40,12 @@ if (_versions := startup_line(_prov)) is not None:
 if (_numeric := numeric.startup_line()) is not None:
     print(_numeric, file=sys.stderr)
 PY = sys.executable
-#: every study's episode animations (experiments/<study>/animations.csv), filled by study.smk
-ANIMATION_FILES = []
+#: every study's episode animations (experiments/<study>/animations.csv; made by study.smk's rules)
+from replication.animate import read_animations  # noqa: E402
+from replication.snakecheck import checked  # noqa: E402
+
+ANIMATION_FILES = [f"{PAPER}/{s}/animations/{a['name']}.gif" for s in STUDIES
+                   for a in checked(read_animations, EXPERIMENTS / s)]
 
 
 rule all:

@@ -216,7 +216,6 @@ rule:
 # so the study's claims.csv is an input too: an animation is made after the analysis, and again
 # after an analysis that reran (it reads nothing of it).
 ANIMATIONS = {a["name"]: a for a in _checked(_read_animations, _EXPERIMENTS / STUDY)}
-ANIMATION_FILES.extend(f"{PAPER}/{STUDY}/animations/{name}.gif" for name in ANIMATIONS)
 
 
 def _animation_chunk(conds, animations, results):
