@@ -214,7 +214,7 @@ rule:
 # file is the declared input, so Snakemake runs the trial first). Into animations/, not figures/:
 # the analysis owns figures/ as a directory output. The analysis swaps paper/<study>/ in whole,
 # so the study's claims.csv is an input too: an animation is made after the analysis, and again
-# after an analysis that reran (it reads nothing of it).
+# after an analysis that reran (it reads nothing of it). A local rule, as the analysis is.
 ANIMATIONS = {a["name"]: a for a in _checked(_read_animations, _EXPERIMENTS / STUDY)}
 
 
@@ -233,6 +233,7 @@ if ANIMATIONS:
     rule:
         name:
             f"{STUDY}_animation"
+        localrule: True  # seconds of work: in the main process, as the analysis (no Slurm job)
         input:
             chunk=_animation_chunk(CONDITIONS, ANIMATIONS, RESULTS),
             after=f"{PAPER}/{STUDY}/claims.csv",
