@@ -4,14 +4,16 @@ servoing fitness against its numpy reference, and the batched CMA-ES engine agai
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from replication.algorithms.base import Setup
-from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS, Eant2
-from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
+from replication.algorithms.eant2.algorithm import Eant2
+from replication.algorithms.eant2.mutation import OPERATORS, MutationWeights, minimal_genome, mutate
+from replication.algorithms.pycma_oracle import PycmaEant2
 from replication.nets.linear_genome import GenomeBatch, Program, compile_genome, evaluate_plain
 from replication.tasks.base import LinearController
 from replication.tasks.servoing import task as servoing
@@ -43,7 +45,7 @@ def _grown(seed: int, n: int, weights: dict[str, float], max_mutations: int) -> 
 
 def test_source_by_source_pass_matches_the_einsum_pass_bit_for_bit():
     rng = np.random.default_rng(3)
-    groups = [(p, w) for _, p, w in _grown(3, 12, DEFAULT_MUTATION_WEIGHTS, 10)]
+    groups = [(p, w) for _, p, w in _grown(3, 12, dataclasses.asdict(MutationWeights()), 10)]
     tasks = servoing.task_set("train")
     n = sum(len(w) for _, w in groups)
     for obs in (np.broadcast_to(tasks.obs, (n, len(tasks.obs), 10)),
@@ -105,11 +107,12 @@ def test_fitness_kernel_matches_the_numpy_reference():
     assert touched[0].any() and (off[1] > 0).any()  # both branches of b(y) are exercised
 
 
-@pytest.mark.parametrize("engine", ["batched", "pycma"])
-def test_both_cma_engines_optimise_the_initial_networks(engine):
-    """Generation 0 (CMA-ES on 30 minimal networks, 60 runs): both engines improve the best
-    network well beyond the zero-weight start (F = -0.85 mm) in 30 rounds."""
-    algo = Eant2.create(Setup({"cma_engine": engine}, 10, 3, Path(".")), np.random.default_rng(1))
+@pytest.mark.parametrize("method", [Eant2, PycmaEant2])
+def test_batched_runs_and_the_pycma_oracle_optimise_the_initial_networks(method):
+    """Generation 0 (CMA-ES on 30 minimal networks, 60 runs): the batched runs and the pycma
+    oracle both improve the best network well beyond the zero-weight start (F = -0.85 mm) in
+    30 rounds."""
+    algo = method.create(Setup({}, 10, 3, Path(".")), np.random.default_rng(1))
     best = []
     for _ in range(30):
         best.append(algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness).best)

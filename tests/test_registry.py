@@ -209,12 +209,12 @@ def test_study_analyses_import_no_task_method_or_network_module():
 
 def test_a_trial_job_imports_only_its_own_method_and_task():
     """A job loads its own condition (``condition``): neat_a1's NEAT CartPole job imports
-    neither pycma (its CMA-ES sibling's method) nor MuJoCo (the A1 task), a second or more of
+    neither the CMA-ES method (its sibling's) nor MuJoCo (the A1 task), a second or more of
     start-up each; loading the whole study checks, and so imports, every condition's."""
     code = ("import sys; from replication.config import condition, conditions; "
             "condition('neat_a1', 'cartpole_plain', 'quick'); "
-            "print('cma' in sys.modules, 'mujoco' in sys.modules); "
-            "conditions('neat_a1', 'quick'); print('cma' in sys.modules, 'mujoco' in sys.modules)")
+            "print('replication.algorithms.cmaes' in sys.modules, 'mujoco' in sys.modules); "
+            "conditions('neat_a1', 'quick'); print('replication.algorithms.cmaes' in sys.modules, 'mujoco' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True).stdout.split()
     assert out == ["False", "False", "True", "True"]

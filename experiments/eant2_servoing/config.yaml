@@ -17,7 +17,7 @@ conditions:
   eant2_gen5:
     description: >
       the main EANT2 settings until structural generation 5 is complete; the generation-5
-      rows take the main runs that complete generation 5 (at quick, 1.2 M evaluations,
+      rows take the main runs that complete generation 5 (at quick, 1.5 M evaluations,
       README.md) and these runs only where none does (at quick one run, that fallback)
     method: eant2
     method_params: {population: 30, children: 2, cma_runs: 2, cma_max_iterations: 500,
@@ -72,7 +72,7 @@ budgets:
     long: {runs: 1, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     dense: {runs: 2, max_generations: 3, max_evaluations: 3000, episodes: 1, seeds_per_job: 2, test_episodes: 0}
   quick:
-    main: {runs: 5, max_generations: 100000, max_evaluations: 1200000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
+    main: {runs: 5, max_generations: 100000, max_evaluations: 1500000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     gen5: {runs: 1, max_generations: 100000, max_evaluations: 3000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     long: {runs: 1, max_generations: 100000, max_evaluations: 9000000, episodes: 1, seeds_per_job: 1, test_episodes: 0}
     dense: {runs: 5, max_generations: 3000, max_evaluations: 450000, episodes: 1, seeds_per_job: 1, test_episodes: 0}

@@ -1,8 +1,9 @@
 """One declaration per method parameter, in the manner of evosax's ``default_params``.
 
 A method's parameters are a frozen dataclass: each field's annotation is its type, its default
-is the default, and :func:`param` gives its bounds. The JSON schema of ``method_params``
-(:func:`schema`), the range checks (:func:`check`) and the resolved values with defaults
+is the default, and :func:`param` gives its bounds. A field whose type is itself such a dataclass is a
+group of parameters (a mapping in the config, e.g. EANT2's ``mutation_weights``). The JSON
+schema of ``method_params`` (:func:`schema`), the range checks (:func:`check`) and the resolved values with defaults
 (:func:`resolve`) are all derived from that one declaration, so a parameter's type, default and
 bounds stand in one place. Checks that tie parameters together (GA's ``elitism <= pop_size``)
 stay in the method's ``check``.
@@ -51,9 +52,14 @@ def param(default: Any, lo: float | None = None, hi: float | None = None, *, ope
 class _Field:
     name: str
     default: Any
-    kind: type | None  # int, float or str (None: choices only)
+    kind: type | None  # int, float, str or a nested parameter dataclass (None: choices only)
     optional: bool  # None allowed
     bounds: Bounds
+
+    @property
+    def nested(self) -> bool:
+        """A group of parameters (a mapping in the config), itself a parameter dataclass."""
+        return self.kind is not None and dataclasses.is_dataclass(self.kind)
 
 
 @cache
@@ -75,6 +81,9 @@ def schema(cls: type) -> dict:
     props: dict[str, dict] = {}
     for f in _fields(cls):
         b = f.bounds
+        if f.nested:
+            props[f.name] = schema(f.kind)
+            continue
         if b.choices:
             props[f.name] = {"enum": list(b.choices)}
             continue
@@ -112,14 +121,23 @@ def check(cls: type, params: Mapping[str, Any]) -> None:
     if unknown:
         raise ValueError(f"{unknown[0]}: unknown parameter; known: {', '.join(known)}")
     for name, v in params.items():
+        if known[name].nested:
+            if not isinstance(v, Mapping):
+                raise ValueError(f"{name}: need a mapping of {', '.join(defaults(known[name].kind))}, "
+                                 f"got {v!r}")
+            try:
+                check(known[name].kind, v)
+            except ValueError as e:
+                raise ValueError(f"{name}.{e}") from None
+            continue
         problem = _problem(known[name], v)
         if problem is not None:
             raise ValueError(f"{name}: {problem}")
 
 
 def defaults(cls: type) -> dict[str, Any]:
-    """Each parameter's default, by name, in declaration order."""
-    return {f.name: f.default for f in _fields(cls)}
+    """Each parameter's default, by name, in declaration order (a group's as a mapping)."""
+    return {f.name: defaults(f.kind) if f.nested else f.default for f in _fields(cls)}
 
 
 def resolve(cls: type[P], params: Mapping[str, Any]) -> P:
@@ -128,7 +146,9 @@ def resolve(cls: type[P], params: Mapping[str, Any]) -> P:
     values = {}
     for f in _fields(cls):
         v = params.get(f.name, f.default)
-        if v is not None and v not in f.bounds.also and f.kind in (int, float):
+        if f.nested and isinstance(v, Mapping):
+            v = resolve(f.kind, v)
+        elif v is not None and v not in f.bounds.also and f.kind in (int, float):
             v = f.kind(v)
         values[f.name] = v
     return cls(**values)

@@ -4,9 +4,9 @@ Kassahun, Y. & Sommer, G. (2005), "Efficient reinforcement learning through evol
 acquisition of neural topologies", ESANN 2005 (EANT, the linear genome). Siebel, N. T. &
 Sommer, G. (2007), "Evolutionary reinforcement learning of artificial neural networks", Int. J.
 Hybrid Intelligent Systems 4(3) (EANT2: CMA-ES for the parameters). CMA-ES: Hansen &
-Ostermeier (2001), Evol. Comput. 9(2); by default the runs of one dimension are updated together
-as arrays (``batch_cmaes``: Hansen's reference update, purecma's), or one pycma object per run
-(``cma_engine: pycma``); see ``eant2/runs.py``.
+Ostermeier (2001), Evol. Comput. 9(2); the runs of one dimension are updated together as arrays
+(``batch_cmaes``: Hansen's reference update, purecma's; see ``eant2/runs.py``; pycma per run is
+the tests' and the benchmark's oracle, ``algorithms/pycma_oracle.py``).
 
 The nested loops of Fig. 3: start from minimal networks (``eant2/mutation.minimal_genome``);
 structural exploitation = ``cma_runs`` (2) CMA-ES runs per new individual, started at its
@@ -25,23 +25,26 @@ current EANT2 generation: ``ask`` stacks the lambda samples of all runs into one
 controller, ``tell`` splits the fitness back per run. EANT2's own (structural) generation is the
 log column ``eant_generation`` (0 = the initial networks being optimised); ``active_runs`` is
 the number of CMA-ES runs still going. Every random number comes from the ``Generator`` of
-``create`` (the batched engine draws from it directly, pycma through the CMA-ES baseline's
-``GeneratorSampler``), so checkpoints resume bit for bit.
+``create`` (the batched engine draws from it directly), so checkpoints resume bit for bit.
 """
 
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
 
-from replication.algorithms.base import Algorithm, GenerationStats, Setup, check_fitness
-from replication.algorithms.eant2.mutation import OPERATORS, minimal_genome, mutate
-from replication.algorithms.eant2.runs import BatchRuns, CmaRuns, PycmaRuns, RunStart
+from replication.algorithms.base import GenerationStats, Setup, check_fitness
+from replication.algorithms.eant2.mutation import MutationWeights, minimal_genome, mutate
+from replication.algorithms.eant2.runs import BatchRuns, CmaRunsFactory, RunStart
 from replication.algorithms.eant2.selection import select
+from replication.algorithms.params import DeclaredParams, param
 from replication.nets.linear_genome import (
     Genome,
     GenomeBatch,
@@ -54,72 +57,44 @@ from replication.nets.linear_genome import (
     validate,
 )
 
-DEFAULT_MUTATION_WEIGHTS = {"add_connection": 2.0, "remove_connection": 2.0, "add_neuron": 1.0,
-                            "add_bias": 1.0}  # the Rust reference implementation's example
-DEFAULTS: dict[str, Any] = {"population": 30, "children": 2, "cma_runs": 2, "sigma0": 0.5,
-                            "cma_max_iterations": 500, "cma_min_std": 5e-5, "popsize": None,
-                            "fitness_tolerance": 1e-3, "max_eant_generations": None,
-                            "mutation_weights": DEFAULT_MUTATION_WEIGHTS,
-                            "cma_engine": "batched"}
-CMA_ENGINES = ("batched", "pycma")  # eant2/runs.py
+
+@dataclass(frozen=True)
+class Eant2Params:
+    """EANT2's parameters (Siebel & Sommer 2007, Sec. 5.2): type, default and bounds, declared once."""
+
+    population: int = param(30, 1, 100000)  # individuals kept by selection
+    children: int = param(2, 1, 100000)  # mutated copies per individual and generation
+    cma_runs: int = param(2, 1, 100000)  # CMA-ES runs per new individual
+    sigma0: float = param(0.5, 0.0, open_lo=True)
+    cma_max_iterations: int = param(500, 1, 1e12)
+    cma_min_std: float = param(5e-5, 0.0, open_lo=True)
+    popsize: int | None = param(None, 2, 100000)  # None: purecma's 4 + int(3 ln N)
+    fitness_tolerance: float = param(1e-3, 0.0)  # fitness ties in selection (eant2/selection.py)
+    max_eant_generations: int | None = param(None, 0, 1e12)
+    mutation_weights: MutationWeights = param(MutationWeights())
 
 
-class Eant2(Algorithm):
+class Eant2(DeclaredParams):
     """EANT2 (see the module docstring); generation = one CMA-ES iteration of all active runs."""
 
     name: ClassVar[str] = "eant2"
     extra_columns: ClassVar[tuple[str, ...]] = ("eant_generation", "active_runs")
-    params_schema: ClassVar[dict] = {
-        "type": "object", "additionalProperties": False,
-        "properties": {
-            "population": {"type": "integer", "minimum": 1, "maximum": 100000},
-            "children": {"type": "integer", "minimum": 1, "maximum": 100000},
-            "cma_runs": {"type": "integer", "minimum": 1},
-            "sigma0": {"type": "number", "exclusiveMinimum": 0},
-            "cma_max_iterations": {"type": "integer", "minimum": 1},
-            "cma_min_std": {"type": "number", "exclusiveMinimum": 0},
-            "popsize": {"type": ["integer", "null"], "minimum": 2, "maximum": 100000},
-            "fitness_tolerance": {"type": "number", "minimum": 0},
-            "max_eant_generations": {"type": ["integer", "null"], "minimum": 0},
-            "cma_engine": {"enum": list(CMA_ENGINES)},
-            "mutation_weights": {
-                "type": "object", "additionalProperties": False,
-                "properties": {k: {"type": "number", "minimum": 0} for k in OPERATORS}},
-        },
-    }
+    Params = Eant2Params
+    #: the engine of a generation's CMA-ES runs (the tests' pycma oracle is a subclass's)
+    runs_engine: ClassVar[CmaRunsFactory] = BatchRuns
 
     @classmethod
-    def check(cls, params: Mapping[str, Any], base_dir=None) -> None:
-        """Unknown keys and out-of-range values -> ``ValueError`` naming the key."""
-        for key, val in params.items():
-            if key not in DEFAULTS:
-                raise ValueError(f"eant2: unknown parameter {key!r}")
-            spec = cls.params_schema["properties"][key]
-            if key == "mutation_weights":
-                for op, w in val.items():
-                    if op not in OPERATORS or not (isinstance(w, (int, float)) and w >= 0):
-                        raise ValueError(f"eant2: bad mutation_weights.{op} = {w!r}")
-                if not any(w > 0 for w in val.values()):
-                    raise ValueError("eant2: mutation_weights are all 0")
-                continue
-            if key == "cma_engine":
-                if val not in CMA_ENGINES:
-                    raise ValueError(f"eant2: cma_engine must be one of {CMA_ENGINES}, got {val!r}")
-                continue
-            if val is None and "null" in str(spec["type"]):
-                continue
-            ok = isinstance(val, (int, float)) and not isinstance(val, bool)
-            if ok and "integer" in str(spec["type"]):
-                ok = float(val).is_integer()
-            lo = spec.get("minimum", spec.get("exclusiveMinimum"))
-            if not ok or val < lo or ("exclusiveMinimum" in spec and val <= lo):
-                raise ValueError(f"eant2: parameter {key!r} out of range: {val!r}")
+    def check(cls, params: Mapping[str, Any], base_dir: Path | None = None) -> None:
+        """The declared bounds, and at least one structural operator with a weight above 0."""
+        super().check(params, base_dir)
+        if not any(w > 0 for w in dataclasses.astuple(cls.resolved(params).mutation_weights)):
+            raise ValueError("mutation_weights: all 0 (no structural operator could apply)")
 
     # -- construction -----------------------------------------------------------------------
     def __init__(self, setup: Setup, state: dict) -> None:
         self.setup = setup
-        self.p = {**DEFAULTS, **dict(setup.params)}
-        self.p["mutation_weights"] = {**DEFAULT_MUTATION_WEIGHTS, **self.p["mutation_weights"]}
+        self.p: Eant2Params = self.resolved(setup.params)
+        self._mutation_weights = dataclasses.asdict(self.p.mutation_weights)
         self.s = state
         self.rng: np.random.Generator = state["rng"]
         self._programs: dict[int, Any] = {}
@@ -134,7 +109,7 @@ class Eant2(Algorithm):
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> Eant2:
         cls.check(setup.params)
-        n = {**DEFAULTS, **dict(setup.params)}["population"]
+        n = cls.resolved(setup.params).population
         pending = [minimal_genome(setup.n_inputs, setup.n_outputs, rng).to_dict() for _ in range(n)]
         state = {"rng": rng, "population": [], "pending": pending, "pending_fit": [None] * n,
                  "runs": [], "engine": None, "eant_generation": 0, "generation": 0, "history": [],
@@ -171,13 +146,11 @@ class Eant2(Algorithm):
         for i, gd in enumerate(self.s["pending"]):
             _, w, free = self._program(i)
             ages = np.array(gd["age"])[free]
-            for _ in range(self.p["cma_runs"]):
+            for _ in range(self.p.cma_runs):
                 starts.append(RunStart(w[free], 1.0 / (1.0 + ages ** 2)))
                 runs.append({"owner": i, "best_x": None, "best_f": -np.inf, "done": False})
-        args = (starts, self.p["sigma0"], self.p["popsize"], self.p["cma_min_std"],
-                self.p["cma_max_iterations"])
-        engine: CmaRuns = (BatchRuns(*args) if self.p["cma_engine"] == "batched"
-                           else PycmaRuns(*args, rng=self.rng))
+        engine = self.runs_engine(starts, self.p.sigma0, self.p.popsize, self.p.cma_min_std,
+                                  self.p.cma_max_iterations, self.rng)
         self.s["runs"], self.s["engine"] = runs, engine
 
     def ask(self) -> GenomeBatch:
@@ -256,23 +229,23 @@ class Eant2(Algorithm):
         genomes = [Genome.from_dict(c["genome"]) for c in cands]
         keep = select([c["fitness"] for c in cands], [size(g) for g in genomes],
                       [structure_key(g) for g in genomes], [neuron_key(g) for g in genomes],
-                      self.p["population"], self.p["fitness_tolerance"])
+                      self.p.population, self.p.fitness_tolerance)
         self.s["population"] = [cands[k] for k in keep]
         self.s["history"].append([{"eant_generation": self.s["eant_generation"],
                                    "fitness": c["fitness"], "size": size(Genome.from_dict(c["genome"])),
                                    "genome": c["genome"]} for c in self.s["population"]])
         self.s["eant_generation"] += 1
         self.s["runs"], self.s["engine"], self._programs = [], None, {}
-        mx = self.p["max_eant_generations"]
+        mx = self.p.max_eant_generations
         if mx is not None and self.s["eant_generation"] > mx:
             self.s["finished"], self.s["pending"] = True, []
             return
         pending = []
         for c in self.s["population"]:
-            for _ in range(self.p["children"]):
+            for _ in range(self.p.children):
                 child = Genome.from_dict(c["genome"])
                 child.age = [a + 1 for a in child.age]
-                if mutate(child, self.rng, self.setup.n_inputs, self.p["mutation_weights"]):
+                if mutate(child, self.rng, self.setup.n_inputs, self._mutation_weights):
                     pending.append(child.to_dict())
         self.s["pending"] = pending
 

@@ -13,11 +13,26 @@ drawn in U(-1, 1) so that CMA-ES does not start on a saddle); their age is 0.
 
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass
+
 import numpy as np
 
+from replication.algorithms.params import param
 from replication.nets.linear_genome import BIAS, INPUT, JF, JR, NEURON, Genome, parents
 
-OPERATORS = ("add_connection", "remove_connection", "add_neuron", "add_bias")
+
+@dataclass(frozen=True)
+class MutationWeights:
+    """The structural operators' relative weights (the Rust reference implementation's example)."""
+
+    add_connection: float = param(2.0, 0.0)
+    remove_connection: float = param(2.0, 0.0)
+    add_neuron: float = param(1.0, 0.0)
+    add_bias: float = param(1.0, 0.0)
+
+
+OPERATORS = tuple(f.name for f in dataclasses.fields(MutationWeights))
 
 
 def _some_inputs(rng: np.random.Generator, n_inputs: int) -> list[int]:

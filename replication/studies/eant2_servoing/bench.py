@@ -33,6 +33,7 @@ reproduction and speciation, the floor no pass can lower.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -43,10 +44,10 @@ import numpy as np
 
 from replication.algorithms.base import Setup
 from replication.algorithms.batch_cmaes import BatchCmaes
-from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
-from replication.algorithms.eant2.algorithm import DEFAULT_MUTATION_WEIGHTS, Eant2
-from replication.algorithms.eant2.mutation import minimal_genome, mutate
+from replication.algorithms.eant2.algorithm import Eant2
+from replication.algorithms.eant2.mutation import MutationWeights, minimal_genome, mutate
 from replication.algorithms.neat.algorithm import Neat
+from replication.algorithms.pycma_oracle import FLAT_STOPS_OFF, QUIET, GeneratorSampler, PycmaEant2
 from replication.nets import neat_compile
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
 from replication.nets.neat_forward import forward_shared_reference
@@ -138,12 +139,12 @@ GROWN_GENERATIONS = 15  # new individuals of about 6 neurons and 35 weights (see
 
 
 def grown_eant2(generations: int = GROWN_GENERATIONS, children: int = 60, seed: int = 0,
-                params: dict | None = None) -> Eant2:
-    """EANT2 (``params``) whose pending individuals are ``children`` minimal networks each aged
+                method: type[Eant2] = Eant2) -> Eant2:
+    """EANT2 (``method``: the batched runs, or the pycma oracle) whose pending individuals are ``children`` minimal networks each aged
     and mutated once per structural generation, ``generations`` times (EANT2's default
     operators); ``generations`` 0: the fresh population of 30 minimal networks."""
     rng = np.random.default_rng(seed)
-    algo = Eant2.create(Setup(params or {}, 10, 3, Path(".")), rng)
+    algo = method.create(Setup({}, 10, 3, Path(".")), rng)
     if generations == 0:
         return algo
     pending = []
@@ -151,23 +152,24 @@ def grown_eant2(generations: int = GROWN_GENERATIONS, children: int = 60, seed: 
         g = minimal_genome(10, 3, rng)
         for _ in range(generations):
             g.age = [a + 1 for a in g.age]
-            mutate(g, rng, 10, DEFAULT_MUTATION_WEIGHTS)
+            mutate(g, rng, 10, dataclasses.asdict(MutationWeights()))
         pending.append(g.to_dict())
     algo.s["pending"], algo.s["pending_fit"] = pending, [None] * children
     return algo
 
 
 def cma_evaluations_per_s(quick: bool = False, generations: int = GROWN_GENERATIONS) -> float:
-    """Network evaluations per second of the EANT2 loop (ask, evaluate on the 1023 training
-    tasks, tell) on :func:`grown_eant2` (``generations`` 0: the fresh population)."""
+    """Network evaluations per CPU second of the EANT2 loop (ask, evaluate on the 1023 training
+    tasks, tell) on :func:`grown_eant2` (``generations`` 0: the fresh population); CPU time,
+    as every rate of the cost table, so a busy machine does not read as a slow one."""
     algo = grown_eant2(generations)
     algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)  # builds the runs
-    n, t = 0, time.perf_counter()
+    n, t = 0, time.process_time()
     for _ in range(10 if quick else 40):
         c = algo.ask()
         algo.tell(servoing.evaluate(c, None, 1).fitness)
         n += c.n_individuals
-    return n / (time.perf_counter() - t)
+    return n / (time.process_time() - t)
 
 
 def rates(quick: bool = False) -> dict[str, float]:
@@ -211,7 +213,7 @@ def rounds_per_cpu_s(rounds: int, reference: bool, generations: int = 0) -> floa
     """Evaluations per CPU second of EANT2 rounds after the first (of generation 0, or on
     :func:`grown_eant2` networks): the default path, or (``reference``) pycma per run with
     ``reference_fitness``."""
-    algo = grown_eant2(generations, params={"cma_engine": "pycma"} if reference else {})
+    algo = grown_eant2(generations, method=PycmaEant2 if reference else Eant2)
     algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)
     n, t = 0, time.process_time()
     for _ in range(rounds):
@@ -237,7 +239,7 @@ def batch_cmaes_us_per_run_iteration(dim: int, runs: int, iterations: int) -> fl
 def eant2_pycma_share(rounds: int) -> float:
     """CPU share of pycma's ask / tell / stop in ``rounds`` EANT2 rounds of generation 0 on the
     reference path (after the first round, which also builds the 60 CMA-ES objects)."""
-    algo = Eant2.create(Setup({"cma_engine": "pycma"}, 10, 3, Path(".")), np.random.default_rng(0))
+    algo = PycmaEant2.create(Setup({}, 10, 3, Path(".")), np.random.default_rng(0))
     algo.tell(servoing.evaluate(algo.ask(), None, 1).fitness)
     inside = [0.0]
 
