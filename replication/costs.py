@@ -325,12 +325,17 @@ def cost_table(rows: list[CostRow]) -> str:
 
 
 def cost_block(rows: list[CostRow], experiments: Path | None = None) -> str:
-    """The README's marked block: the table, the units' bases, where the rates come from."""
+    """The README's marked block: the table, the units' bases, where the rates come from, and
+    the Slurm jobs each study submits at the paper scale (:func:`replication.cluster.jobs_table`)."""
+    from replication.cluster import jobs_table
+
     notes = []
-    for study in dict.fromkeys(r.study for r in rows):
+    studies = list(dict.fromkeys(r.study for r in rows))
+    for study in studies:
         for u in read_units(study, experiments).values():
             notes.append(f"- `{study}` {u.name}: {u.basis} Rate: bench figure `{u.bench_key}`.")
-    return "\n".join([COST_BEGIN, "", cost_table(rows), "", *notes, "", COST_END])
+    return "\n".join([COST_BEGIN, "", cost_table(rows), "", *notes, "",
+                      jobs_table(studies, "paper", experiments=experiments), "", COST_END])
 
 
 def readme_cost_block(readme: Path) -> str | None:

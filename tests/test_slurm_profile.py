@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from replication.cluster import load_sizes
+from replication.cluster import MAX_PAPER_JOBS, load_groups, load_sizes, slurm_jobs
 from replication.config import conditions
 from replication.studies import STUDIES
 
@@ -29,12 +29,17 @@ OVERRIDE = ("neat_sane_gathering_trials", "cpus_per_task", 4)
 
 
 def _jobs(text: str) -> list[dict]:
-    """Each job of a dry run's output: rule, wildcards, resources, shell command."""
-    jobs, job = [], None
+    """Each job of a dry run's output: rule, wildcards, resources, shell command, and the group
+    job it belongs to (``group``: its number in the output, or ``None``: a job of its own)."""
+    jobs, job, groups = [], None, 0
     for line in text.splitlines():
+        if re.search(r"\] Group job \w+ \(jobs in lexicogr\. order\):$", line):
+            groups += 1
+            continue
         m = re.match(r"^(?:local)?rule (\w+):$", line.strip())
         if m and not line.startswith(" " * 8):
-            job = {"rule": m.group(1), "resources": {}, "shell": ""}
+            job = {"rule": m.group(1), "resources": {}, "shell": "",
+                   "group": groups if line.startswith("    ") else None}
             jobs.append(job)
         elif job is not None and line.strip().startswith("resources:"):
             for item in line.split(":", 1)[1].split(","):
@@ -71,7 +76,9 @@ def _declared(rule: str) -> dict[str, str]:
     command line's one override."""
     size = load_sizes(ROOT / "profiles" / "slurm" / "resources.yaml")[rule]
     out = {k: str(v) for k, v in size.items()}
-    out["runtime"] = str(min(size["runtime"], SITE["slurm_runtime_max"]))
+    # a grouped rule's members run in turn: each gets its share of the ceiling
+    members = load_groups(ROOT / "profiles" / "slurm").get(rule, 1)
+    out["runtime"] = str(min(size["runtime"], SITE["slurm_runtime_max"] // members))
     out.update(slurm_partition=SITE["slurm_partition"], slurm_account=SITE["slurm_account"],
                qos=SITE["slurm_qos"])
     if rule == OVERRIDE[0]:
@@ -99,6 +106,27 @@ def test_every_trial_job_planned_with_the_profile_resources(dry_run, study):
         assert got == {k: want[k] for k in CHECKED}, (job.get("wildcards"), got)
         # the trial's worker pool is the job's cores (REPLICATION_WORKERS; same bytes for any n)
         assert f"REPLICATION_WORKERS={want['cpus_per_task']} " in job["shell"], job["shell"]
+
+
+def test_planned_slurm_jobs_are_the_groups_and_within_the_limit(dry_run):
+    """The dry run's Slurm jobs (each group job, and each job of its own of a rule that runs on
+    Slurm) are what replication.cluster counts from the budgets and the profile, at most
+    MAX_PAPER_JOBS; a group holds jobs of one grouped rule, at most group-components of them."""
+    sizes = load_sizes(ROOT / "profiles" / "slurm" / "resources.yaml")
+    groups = load_groups(ROOT / "profiles" / "slurm")
+    slurm = [j for j in dry_run if j["rule"] in sizes]
+    alone = [j for j in slurm if j["group"] is None]
+    members: dict[int, list[str]] = {}
+    for j in slurm:
+        if j["group"] is not None:
+            members.setdefault(j["group"], []).append(j["rule"])
+    assert not {j["rule"] for j in alone} & set(groups)
+    for rules in members.values():
+        assert len(set(rules)) == 1 and rules[0] in groups and len(rules) <= groups[rules[0]], rules
+    planned = len(alone) + len(members)
+    counts = slurm_jobs(list(STUDIES), "paper")
+    assert planned == sum(n for _, n in counts.values()), counts
+    assert planned <= MAX_PAPER_JOBS
 
 
 def test_pipeline_check_job_has_its_size_and_the_site(dry_run):

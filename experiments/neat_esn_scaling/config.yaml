@@ -487,11 +487,11 @@ budgets:
   paper:
     baseline: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
     random: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
-    random_heavy: {runs: 100, max_generations: 500, seeds_per_job: 1, test_episodes: 100}
+    random_heavy: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
     combined: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
-    combined_heavy: {runs: 100, max_generations: 500, seeds_per_job: 5, test_episodes: 100}
+    combined_heavy: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
     esn_only: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
-    esn_only_heavy: {runs: 100, max_generations: 500, seeds_per_job: 2, test_episodes: 100}
+    esn_only_heavy: {runs: 100, max_generations: 500, seeds_per_job: 10, test_episodes: 100}
     reservoir: {runs: 100, max_generations: 500, seeds_per_job: 25, test_episodes: 100}
     reservoir_side: {runs: 100, max_generations: 500, seeds_per_job: 20, test_episodes: 100}
     reduction: {runs: 100, max_generations: 500, seeds_per_job: 20, test_episodes: 100}

@@ -9,7 +9,8 @@ import sys
 from replication.analysis.report import figure_labels as _figure_labels
 from replication.animate import animation_labels as _animation_labels, read_animations as _read_animations
 from replication.cluster import LOCAL_EXECUTORS as _LOCAL_EXECUTORS, job_size as _job_size
-from replication.cluster import load_sizes as _load_sizes, site_resources as _site_resources
+from replication.cluster import group_members as _group_members, load_sizes as _load_sizes
+from replication.cluster import site_resources as _site_resources
 from replication.codehash import code_digest
 from replication.config import conditions as _conditions
 from replication.costs import job_seconds as _job_seconds
@@ -58,9 +59,22 @@ SLURM_SIZES = _checked(_load_sizes, _ROOT / "profiles" / "slurm" / "resources.ya
 
 
 def slurm_resources(rule):
-    """The resources of a rule's jobs other than cpus_per_task: its size and the site's."""
+    """The resources of a rule's jobs other than cpus_per_task: its size and the site's. A rule
+    whose jobs are grouped (the Slurm profile's groups, or --groups / --group-components) gets
+    its share of the site's runtime ceiling, since a group job's members run one after another:
+    so the runtime is read when a job is planned (the group settings are not known yet while
+    the Snakefile is parsed)."""
     size = _checked(_job_size, SLURM_SIZES, rule, config) if STUDY in _REGISTERED else {}
-    return {k: v for k, v in size.items() if k != "cpus_per_task"} | _site_resources(config)
+    out = {k: v for k, v in size.items() if k != "cpus_per_task"} | _site_resources(config)
+    if "runtime" in out:
+
+        def runtime(wildcards):
+            groups = workflow.group_settings
+            members = _group_members(rule, groups.overwrite_groups, groups.group_components) if groups else 1
+            return _job_size(SLURM_SIZES, rule, config, members)["runtime"]
+
+        out["runtime"] = runtime
+    return out
 
 
 def slurm_cpus(rule):
