@@ -5,4 +5,5 @@
 slurm_partition: ""     # sbatch -p
 slurm_account: ""       # sbatch -A (the plugin guesses one, with a warning, when none is given)
 slurm_qos: ""           # sbatch --qos
-slurm_runtime_max: 0    # minutes; 0: none. Caps every job's runtime to fit a partition's limit
+slurm_runtime_max: 0    # minutes; 0: none. Caps every Slurm job's runtime to fit a partition's
+                        # limit (a group job's members share it: each gets max / members)

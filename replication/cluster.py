@@ -7,6 +7,10 @@ and ``slurm_runtime_max`` (a ceiling in minutes). The workflow gives every rule 
 Slurm job these resources, so a site's settings never replace a rule's size (Snakemake's
 ``--set-resources`` and ``--default-resources`` on the command line replace the profile's whole
 setting), and a ``--set-resources RULE:KEY=VALUE`` on the command line changes only that rule.
+
+The profile groups the short trials jobs of some rules (``groups``, ``group-components``): one
+Slurm job runs several of them in turn; :func:`slurm_jobs` counts the Slurm jobs a scale submits
+(the README's cost block shows them, a test holds the paper scale to :data:`MAX_PAPER_JOBS`).
 """
 
 from __future__ import annotations
@@ -173,7 +177,8 @@ def jobs_table(studies: list[str], scale: str = "paper", profile: str | Path = P
     groups = load_groups(profile)
     counts = slurm_jobs(studies, scale, profile, experiments)
     lines = [f"Slurm jobs at the {scale} scale (`profiles/slurm`: `groups`, `group-components`"
-             " and `resources.yaml`; a trials job is one chunk of `seeds_per_job` seeds):", "",
+             " and `resources.yaml`; a trials job is one chunk of `seeds_per_job` seeds; runtimes"
+             " without a site's `slurm_runtime_max`):", "",
              "| study | jobs | Slurm jobs submitted | one Slurm job of trials |", "|---|---|---|---|"]
     for study in studies:
         rule = f"{study}_trials"

@@ -2,8 +2,9 @@
 cluster command, with a site file (partition, account, QoS, a runtime ceiling) and a
 command-line ``--set-resources`` for one rule, lists every study's trial jobs with the size
 profiles/slurm/resources.yaml gives their rule (capped by the ceiling), the site's settings on
-top and the one override on its one rule only; the gathering trials' worker pool is their job's
-cpus_per_task."""
+top and the one override on its one rule only (a grouped rule's runtime its share of the
+ceiling); the gathering trials' worker pool is their job's cpus_per_task; the Slurm jobs planned
+(group jobs and jobs of their own) are replication.cluster's count, at most 300."""
 
 from __future__ import annotations
 
