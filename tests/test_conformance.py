@@ -9,6 +9,7 @@ points the runner there). A method joins by registration: nothing here names one
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import shutil
 import subprocess
@@ -82,6 +83,20 @@ def _digests(out: Path, seed: int = 0) -> dict[str, str]:
 
 def test_every_registered_method_is_used_by_a_study():
     assert set(METHODS) <= set(_first_conditions())
+
+
+@pytest.mark.parametrize("method", sorted(METHODS))
+def test_a_methods_summary_leaves_the_trial_record_intact(experiments, tmp_path, method):
+    """A method's ``summary()`` is merged into the trial's record: none of its keys may replace
+    the record's own (a CMA-ES ``condition`` once replaced the condition's name, and the
+    analysis rightly refused the chunk as damaged)."""
+    run = _trial(experiments, method, tmp_path)
+    assert run.returncode == 0, run.stderr[-2000:]
+    record = json.loads((tmp_path / "seed_0.json").read_text())
+    assert (record["study"], record["condition"], record["seed"], record["scale"]) == \
+        ("conformance", method, 0, "smoke")
+    assert record["method"] == method and 1 <= record["generations"] <= GENERATIONS
+    assert record["fitness"] == record["champion"]["fitness"]
 
 
 @pytest.mark.exhaustive

@@ -139,4 +139,4 @@ class CmaEs(DeclaredParams):
         """Whether the ES stopped early (``finished``) and its final step size."""
         es = self.s["es"]
         return {"stopped_early": self.finished, "sigma": float(es.sigma[0]),
-                "condition": float(es.eigenvalues[0].max() / es.eigenvalues[0].min())}
+                "covariance_condition": float(es.eigenvalues[0].max() / es.eigenvalues[0].min())}
