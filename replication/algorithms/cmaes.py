@@ -1,36 +1,36 @@
 """CMA-ES (Hansen & Ostermeier 2001, Evol. Comput. 9(2); Hansen 2016, "The CMA Evolution
-Strategy: A Tutorial", arXiv:1604.00772) on the weights of a fixed network.
+Strategy: A Tutorial", arXiv:1604.00772) on the weights of a fixed network, through pycma.
 
 A baseline beyond the sources: the weights of a linear map or of a one-hidden-layer tanh
-network (``replication/nets/fixed.py``) are one real vector, tuned by ask/tell. The update is
-the package's one CMA-ES path, :class:`~replication.algorithms.batch_cmaes.BatchCmaes` with one
-run (Hansen's reference update, purecma's, checked against purecma in
-``tests/test_batch_cmaes.py``), the one EANT2's runs use; pycma is the tests' oracle
-(``algorithms/pycma_oracle.py``). One generation is one CMA-ES iteration (``popsize``
-networks, by default purecma's and pycma's ``4 + int(3 ln N)``). CMA-ES minimises, so it is
-told ``-fitness``.
+network (``replication/nets/fixed.py``) are one real vector, and pycma's ask/tell tunes it.
+One generation is one CMA-ES iteration (``popsize`` networks). pycma minimises, so it is told
+``-fitness``.
 
-Randomness: every sample is drawn from the trial's Generator, held in the state with the ES's
-arrays, so a checkpoint resumes bit for bit. There is no stop for flat or stagnating fitness:
-an episodic fitness such as CartPole's is flat at the start, and the trial's budget decides when
-to stop; only an ill-conditioned covariance (condition number above 1e14, or not positive
-definite) or a collapsed step size (every standard deviation below ``MIN_STD``) end a run early
-(``finished``).
+Randomness: pycma draws from numpy's global RNG unless given a sampler. Here ``'seed': nan``
+(pycma seeds nothing) and ``'randn'`` is a :class:`GeneratorSampler` holding the trial's
+Generator, a class (not a lambda) so the whole ES pickles into a checkpoint and resumes bit for
+bit. pycma's stopping rules for flat or stagnating fitness (``tolfun``, ``tolflatfitness``, ...)
+are switched off: an episodic fitness such as CartPole's is flat at the start, and the trial's
+budget decides when to stop; only the conditioning of the covariance (pycma's
+``tolconditioncov``) or a collapsed step size end a run early (``finished``).
 """
 
 from __future__ import annotations
 
-import copy
+import math
+import pickle
 from dataclasses import dataclass
 
+import cma
 import numpy as np
 
 from replication.algorithms.base import GenerationStats, Setup, check_fitness
-from replication.algorithms.batch_cmaes import BatchCmaes, Parameters
 from replication.algorithms.params import DeclaredParams, param
 from replication.nets.fixed import OUTPUT_ACTIVATIONS, FixedNetworks, n_connections, n_params
 
-MIN_STD = 1e-12  # a collapsed step size: no coordinate moves any more
+FLAT_STOPS_OFF = {"tolfun": 0, "tolfunhist": 0, "tolx": 0, "tolflatfitness": math.inf,
+                  "tolstagnation": math.inf, "tolfunrel": 0}
+QUIET = {"verbose": -9, "verb_log": 0, "verb_disp": 0}
 
 
 @dataclass(frozen=True)
@@ -39,75 +39,84 @@ class CmaEsParams:
 
     hidden: int = param(0, 0, 10000)
     sigma0: float = param(0.5, 0.0, open_lo=True)
-    popsize: int | None = param(None, 2, 100000)  # None: 4 + int(3 ln N)
+    popsize: int | None = param(None, 2, 100000)  # None: pycma's 4 + int(3 ln N)
     init: str = param("zeros", choices=("zeros", "normal"))
     output_activation: str = param("identity", choices=tuple(OUTPUT_ACTIVATIONS))
     fitness_threshold: float | None = param(None)  # solved once the best reaches it
 
 
+class GeneratorSampler:
+    """pycma's ``randn(lam, N)`` drawn from a numpy Generator (picklable)."""
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng = rng
+
+    def __call__(self, *shape: int) -> np.ndarray:
+        return self.rng.standard_normal(shape)
+
+
 class CmaEs(DeclaredParams):
-    """CMA-ES on a fixed network's weights (see the module docstring)."""
+    """pycma's CMA-ES on a fixed network's weights (see the module docstring)."""
 
     name = "cmaes"
     Params = CmaEsParams
 
-    def __init__(self, setup: Setup, state: dict) -> None:
+    def __init__(self, setup: Setup, es: cma.CMAEvolutionStrategy, generation: int = 0,
+                 best: tuple[float, np.ndarray] | None = None) -> None:
         self.setup = setup
         self.p = self.resolved(setup.params)
-        self.s = state  # es (BatchCmaes, one run), rng, generation, best (fitness, weights)
-        self.rng: np.random.Generator = state["rng"]
-        self._asked: np.ndarray | None = None
+        self.es, self.generation, self.best = es, generation, best
+        self._asked: list[np.ndarray] | None = None
 
     def _networks(self, x: np.ndarray) -> FixedNetworks:
         return FixedNetworks(x, self.setup.n_inputs, self.p.hidden, self.setup.n_outputs,
                              self.p.output_activation)
 
     @classmethod
-    def _dimension(cls, setup: Setup) -> int:
-        return n_params(setup.n_inputs, cls.resolved(setup.params).hidden, setup.n_outputs)
-
-    @classmethod
     def individuals(cls, setup: Setup) -> int:
-        """``popsize``, else the default ``4 + int(3 ln N)`` for N weights."""
-        return Parameters.of(cls._dimension(setup), cls.resolved(setup.params).popsize).lam
+        """``popsize``, else pycma's default ``4 + int(3 ln N)`` for N weights."""
+        p = cls.resolved(setup.params)
+        if p.popsize is not None:
+            return int(p.popsize)
+        return 4 + int(3 * math.log(n_params(setup.n_inputs, p.hidden, setup.n_outputs)))
 
     @classmethod
     def create(cls, setup: Setup, rng: np.random.Generator) -> CmaEs:
         """x0 = zeros (or N(0, 1) weights from ``rng``), step size ``sigma0``."""
         p = cls.resolved(setup.params)
-        dim = cls._dimension(setup)
+        dim = n_params(setup.n_inputs, p.hidden, setup.n_outputs)
         x0 = np.zeros(dim) if p.init == "zeros" else rng.standard_normal(dim)
-        es = BatchCmaes(x0[None, :], p.sigma0, popsize=p.popsize, min_std=MIN_STD)
-        return cls(setup, {"es": es, "rng": rng, "generation": 0, "best": None})
+        opts = {**FLAT_STOPS_OFF, **QUIET, "seed": math.nan, "randn": GeneratorSampler(rng),
+                "maxiter": math.inf}
+        if p.popsize is not None:
+            opts["popsize"] = p.popsize
+        return cls(setup, cma.CMAEvolutionStrategy(x0, p.sigma0, opts))
 
     @classmethod
     def from_state(cls, setup: Setup, state: dict) -> CmaEs:
-        """The ES's arrays and the Generator continue bit for bit."""
-        return cls(setup, copy.deepcopy(state))
+        """The pickled ES (its sampler's Generator included) continues bit for bit."""
+        return cls(setup, pickle.loads(state["es"]), state["generation"], state["best"])
 
     def state_dict(self) -> dict:
-        return self.s
-
-    @property
-    def generation(self) -> int:  # type: ignore[override]
-        return self.s["generation"]
+        return {"es": pickle.dumps(self.es, protocol=5), "generation": self.generation,
+                "best": self.best}
 
     def ask(self) -> FixedNetworks:
-        """``popsize`` weight vectors sampled from the ES, as one batch of networks."""
-        self._asked = self.s["es"].ask(self.rng)[0]
-        return self._networks(self._asked)
+        """``popsize`` weight vectors sampled by pycma, as one batch of networks."""
+        self._asked = self.es.ask()
+        return self._networks(np.asarray(self._asked))
 
     def tell(self, fitness: np.ndarray) -> GenerationStats:
-        """The CMA-ES update with ``-fitness``; the best network ever seen is kept."""
+        """pycma's update with ``-fitness``; the best network ever seen is kept."""
         if self._asked is None:
             raise RuntimeError("tell() without ask()")
         fit = check_fitness(fitness, len(self._asked))
-        self.s["es"].tell(-fit[None, :])
+        self.es.tell(self._asked, list(-fit))
         b = int(np.argmax(fit))
-        if self.s["best"] is None or fit[b] > self.s["best"][0]:
-            self.s["best"] = (float(fit[b]), self._asked[b].copy())
+        if self.best is None or fit[b] > self.best[0]:
+            self.best = (float(fit[b]), np.array(self._asked[b]))
         self._asked = None
-        self.s["generation"] += 1
+        self.generation += 1
         thr = self.p.fitness_threshold
         size = self._size()
         return GenerationStats(best=float(fit[b]), mean=float(fit.mean()), std=float(fit.std()),
@@ -120,23 +129,21 @@ class CmaEs(DeclaredParams):
 
     @property
     def finished(self) -> bool:
-        """An ill-conditioned covariance or a collapsed step size (module docstring)."""
-        return bool(self.s["es"].stop()[0])
+        """pycma's remaining stopping rules (ill-conditioned covariance, collapsed step size)."""
+        return bool(self.es.stop())
 
     def champion_controller(self) -> FixedNetworks:
         """The best weight vector seen so far."""
-        return self._networks(self.s["best"][1][None, :])
+        return self._networks(self.best[1][None, :])
 
     def champion(self) -> dict:
         """Fitness, size and the weight vector."""
         nodes, conns = self._size()
-        best = self.s["best"]
-        return {"fitness": best[0], "nodes": nodes, "connections": conns,
-                "weights": [float(w) for w in best[1]], "hidden": self.p.hidden,
+        return {"fitness": self.best[0], "nodes": nodes, "connections": conns,
+                "weights": [float(w) for w in self.best[1]], "hidden": self.p.hidden,
                 "output_activation": self.p.output_activation}
 
     def summary(self) -> dict:
-        """Whether the ES stopped early (``finished``) and its final step size."""
-        es = self.s["es"]
-        return {"stopped_early": self.finished, "sigma": float(es.sigma[0]),
-                "covariance_condition": float(es.eigenvalues[0].max() / es.eigenvalues[0].min())}
+        """Why pycma stopped, if it did, and its final step size."""
+        return {"stop": {k: str(v) for k, v in self.es.stop().items()},
+                "sigma": float(self.es.sigma)}

@@ -1,36 +1,23 @@
-"""pycma behind this package's CMA-ES interfaces: the oracle for the one production path.
+"""EANT2's CMA-ES runs on pycma: the oracle its one engine, ``eant2/runs.BatchRuns``, is held to.
 
-Every CMA-ES a trial runs is :mod:`replication.algorithms.batch_cmaes` (Hansen's reference
-update, purecma's, over a run axis): the ``cmaes`` method and EANT2's runs. pycma (Hansen et al.,
-``cma`` 4) is kept here as what the tests and the benchmark compare it with: the same protocols,
-pycma's own update (its defaults: active CMA with negative weights), its samples drawn from the
-trial's Generator through :class:`GeneratorSampler`, so a pycma run is seeded and pickles as any
-other. No config selects it.
+EANT2's runs are :mod:`replication.algorithms.batch_cmaes` (Hansen's reference update,
+purecma's, over a run axis: hundreds of small runs in lockstep, which no library batches).
+pycma (Hansen et al., ``cma`` 4) behind the same protocol, one object per run, is kept here as
+what the tests and the benchmark compare it with: pycma's own update (its defaults: active CMA
+with negative weights), its samples drawn from the trial's Generator through the ``cmaes``
+method's :class:`~replication.algorithms.cmaes.GeneratorSampler`, so a run is seeded and
+pickles as any other. No config selects it. (The ``cmaes`` method itself, one ES per trial,
+is pycma: the library doing what it does.)
 """
 
 from __future__ import annotations
 
-import math
-
 import cma
 import numpy as np
 
+from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
 from replication.algorithms.eant2.algorithm import Eant2
 from replication.algorithms.eant2.runs import RunStart
-
-FLAT_STOPS_OFF = {"tolfun": 0, "tolfunhist": 0, "tolx": 0, "tolflatfitness": math.inf,
-                  "tolstagnation": math.inf, "tolfunrel": 0}
-QUIET = {"verbose": -9, "verb_log": 0, "verb_disp": 0}
-
-
-class GeneratorSampler:
-    """pycma's ``randn(lam, N)`` drawn from a numpy Generator (picklable)."""
-
-    def __init__(self, rng: np.random.Generator) -> None:
-        self.rng = rng
-
-    def __call__(self, *shape: int) -> np.ndarray:
-        return self.rng.standard_normal(shape)
 
 
 class MaxStdBelow:

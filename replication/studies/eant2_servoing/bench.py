@@ -44,10 +44,11 @@ import numpy as np
 
 from replication.algorithms.base import Setup
 from replication.algorithms.batch_cmaes import BatchCmaes
+from replication.algorithms.cmaes import FLAT_STOPS_OFF, QUIET, GeneratorSampler
 from replication.algorithms.eant2.algorithm import Eant2
 from replication.algorithms.eant2.mutation import MutationWeights, minimal_genome, mutate
 from replication.algorithms.neat.algorithm import Neat
-from replication.algorithms.pycma_oracle import FLAT_STOPS_OFF, QUIET, GeneratorSampler, PycmaEant2
+from replication.algorithms.pycma_oracle import PycmaEant2
 from replication.nets import neat_compile
 from replication.nets.linear_genome import Genome, GenomeBatch, compile_genome, evaluate_plain, size
 from replication.nets.neat_forward import forward_shared_reference

@@ -11,7 +11,7 @@ STUDY = "eant2_servoing"
 
 def unit_of(cond: Condition) -> str:
     """The unit a condition's work is counted in: by its method (EANT2's CMA-ES runs and the
-    CMA-ES baseline ``cmaes_linear`` run at different rates)."""
+    pycma baseline ``cmaes_linear`` run at different rates)."""
     return {"neat": "neat_evaluations", "cmaes": "cmaes_evaluations"}.get(cond.method,
                                                                           "cma_evaluations")
 

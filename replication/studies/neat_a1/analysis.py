@@ -491,7 +491,7 @@ def cmaes_baseline(cmaes: pd.DataFrame, plain: pd.DataFrame, out: Path) -> str:
     table = both[["method", "seed", "solved", "generations", "evaluations", "connections"]]
     write_table(table, out / "tables" / "cartpole_cmaes_baseline")
     ok = {m: table[(table.method == m) & table.solved].evaluations for m in ("neat", "cmaes")}
-    text = (f"**Baseline beyond the source (not in Ono 2023):** CMA-ES (purecma's update, `batch_cmaes`) on the 5 weights of "
+    text = (f"**Baseline beyond the source (not in Ono 2023):** CMA-ES (pycma) on the 5 weights of "
             f"a linear CartPole policy, same fitness and threshold as `cartpole_plain`: "
             f"{len(ok['cmaes'])} of {int((table.method == 'cmaes').sum())} runs solve, median "
             f"{ok['cmaes'].median():g} fitness evaluations (NEAT: {len(ok['neat'])} of "
