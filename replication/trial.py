@@ -405,14 +405,20 @@ def _finish(cond: Condition, seed: int, paths: TrialPaths, algo: Algorithm, rows
     if not rows:
         raise RuntimeError(f"{cond.study}/{cond.name} seed {seed}: the budget allows no generation")
     champ = algo.champion()
-    summary = {
+    record = {
         "study": cond.study, "condition": cond.name, "seed": seed, "scale": cond.scale,
         "fingerprint": cond.fingerprint, "method": cond.method, "task": cond.task,
         "solved": bool(solved), "generations": len(rows), "censored": not solved,
         "max_generations": cond.max_generations, "max_evaluations": cond.max_evaluations,
         "fitness": champ["fitness"], "nodes": champ["nodes"], "connections": champ["connections"],
-        "evaluations": rows[-1][1], "steps": rows[-1][2], **algo.summary(), "champion": champ,
+        "evaluations": rows[-1][1], "steps": rows[-1][2], "champion": champ,
     }
+    own = algo.summary()
+    clash = sorted(set(own) & (set(record) | {"failures", "test_mean", "test_returns"}))
+    if clash:  # a method's summary may add to the record, never replace what the runner says
+        raise RuntimeError(f"method {cond.method!r}: summary() keys {clash} are the trial "
+                           "record's own; rename them")
+    summary = {k: v for k, v in record.items() if k != "champion"} | own | {"champion": champ}
     columns = log_columns(cond)
     counters = cond.task_spec.counters
     if counters:  # failures the task caught (worst fitness given), summed over the trial

@@ -14,6 +14,7 @@ import os
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -144,3 +145,17 @@ def test_one_and_two_snakemake_cores_give_the_same_bytes(experiments, tmp_path):
 
 # its module-scoped fixtures run once: every test of the file on one xdist worker
 pytestmark = [pytest.mark.xdist_group("conformance")]
+
+
+def test_a_summary_that_would_replace_a_record_key_is_refused(tmp_path, monkeypatch):
+    """The runner, not the method, owns the record's keys: a clash stops the trial with the
+    method and the keys named, and no record is written."""
+    from replication.algorithms.cmaes import CmaEs
+    from replication.config import condition
+    from replication.trial import run_trial
+
+    cond = replace(condition("neat_a1", "cartpole_cmaes", "smoke"), max_generations=2)
+    monkeypatch.setattr(CmaEs, "summary", lambda self: {"sigma": 1.0, "condition": 2.9})
+    with pytest.raises(RuntimeError, match=r"'cmaes'.*\['condition'\]"):
+        run_trial(cond, 0, tmp_path)
+    assert not (tmp_path / "seed_0.json").exists()
